@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.22)
+project(torq VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TORQ_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+option(TORQ_WERROR "Treat warnings as errors" OFF)
+set(TORQ_REFERENCE_ROBOTS_DIR "${CMAKE_SOURCE_DIR}/../shared/robots" CACHE PATH
+    "Reference URDF/SRDF files the bundled models are generated from (optional)")
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+# GCC 12 reports false maybe-uninitialized warnings inside Eigen's AVX-512 kernels.
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
+if(TORQ_WERROR)
+  add_compile_options(-Werror)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+if(TORQ_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+
+# --- bundled robot models, embedded in the library so a robot name works anywhere -----
+file(GLOB TORQ_MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/models/*/*.urdf
+     ${CMAKE_SOURCE_DIR}/models/*/*.srdf)
+set(TORQ_EMBEDDED_MODELS_CPP ${CMAKE_BINARY_DIR}/generated/embedded_model_files.cpp)
+add_custom_command(
+  OUTPUT ${TORQ_EMBEDDED_MODELS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${TORQ_EMBEDDED_MODELS_CPP}
+          -DMODELS_DIR=${CMAKE_SOURCE_DIR}/models -P ${CMAKE_SOURCE_DIR}/cmake/embed_models.cmake
+  DEPENDS ${TORQ_MODEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_models.cmake
+  COMMENT "Embedding bundled robot models")
+
+# --- the library --------------------------------------------------------------------------
+file(GLOB_RECURSE TORQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(torq ${TORQ_SOURCES} ${TORQ_EMBEDDED_MODELS_CPP})
+target_include_directories(torq PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(torq PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML2)
+
+# --- command line -------------------------------------------------------------------------
+file(GLOB TORQ_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/torq/*.cpp)
+add_executable(torq_cli ${TORQ_APP_SOURCES})
+set_target_properties(torq_cli PROPERTIES OUTPUT_NAME torq)
+target_link_libraries(torq_cli PRIVATE torq nlohmann_json::nlohmann_json)
+
+# --- tools --------------------------------------------------------------------------------
+if(EXISTS ${CMAKE_SOURCE_DIR}/tools/make_models/main.cpp)
+  add_executable(torq_make_models ${CMAKE_SOURCE_DIR}/tools/make_models/main.cpp)
+  target_link_libraries(torq_make_models PRIVATE PkgConfig::TINYXML2)
+endif()
+
+# --- tests and benchmarks -----------------------------------------------------------------
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

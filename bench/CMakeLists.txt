@@ -1,0 +1,6 @@
+find_package(benchmark QUIET)
+file(GLOB TORQ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+if(benchmark_FOUND AND TORQ_BENCH_SOURCES)
+  add_executable(torq_bench ${TORQ_BENCH_SOURCES})
+  target_link_libraries(torq_bench PRIVATE torq benchmark::benchmark benchmark::benchmark_main)
+endif()

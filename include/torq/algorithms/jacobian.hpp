@@ -1,0 +1,65 @@
+#pragma once
+// Frame Jacobians: J(q) maps v to the spatial velocity [linear; angular] of a frame.
+#include "torq/algorithms/detail/joint_motion.hpp"
+
+namespace torq {
+
+enum class ReferenceFrame {
+  Local,               // velocity of the frame origin, in frame axes
+  LocalWorldAligned,   // velocity of the frame origin, in world axes
+};
+
+/// Fills data.oMi and data.joint_jacobian_world (the columns of every joint, as twists at
+/// the world origin in world axes).
+template <typename S>
+void compute_joint_jacobians(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q) {
+  forward_kinematics(model, data, q);
+  for (int i = 1; i < model.num_bodies(); ++i) {
+    const int iv = model.idx_v[i];
+    const SE3<S>& oMi = data.oMi[i];
+    if (model.joint_types[i] == JointType::FloatingBaseMRP) {
+      // v_B moves the base origin along world axes; w_B rotates it about its own axes.
+      auto J = data.joint_jacobian_world.template middleCols<6>(iv);
+      J.setZero();
+      J.template topLeftCorner<3, 3>().setIdentity();
+      for (int k = 0; k < 3; ++k) {
+        const Vector3<S> w = oMi.rotation.col(k);
+        J.col(3 + k) << oMi.translation.cross(w), w;
+      }
+    } else {
+      data.joint_jacobian_world.col(iv) =
+          oMi.act(one_dof_motion_subspace(model.joint_types[i], model.joint_axes[i])).vector();
+    }
+  }
+}
+
+/// The 6 x nv Jacobian of a frame (call compute_joint_jacobians first). J must be 6 x nv; the
+/// columns of joints that do not move the frame are set to zero.
+template <typename S, typename Derived>
+void frame_jacobian(const Model<S>& model, const Data<S>& data, int frame, ReferenceFrame reference,
+                    const Eigen::MatrixBase<Derived>& J_out) {
+  auto& J = const_cast<Eigen::MatrixBase<Derived>&>(J_out);
+  check_size(J.cols(), model.nv, "frame Jacobian columns");
+  J.setZero();
+  const Frame<S>& fr = model.frames[frame];
+  const SE3<S> oMf = frame_placement(model, data, frame);
+  for (int i = fr.body; i > 0; i = model.parents[i]) {
+    const int iv = model.idx_v[i];
+    for (int k = 0; k < joint_nv(model.joint_types[i]); ++k) {
+      const auto col = data.joint_jacobian_world.col(iv + k);
+      // Velocity of the point at the frame origin: v_O + w x p.
+      Vector3<S> linear = col.template head<3>() + col.template tail<3>().cross(oMf.translation);
+      Vector3<S> angular = col.template tail<3>();
+      if (reference == ReferenceFrame::Local) {
+        linear = oMf.rotation.transpose() * linear;
+        angular = oMf.rotation.transpose() * angular;
+      }
+      J.col(iv + k) << linear, angular;
+    }
+  }
+}
+
+extern template void compute_joint_jacobians<double>(const Model<double>&, Data<double>&,
+                                                     const ConstVectorRef<double>&);
+
+}  // namespace torq

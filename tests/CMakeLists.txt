@@ -1,0 +1,39 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per source layer; test files mirror the source tree.
+function(torq_add_test_layer layer)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(torq_${layer}_tests ${sources} ${ARGN})
+  target_include_directories(torq_${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(torq_${layer}_tests PRIVATE torq GTest::gtest GTest::gtest_main)
+  target_compile_definitions(torq_${layer}_tests PRIVATE
+    TORQ_REFERENCE_ROBOTS_DIR="${TORQ_REFERENCE_ROBOTS_DIR}"
+    TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    TORQ_CLI="$<TARGET_FILE:torq_cli>")
+  gtest_discover_tests(torq_${layer}_tests DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB TORQ_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(torq_test_support STATIC ${TORQ_TEST_SUPPORT})
+target_include_directories(torq_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(torq_test_support PUBLIC torq GTest::gtest)
+
+foreach(layer spatial model algorithms apps)
+  torq_add_test_layer(${layer})
+  if(TARGET torq_${layer}_tests)
+    target_link_libraries(torq_${layer}_tests PRIVATE torq_test_support)
+  endif()
+endforeach()
+
+# The MuJoCo cross-check is its own executable: only it links MuJoCo.
+find_package(mujoco QUIET)
+if(mujoco_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/mujoco_cross_check_test.cpp)
+  add_executable(torq_mujoco_tests ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/mujoco_cross_check_test.cpp)
+  target_link_libraries(torq_mujoco_tests PRIVATE torq_test_support mujoco::mujoco GTest::gtest GTest::gtest_main)
+  target_compile_definitions(torq_mujoco_tests PRIVATE TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(torq_mujoco_tests DISCOVERY_TIMEOUT 60)
+endif()
