@@ -2,7 +2,8 @@
 BUILD_DIR ?= build
 JOBS ?= 2
 APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxml2-dev \
-  nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev
+  nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev \
+  libqhull-dev
 
 .PHONY: deps build test demo bench models clean
 

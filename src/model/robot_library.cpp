@@ -41,6 +41,9 @@ const std::vector<BuiltinRobot>& builtin_robots() {
 }
 
 std::string read_text_file(const std::string& path, const char* what) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw InputError(path + ": is a directory, not a " + std::string(what) + " file");
   std::ifstream file(path);
   if (!file) throw InputError(path + ": cannot open the " + std::string(what) + " file (missing or unreadable)");
   std::stringstream text;
@@ -85,7 +88,10 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
       srdf_source = std::string("bundled ") + builtin->srdf;
     }
   } else {
-    if (!std::filesystem::exists(name_or_path)) {
+    // The error_code overloads: a name the file system rejects (too long, say) is simply not
+    // a file, rather than a filesystem_error escaping as an internal error.
+    std::error_code error;
+    if (!std::filesystem::exists(name_or_path, error)) {
       std::string names;
       for (const auto& n : builtin_robot_names()) names += (names.empty() ? "" : ", ") + n;
       throw InputError(name_or_path + ": no such URDF file, and not a bundled robot (" + names + ")");
@@ -93,7 +99,7 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
     urdf_xml = read_text_file(name_or_path, "URDF");
     model_options.floating_base = options.floating_base.value_or(false);
     const std::filesystem::path beside = std::filesystem::path(name_or_path).replace_extension(".srdf");
-    if (!options.srdf_path && std::filesystem::exists(beside)) {
+    if (!options.srdf_path && std::filesystem::is_regular_file(beside, error)) {
       srdf_xml = read_text_file(beside.string(), "SRDF");
       srdf_source = beside.string();
     }
@@ -103,11 +109,16 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
     srdf_source = *options.srdf_path;
   }
 
-  std::map<std::string, JointValues> poses;
+  std::map<std::string, ReferencePose> poses;
   if (srdf_xml) poses = read_srdf_poses(*srdf_xml, srdf_source);
 
   if (builtin && builtin->locking_pose) {
-    const JointValues& pose = poses.at(builtin->locking_pose);
+    // A user SRDF (--srdf) replaces the bundled one and may lack the pose.
+    const auto found = poses.find(builtin->locking_pose);
+    if (found == poses.end())
+      throw InputError(srdf_source + ": has no <group_state name=\"" + builtin->locking_pose + "\">, which " +
+                       builtin->name + " needs for the values of its locked joints");
+    const JointValues& pose = found->second.joints;
     for (const auto& joint : builtin->locked_joints) {
       const auto it = pose.find(joint);
       model_options.locked_joints[joint] = it == pose.end() ? 0.0 : it->second;
@@ -117,7 +128,7 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
 
   robot.model = model_from_urdf_string(urdf_xml, model_options, urdf_source);
   for (const auto& [pose_name, values] : poses)
-    robot.reference_configurations[pose_name] = configuration_from_joint_values(robot.model, values);
+    robot.reference_configurations[pose_name] = configuration_from_pose(robot.model, values);
   return robot;
 }
 

@@ -2,7 +2,9 @@
 
 #include <console_bridge/console.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -148,10 +150,32 @@ class UrdfModelBuilder {
     const SE3<double> linkMinertial = to_se3(in.origin);
     Matrix3<double> I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    check_positive_semidefinite(link, I);
     const Inertia<double> in_link(in.mass, linkMinertial.translation,
                                   linkMinertial.rotation * I * linkMinertial.rotation.transpose());
     if (body == 0) return;  // a link fixed to the world does not move
     model_.inertias[body] += in_link.transformed_by(bodyMlink);
+  }
+
+  /// A rotational inertia with a negative principal moment is not a physical body; it can
+  /// make the mass matrix indefinite, so that forward dynamics silently returns nonsense.
+  void check_positive_semidefinite(const urdf::Link& link, const Matrix3<double>& I) const {
+    const double smallest = Eigen::SelfAdjointEigenSolver<Matrix3<double>>(I).eigenvalues().minCoeff();
+    const double tolerance = 1e-12 * std::max(1.0, I.cwiseAbs().maxCoeff());
+    if (smallest < -tolerance) {
+      std::ostringstream msg;
+      msg << "link '" << link.name << "': <inertia> is not positive semi-definite (smallest principal moment "
+          << smallest << ")";
+      fail(msg.str());
+    }
+  }
+
+  void check_position_limits(const urdf::Joint& joint) const {
+    if (!joint.limits || joint.type == urdf::Joint::CONTINUOUS || joint.limits->lower <= joint.limits->upper) return;
+    std::ostringstream msg;
+    msg << "joint '" << joint.name << "': <limit> lower = " << joint.limits->lower << " is above upper = "
+        << joint.limits->upper;
+    fail(msg.str());
   }
 
   void add_joint(const urdf::Joint& joint, int parent_body, const SE3<double>& bodyMlink) {
@@ -178,6 +202,7 @@ class UrdfModelBuilder {
     }
     if (axis.norm() < 1e-12) fail("joint '" + joint.name + "': <axis> must be a non-zero vector");
     axis.normalize();
+    check_position_limits(joint);
 
     if (const auto locked = options_.locked_joints.find(joint.name); locked != options_.locked_joints.end()) {
       const SE3<double> moved = bodyMjoint * one_dof_joint_transform(type, axis, locked->second);
@@ -230,7 +255,9 @@ Model<double> model_from_urdf_string(const std::string& urdf_xml, const ModelOpt
     } catch (const std::exception& e) {
       throw InputError(source + ": invalid URDF: " + e.what());
     }
-    if (!urdf) {
+    // urdfdom logs some errors and still returns a model: an unparsable <inertial> (e.g. mass
+    // "nan") is dropped or zeroed and the link kept. Such a model is not what the file says.
+    if (!urdf || !log.messages().empty()) {
       throw InputError(source + ": invalid URDF" + (log.messages().empty() ? "" : ": " + log.messages()));
     }
   }
@@ -238,10 +265,14 @@ Model<double> model_from_urdf_string(const std::string& urdf_xml, const ModelOpt
 }
 
 Model<double> model_from_urdf_file(const std::string& path, const ModelOptions& options) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw InputError(path + ": is a directory, not a URDF file");
   std::ifstream file(path);
   if (!file) throw InputError(path + ": cannot open the URDF file (missing or unreadable)");
   std::stringstream text;
   text << file.rdbuf();
+  if (file.bad()) throw InputError(path + ": cannot read the URDF file");
   return model_from_urdf_string(text.str(), options, path);
 }
 

@@ -825,15 +825,16 @@ std::string urdfText(const UrdfModel& model, const BundledRobot& robot) {
   return xml.text();
 }
 
-// Only the joints the generated URDF can move: a floating base ("root_joint") is added by
-// the loader and is not a URDF joint, and values for fixed joints would mean nothing.
+// Only the joints the generated URDF can move, plus the floating-base pose: "root_joint" is
+// the floating base the loader adds (7 values: position, then quaternion x y z w); values for
+// fixed joints would mean nothing.
 GroupState keepMovableJoints(const GroupState& state, const std::set<std::string>& movable,
                              const std::string& source) {
   GroupState kept{state.name, state.group, {}};
   std::set<std::string> named;
   for (const GroupStateJoint& joint : state.joints) {
     named.insert(joint.name);
-    if (movable.contains(joint.name)) {
+    if (movable.contains(joint.name) || (joint.name == "root_joint" && joint.values.size() == 7)) {
       kept.joints.push_back(joint);
     } else {
       std::cout << "  note: " << source << ": group_state '" << state.name << "': dropped '"

@@ -63,15 +63,14 @@ const VectorX<S>& inverse_dynamics(const Model<S>& model, Data<S>& data, const C
 template <typename S>
 const VectorX<S>& nonlinear_effects(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
                                     const ConstVectorRef<S>& v) {
-  data.nonlinear_effects = inverse_dynamics(model, data, q, v, VectorX<S>::Zero(model.nv));
+  data.nonlinear_effects = inverse_dynamics(model, data, q, v, data.zeros);
   return data.nonlinear_effects;
 }
 
 /// g(q), the generalized gravity forces. Result in data.gravity_torque.
 template <typename S>
 const VectorX<S>& gravity_terms(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q) {
-  const VectorX<S> zero = VectorX<S>::Zero(model.nv);
-  data.gravity_torque = inverse_dynamics(model, data, q, zero, zero);
+  data.gravity_torque = inverse_dynamics(model, data, q, data.zeros, data.zeros);
   return data.gravity_torque;
 }
 

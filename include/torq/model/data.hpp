@@ -49,6 +49,9 @@ struct Data {
   Vector3<S> center_of_mass = Vector3<S>::Zero();
   S kinetic_energy = S(0);
   S potential_energy = S(0);
+
+  /// nv zeros, so that h(q, v) and g(q) call inverse dynamics without allocating.
+  VectorX<S> zeros;
 };
 
 template <typename S>
@@ -72,7 +75,8 @@ Data<S>::Data(const Model<S>& model)
       ddq(VectorX<S>::Zero(model.nv)),
       mass_matrix(MatrixX<S>::Zero(model.nv, model.nv)),
       nonlinear_effects(VectorX<S>::Zero(model.nv)),
-      gravity_torque(VectorX<S>::Zero(model.nv)) {}
+      gravity_torque(VectorX<S>::Zero(model.nv)),
+      zeros(VectorX<S>::Zero(model.nv)) {}
 
 extern template struct Data<double>;
 
