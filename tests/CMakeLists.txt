@@ -14,7 +14,7 @@ function(torq_add_test_layer layer)
     TORQ_REFERENCE_ROBOTS_DIR="${TORQ_REFERENCE_ROBOTS_DIR}"
     TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     TORQ_CLI="$<TARGET_FILE:torq_cli>")
-  gtest_discover_tests(torq_${layer}_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(torq_${layer}_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 endfunction()
 
 file(GLOB TORQ_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
@@ -30,10 +30,13 @@ foreach(layer spatial model algorithms apps)
 endforeach()
 
 # The MuJoCo cross-check is its own executable: only it links MuJoCo.
-find_package(mujoco QUIET)
-if(mujoco_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/mujoco_cross_check_test.cpp)
-  add_executable(torq_mujoco_tests ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/mujoco_cross_check_test.cpp)
-  target_link_libraries(torq_mujoco_tests PRIVATE torq_test_support mujoco::mujoco GTest::gtest GTest::gtest_main)
-  target_compile_definitions(torq_mujoco_tests PRIVATE TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(torq_mujoco_tests DISCOVERY_TIMEOUT 60)
+find_package(mujoco REQUIRED)
+add_executable(torq_mujoco_tests ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/mujoco_cross_check_test.cpp)
+target_link_libraries(torq_mujoco_tests PRIVATE torq_test_support mujoco::mujoco PkgConfig::TINYXML2
+                      GTest::gtest GTest::gtest_main)
+target_compile_definitions(torq_mujoco_tests PRIVATE TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(torq_mujoco_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+
+if(TARGET torq_apps_tests)
+  target_link_libraries(torq_apps_tests PRIVATE nlohmann_json::nlohmann_json)
 endif()

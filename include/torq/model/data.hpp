@@ -1,6 +1,7 @@
 #pragma once
 // Work space and results of the algorithms for one model. Sized once from the model; the
 // algorithms write into it and allocate nothing.
+#include <algorithm>
 #include <vector>
 
 #include "torq/model/model.hpp"
@@ -52,6 +53,19 @@ struct Data {
 
   /// nv zeros, so that h(q, v) and g(q) call inverse dynamics without allocating.
   VectorX<S> zeros;
+
+  // Tree structure, derived once from the model. Bodies are numbered depth first, so the
+  // subtree of body i is the range [i, subtree_end[i]].
+  std::vector<int> subtree_end;
+  std::vector<int> dof_body;  // the body each velocity coordinate moves
+
+  // Inverse-dynamics derivatives (inverse_dynamics_derivatives.hpp): world-frame work space
+  // and results with respect to (q, v), q with MRP for a floating base.
+  std::vector<Motion<S>> ov, oa;          // body velocities and accelerations, world
+  std::vector<Force<S>> of;               // body forces, then subtree sums, world
+  std::vector<Matrix6<S>> oI, oB, oC;     // inertia, velocity-coupling, contact terms; then subtree sums
+  Matrix6X<S> column_work[8];             // per-dof work vectors
+  MatrixX<S> dtau_dq, dtau_dv;
 };
 
 template <typename S>
@@ -76,7 +90,25 @@ Data<S>::Data(const Model<S>& model)
       mass_matrix(MatrixX<S>::Zero(model.nv, model.nv)),
       nonlinear_effects(VectorX<S>::Zero(model.nv)),
       gravity_torque(VectorX<S>::Zero(model.nv)),
-      zeros(VectorX<S>::Zero(model.nv)) {}
+      zeros(VectorX<S>::Zero(model.nv)),
+      subtree_end(model.num_bodies()),
+      dof_body(model.nv),
+      ov(model.num_bodies()),
+      oa(model.num_bodies()),
+      of(model.num_bodies()),
+      oI(model.num_bodies(), Matrix6<S>::Zero()),
+      oB(model.num_bodies(), Matrix6<S>::Zero()),
+      oC(model.num_bodies(), Matrix6<S>::Zero()),
+      dtau_dq(MatrixX<S>::Zero(model.nv, model.nv)),
+      dtau_dv(MatrixX<S>::Zero(model.nv, model.nv)) {
+  for (int i = model.num_bodies() - 1; i >= 0; --i) {
+    subtree_end[i] = std::max(subtree_end[i], i);
+    if (i > 0) subtree_end[model.parents[i]] = std::max(subtree_end[model.parents[i]], subtree_end[i]);
+  }
+  for (int i = 1; i < model.num_bodies(); ++i)
+    for (int k = 0; k < joint_nv(model.joint_types[i]); ++k) dof_body[model.idx_v[i] + k] = i;
+  for (auto& work : column_work) work = Matrix6X<S>::Zero(6, model.nv);
+}
 
 extern template struct Data<double>;
 

@@ -1,0 +1,224 @@
+#pragma once
+// Exact first derivatives of inverse dynamics, tau = ID(q, v, a, lambda), with respect to q
+// (MRP for a floating base, not a tangent increment) and v. The derivation follows the
+// world-frame analysis of Carpentier and Mansard ("Analytical derivatives of rigid body
+// dynamics algorithms", RSS 2018), adapted to torq's coordinates:
+//
+// - Every velocity coordinate j has a world-frame motion column S_j (the joint Jacobian
+//   column at the world origin). The floating base counts as three world-axis translations
+//   (v_B) followed by a spherical joint with base-frame angular velocity (w_B).
+// - A tangent perturbation of coordinate j moves every body of its subtree rigidly with the
+//   twist S_j, so each world quantity X of the subtree changes by S_j x X ("transport"),
+//   plus deviations that only involve the velocity v_p and acceleration a_p of the body the
+//   joint is attached to: dv = -u, da = -(S_j x a_p) + u x v_p - u x v with u = S_j x v_p.
+// - Summed over a subtree, the deviations of the body forces are linear in those per-column
+//   vectors, with per-body matrices summed once (composite inertia I, velocity coupling B,
+//   point-contact term C), so each derivative entry is a few 6-vector dot products.
+// - The base orientation derivative is mapped from the base-frame rotation increment theta
+//   to MRP by the chain rule: d/dpsi = d/dtheta E(psi)^-1.
+//
+// Contact forces lambda are held fixed: point forces keep their world direction, surface
+// wrenches turn with their frame (FORMULATION.md).
+#include <Eigen/LU>
+
+#include "torq/algorithms/inverse_dynamics.hpp"
+#include "torq/algorithms/jacobian.hpp"
+
+namespace torq {
+
+namespace detail {
+
+/// Matrix of m -> v x m (motion cross product) for v = [linear; angular].
+template <typename S>
+Matrix6<S> motion_cross_matrix(const Motion<S>& v) {
+  Matrix6<S> X = Matrix6<S>::Zero();
+  X.template topLeftCorner<3, 3>() = skew(v.angular);
+  X.template topRightCorner<3, 3>() = skew(v.linear);
+  X.template bottomRightCorner<3, 3>() = skew(v.angular);
+  return X;
+}
+
+/// Matrix of u -> u x* h (force cross product, as a function of the motion u).
+template <typename S>
+Matrix6<S> force_cross_matrix_of_motion(const Force<S>& h) {
+  Matrix6<S> X = Matrix6<S>::Zero();
+  X.template topRightCorner<3, 3>() = -skew(h.linear);
+  X.template bottomLeftCorner<3, 3>() = -skew(h.linear);
+  X.template bottomRightCorner<3, 3>() = -skew(h.angular);
+  return X;
+}
+
+/// How a velocity coordinate enters the kinematics.
+enum class DofKind { OneDof, BaseTranslation, BaseRotation };
+
+template <typename S>
+DofKind dof_kind(const Model<S>& model, const Data<S>& data, int dof) {
+  const int body = data.dof_body[dof];
+  if (model.joint_types[body] != JointType::FloatingBaseMRP) return DofKind::OneDof;
+  return dof - model.idx_v[body] < 3 ? DofKind::BaseTranslation : DofKind::BaseRotation;
+}
+
+}  // namespace detail
+
+/// Computes tau = ID(q, v, a, lambda) (data.tau), dtau/dq (data.dtau_dq, nv x nq), dtau/dv
+/// (data.dtau_dv) and dtau/da = M(q) (data.mass_matrix). dtau/dlambda is -J^T
+/// (contact_jacobian_transpose below).
+template <typename S>
+void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
+                                  const ConstVectorRef<S>& v, const ConstVectorRef<S>& a, ContactList contacts,
+                                  const ConstVectorRef<S>& lambda) {
+  using detail::DofKind;
+  inverse_dynamics(model, data, q, v, a, contacts, lambda);
+  compute_joint_jacobians(model, data, q);
+  const int nb = model.num_bodies();
+  const int nv = model.nv;
+
+  // World-frame body quantities: velocity, acceleration (with gravity), inertia, subtree
+  // force (inverse dynamics already summed data.f over each subtree) and the
+  // velocity-coupling matrix B (B u = I (u x v) + u x* (I v) + v x* (I u)).
+  for (int k = 1; k < nb; ++k) {
+    const SE3<S>& oMi = data.oMi[k];
+    data.ov[k] = oMi.act(data.v[k]);
+    data.oa[k] = oMi.act(data.a[k]);
+    data.of[k] = oMi.act(data.f[k]);
+    data.oI[k] = model.inertias[k].transformed_by(oMi).matrix();
+    const Force<S> momentum = Force<S>::FromVector(data.oI[k] * data.ov[k].vector());
+    data.oB[k] = -data.oI[k] * detail::motion_cross_matrix(data.ov[k]) +
+                 detail::force_cross_matrix_of_motion(momentum) -
+                 detail::motion_cross_matrix(data.ov[k]).transpose() * data.oI[k];
+    data.oC[k].setZero();
+  }
+  // Point contacts: the force keeps its world direction while its point moves, which is
+  // not a transport of the wrench. Deviation for a twist S = [s; w]: [w x f; p x (w x f)].
+  int offset = 0;
+  for (const Contact& contact : contacts) {
+    if (contact.type == ContactType::Point) {
+      const int body = model.frames[contact.frame].body;
+      const Vector3<S> f = lambda.template segment<3>(offset);
+      const Vector3<S> p = frame_placement(model, data, contact.frame).translation;
+      if (body > 0) {
+        data.oC[body].template topRightCorner<3, 3>() -= skew(f);
+        data.oC[body].template bottomRightCorner<3, 3>() -= skew(p) * skew(f);
+      }
+    }
+    offset += contact.dimension();
+  }
+  // Subtree sums, leaves first.
+  for (int k = nb - 1; k >= 1; --k) {
+    const int p = model.parents[k];
+    if (p > 0) {
+      data.oI[p] += data.oI[k];
+      data.oB[p] += data.oB[k];
+      data.oC[p] += data.oC[k];
+    }
+  }
+
+  // Per-coordinate vectors.
+  auto& IcS = data.column_work[0];   // I_c S_i
+  auto& BcTS = data.column_work[1];  // B_c^T S_i
+  auto& CcTS = data.column_work[2];  // C_c^T S_i
+  auto& Gq = data.column_work[3];    // change of the subtree force of j's body, per unit q_j
+  auto& Gv = data.column_work[4];    // the same per unit v_j
+  auto& U = data.column_work[5];     // u_j = S_j x v_p
+  auto& W = data.column_work[6];     // S_j x a_p - u_j x v_p
+  auto& Cv = data.column_work[7];    // acceleration offset of a unit v_j
+  const Matrix6X<S>& Sw = data.joint_jacobian_world;
+  const Motion<S> world_acceleration = -model.gravity;
+  for (int j = 0; j < nv; ++j) {
+    const int b = data.dof_body[j];
+    const Motion<S> Sj = Motion<S>::FromVector(Sw.col(j));
+    IcS.col(j).noalias() = data.oI[b] * Sw.col(j);
+    BcTS.col(j).noalias() = data.oB[b].transpose() * Sw.col(j);
+    CcTS.col(j).noalias() = data.oC[b].transpose() * Sw.col(j);
+    Motion<S> vp, ap;
+    Motion<S> c;
+    switch (detail::dof_kind(model, data, j)) {
+      case DofKind::OneDof: {
+        const int p = model.parents[b];
+        vp = p > 0 ? data.ov[p] : Motion<S>::Zero();
+        ap = p > 0 ? data.oa[p] : world_acceleration;
+        c = Sj.cross(vp) * S(-2);
+        break;
+      }
+      case DofKind::BaseTranslation:
+        vp = Motion<S>::Zero();
+        ap = world_acceleration;
+        c = Motion<S>::Zero();
+        break;
+      case DofKind::BaseRotation: {
+        const int iv = model.idx_v[b];
+        vp = Motion<S>(v.template segment<3>(iv), Vector3<S>::Zero());
+        ap = world_acceleration + Motion<S>(a.template segment<3>(iv), Vector3<S>::Zero());
+        c = -Sj.cross(vp) - Sj.cross(data.ov[b]);
+        break;
+      }
+    }
+    const Motion<S> u = Sj.cross(vp);
+    const Motion<S> w = Sj.cross(ap) - u.cross(vp);
+    U.col(j) = u.vector();
+    W.col(j) = w.vector();
+    Cv.col(j) = c.vector();
+    Gq.col(j) = Sj.cross(data.of[b]).vector() - data.oI[b] * W.col(j) - data.oB[b] * U.col(j) +
+                data.oC[b] * Sw.col(j);
+    Gv.col(j).noalias() = data.oB[b] * Sw.col(j) + data.oI[b] * Cv.col(j);
+  }
+
+  // Assemble: coordinate i is in the subtree of j's body (its column is transported by a
+  // change of q_j) or is an ancestor (its column does not change); other pairs are zero.
+  data.dtau_dq.setZero();
+  data.dtau_dv.setZero();
+  for (int j = 0; j < nv; ++j) {
+    const int bj = data.dof_body[j];
+    const DofKind kind_j = detail::dof_kind(model, data, j);
+    for (int i = 0; i < nv; ++i) {
+      const int bi = data.dof_body[i];
+      const bool in_subtree = bi >= bj && bi <= data.subtree_end[bj];
+      const bool ancestor = bj >= bi && bj <= data.subtree_end[bi];
+      if (!in_subtree && !ancestor) continue;
+      // A base rotation does not move the base translation columns.
+      const bool transported =
+          in_subtree && !(kind_j == DofKind::BaseRotation && detail::dof_kind(model, data, i) == DofKind::BaseTranslation);
+      if (transported)
+        data.dtau_dq(i, j) = -IcS.col(i).dot(W.col(j)) - BcTS.col(i).dot(U.col(j)) + CcTS.col(i).dot(Sw.col(j));
+      else
+        data.dtau_dq(i, j) = Sw.col(i).dot(Gq.col(j));
+      if (in_subtree)
+        data.dtau_dv(i, j) = BcTS.col(i).dot(Sw.col(j)) + IcS.col(i).dot(Cv.col(j));
+      else
+        data.dtau_dv(i, j) = Sw.col(i).dot(Gv.col(j));
+      // M_ij = S_i . I_c S_j over the deeper of the two subtrees.
+      data.mass_matrix(i, j) = in_subtree ? IcS.col(i).dot(Sw.col(j)) : Sw.col(i).dot(IcS.col(j));
+    }
+  }
+
+  // The base orientation columns: from base-frame rotation increments to MRP.
+  if (model.floating_base) {
+    const int iv = model.idx_v[1];
+    const Matrix3<S> E_inv = mrp_rate_matrix<S>(q.template segment<3>(model.idx_q[1] + 3)).inverse();
+    data.dtau_dq.template middleCols<3>(iv + 3) = (data.dtau_dq.template middleCols<3>(iv + 3) * E_inv).eval();
+  }
+}
+
+/// dtau/dlambda = -J_c^T (nv x dim lambda): the point-contact rows of the world-aligned
+/// frame Jacobians, the surface-contact rows of the local ones. Call compute_joint_jacobians
+/// first.
+template <typename S, typename Derived>
+void contact_jacobian_transpose(const Model<S>& model, const Data<S>& data, ContactList contacts,
+                                const Eigen::MatrixBase<Derived>& out) {
+  auto& JT = const_cast<Eigen::MatrixBase<Derived>&>(out);
+  check_size(JT.cols(), contact_dimension(contacts), "contact Jacobian transpose columns");
+  Matrix6X<S> J(6, model.nv);
+  int offset = 0;
+  for (const Contact& contact : contacts) {
+    if (contact.type == ContactType::Point) {
+      frame_jacobian(model, data, contact.frame, ReferenceFrame::LocalWorldAligned, J);
+      JT.middleCols(offset, 3) = J.template topRows<3>().transpose();
+    } else {
+      frame_jacobian(model, data, contact.frame, ReferenceFrame::Local, J);
+      JT.middleCols(offset, 6) = J.transpose();
+    }
+    offset += contact.dimension();
+  }
+}
+
+}  // namespace torq
