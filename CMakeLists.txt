@@ -55,6 +55,7 @@ target_link_libraries(torq PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model P
 file(GLOB TORQ_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/torq/*.cpp)
 add_executable(torq_cli ${TORQ_APP_SOURCES})
 set_target_properties(torq_cli PROPERTIES OUTPUT_NAME torq)
+target_compile_definitions(torq_cli PRIVATE TORQ_VERSION="${PROJECT_VERSION}")
 target_link_libraries(torq_cli PRIVATE torq nlohmann_json::nlohmann_json)
 
 # --- tools --------------------------------------------------------------------------------

@@ -2,26 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "support/finite_differences.hpp"
 #include "support/robots.hpp"
 
 namespace torq {
 namespace {
 
 class InverseDynamicsDerivatives : public ::testing::TestWithParam<test::TestRobot> {};
-
-// Central differences of f along each coordinate of x.
-template <typename F>
-MatrixX<double> central_differences(const F& f, const VectorX<double>& x, double h = 1e-6) {
-  const VectorX<double> f0 = f(x);
-  MatrixX<double> J(f0.size(), x.size());
-  for (int k = 0; k < x.size(); ++k) {
-    VectorX<double> xp = x, xm = x;
-    xp[k] += h;
-    xm[k] -= h;
-    J.col(k) = (f(xp) - f(xm)) / (2 * h);
-  }
-  return J;
-}
 
 TEST_P(InverseDynamicsDerivatives, MatchCentralDifferences) {
   const Model<double>& model = GetParam().model;
@@ -37,6 +24,7 @@ TEST_P(InverseDynamicsDerivatives, MatchCentralDifferences) {
                   const VectorX<double>& l) -> VectorX<double> {
       return inverse_dynamics(model, fd_data, q, v, a, contacts, l);
     };
+    using test::central_differences;
     const MatrixX<double> dq = central_differences([&](const VectorX<double>& x) { return id(x, s.v, s.a, lambda); }, s.q);
     const MatrixX<double> dv = central_differences([&](const VectorX<double>& x) { return id(s.q, x, s.a, lambda); }, s.v);
     const MatrixX<double> da = central_differences([&](const VectorX<double>& x) { return id(s.q, s.v, x, lambda); }, s.a);
@@ -44,11 +32,10 @@ TEST_P(InverseDynamicsDerivatives, MatchCentralDifferences) {
         central_differences([&](const VectorX<double>& x) { return id(s.q, s.v, s.a, x); }, lambda);
     MatrixX<double> JT(model.nv, lambda.size());
     contact_jacobian_transpose(model, data, contacts, JT);
-    const double scale = 1 + dq.norm();
-    EXPECT_LT((data.dtau_dq - dq).norm(), 1e-6 * scale) << "dq\n" << (data.dtau_dq - dq);
-    EXPECT_LT((data.dtau_dv - dv).norm(), 1e-6 * (1 + dv.norm())) << "dv\n" << (data.dtau_dv - dv);
-    EXPECT_LT((data.mass_matrix - da).norm(), 1e-6 * (1 + da.norm()));
-    EXPECT_LT((-JT - dl).norm(), 1e-6 * (1 + dl.norm()));
+    EXPECT_TRUE(test::matches(data.dtau_dq, dq, 1e-6)) << "dq";
+    EXPECT_TRUE(test::matches(data.dtau_dv, dv, 1e-6)) << "dv";
+    EXPECT_TRUE(test::matches(data.mass_matrix, da, 1e-6)) << "da";
+    EXPECT_TRUE(test::matches(-JT, dl, 1e-6)) << "dlambda";
   }
 }
 

@@ -61,7 +61,7 @@ DofKind dof_kind(const Model<S>& model, const Data<S>& data, int dof) {
 }  // namespace detail
 
 /// Computes tau = ID(q, v, a, lambda) (data.tau), dtau/dq (data.dtau_dq, nv x nq), dtau/dv
-/// (data.dtau_dv) and dtau/da = M(q) (data.mass_matrix). dtau/dlambda is -J^T
+/// (data.dtau_dv) and dtau/da = M(q) (data.mass_matrix). dtau/dlambda is -J_c^T
 /// (contact_jacobian_transpose below).
 template <typename S>
 void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
@@ -199,7 +199,7 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
   }
 }
 
-/// dtau/dlambda = -J_c^T (nv x dim lambda): the point-contact rows of the world-aligned
+/// J_c^T (nv x dim lambda), so that dtau/dlambda = -J_c^T: the point-contact rows of the world-aligned
 /// frame Jacobians, the surface-contact rows of the local ones. Call compute_joint_jacobians
 /// first.
 template <typename S, typename Derived>
@@ -220,5 +220,10 @@ void contact_jacobian_transpose(const Model<S>& model, const Data<S>& data, Cont
     offset += contact.dimension();
   }
 }
+
+extern template void inverse_dynamics_derivatives<double>(const Model<double>&, Data<double>&,
+                                                          const ConstVectorRef<double>&, const ConstVectorRef<double>&,
+                                                          const ConstVectorRef<double>&, ContactList,
+                                                          const ConstVectorRef<double>&);
 
 }  // namespace torq

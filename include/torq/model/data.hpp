@@ -1,6 +1,7 @@
 #pragma once
 // Work space and results of the algorithms for one model. Sized once from the model; the
 // algorithms write into it and allocate nothing.
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <vector>
 
@@ -66,6 +67,10 @@ struct Data {
   std::vector<Matrix6<S>> oI, oB, oC;     // inertia, velocity-coupling, contact terms; then subtree sums
   Matrix6X<S> column_work[8];             // per-dof work vectors
   MatrixX<S> dtau_dq, dtau_dv;
+
+  // Forward-dynamics derivatives (forward_dynamics_derivatives.hpp).
+  Eigen::LLT<MatrixX<S>> mass_matrix_cholesky;
+  MatrixX<S> ddq_dq, ddq_dv, ddq_dtau;  // ddq_dtau = M^-1
 };
 
 template <typename S>
@@ -100,7 +105,11 @@ Data<S>::Data(const Model<S>& model)
       oB(model.num_bodies(), Matrix6<S>::Zero()),
       oC(model.num_bodies(), Matrix6<S>::Zero()),
       dtau_dq(MatrixX<S>::Zero(model.nv, model.nv)),
-      dtau_dv(MatrixX<S>::Zero(model.nv, model.nv)) {
+      dtau_dv(MatrixX<S>::Zero(model.nv, model.nv)),
+      mass_matrix_cholesky(model.nv),
+      ddq_dq(MatrixX<S>::Zero(model.nv, model.nv)),
+      ddq_dv(MatrixX<S>::Zero(model.nv, model.nv)),
+      ddq_dtau(MatrixX<S>::Zero(model.nv, model.nv)) {
   for (int i = model.num_bodies() - 1; i >= 0; --i) {
     subtree_end[i] = std::max(subtree_end[i], i);
     if (i > 0) subtree_end[model.parents[i]] = std::max(subtree_end[model.parents[i]], subtree_end[i]);
