@@ -19,10 +19,8 @@
 //
 // Contact forces lambda are held fixed: point forces keep their world direction, surface
 // wrenches turn with their frame (FORMULATION.md).
-#include <Eigen/LU>
-
+#include "torq/algorithms/frame_derivatives.hpp"
 #include "torq/algorithms/inverse_dynamics.hpp"
-#include "torq/algorithms/jacobian.hpp"
 
 namespace torq {
 
@@ -192,11 +190,7 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
   }
 
   // The base orientation columns: from base-frame rotation increments to MRP.
-  if (model.floating_base) {
-    const int iv = model.idx_v[1];
-    const Matrix3<S> E_inv = mrp_rate_matrix<S>(q.template segment<3>(model.idx_q[1] + 3)).inverse();
-    data.dtau_dq.template middleCols<3>(iv + 3) = (data.dtau_dq.template middleCols<3>(iv + 3) * E_inv).eval();
-  }
+  tangent_to_configuration_derivative(model, q, data.dtau_dq);
 }
 
 /// J_c^T (nv x dim lambda), so that dtau/dlambda = -J_c^T: the point-contact rows of the world-aligned

@@ -1,0 +1,55 @@
+#pragma once
+// Exact second derivatives: Hessians of weighted sums mu^T f for the functions whose
+// derivatives build the Hessian of the Lagrangian of a transcription (inverse and forward
+// dynamics, frame position and orientation error, the floating-base map G(q) v).
+//
+// Method: forward-mode automatic differentiation (Dual numbers, a chunk of directions per
+// pass) over torq's analytical first-order routines. Only q and v are seeded: the functions
+// are linear in a, tau and lambda and have no cross terms among those (ID = M a + h - J^T
+// lambda, FD = M^-1 (tau + J^T lambda - h)), so the remaining blocks follow by symmetry or
+// are zero.
+#include <memory>
+
+#include "torq/algorithms/contact.hpp"
+#include "torq/model/model.hpp"
+
+namespace torq {
+
+class SecondOrderDerivatives {
+ public:
+  /// Builds the dual-number copies of the model and its work space, once.
+  explicit SecondOrderDerivatives(const Model<double>& model);
+  ~SecondOrderDerivatives();
+  SecondOrderDerivatives(const SecondOrderDerivatives&) = delete;
+  SecondOrderDerivatives& operator=(const SecondOrderDerivatives&) = delete;
+
+  /// Hessian of mu^T ID(q, v, a, lambda) with respect to z = (q, v, a, lambda).
+  const MatrixX<double>& inverse_dynamics_hessian(const VectorX<double>& q, const VectorX<double>& v,
+                                                  const VectorX<double>& a, ContactList contacts,
+                                                  const VectorX<double>& lambda, const VectorX<double>& mu);
+
+  /// Hessian of mu^T FD(q, v, tau, lambda) with respect to z = (q, v, tau, lambda), tau the
+  /// generalized forces (nv).
+  const MatrixX<double>& forward_dynamics_hessian(const VectorX<double>& q, const VectorX<double>& v,
+                                                  const VectorX<double>& tau, ContactList contacts,
+                                                  const VectorX<double>& lambda, const VectorX<double>& mu);
+
+  /// Hessian of mu^T p(q), p the world position of a frame (nq x nq).
+  const MatrixX<double>& frame_position_hessian(const VectorX<double>& q, int frame, const Vector3<double>& mu);
+
+  /// Hessian of mu^T log(R_ref^T R(q)), the orientation error of a frame (nq x nq).
+  const MatrixX<double>& frame_orientation_error_hessian(const VectorX<double>& q, int frame,
+                                                         const Matrix3<double>& reference_rotation,
+                                                         const Vector3<double>& mu);
+
+  /// Hessian of mu^T G(q) v with respect to z = (q, v).
+  const MatrixX<double>& configuration_rate_hessian(const VectorX<double>& q, const VectorX<double>& v,
+                                                    const VectorX<double>& mu);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  MatrixX<double> hessian_;
+};
+
+}  // namespace torq

@@ -1,0 +1,152 @@
+#include "torq/algorithms/second_order_derivatives.hpp"
+
+#include <algorithm>
+
+#include "torq/algorithms/configuration.hpp"
+#include "torq/algorithms/forward_dynamics_derivatives.hpp"
+#include "torq/autodiff/dual.hpp"
+
+namespace torq {
+namespace {
+
+// Directions per pass: a dual number of this width carries that many derivatives.
+constexpr int kChunk = 8;
+using D = Dual<kChunk>;
+
+/// Writes d(g)/d(direction k) into column `first_column + k` of H, rows from `first_row`.
+void scatter(const VectorX<D>& g, int count, int first_row, int first_column, MatrixX<double>& H) {
+  for (int i = 0; i < g.size(); ++i)
+    for (int k = 0; k < count; ++k) H(first_row + i, first_column + k) = g[i].grad[k];
+}
+
+/// The rows/columns of the linear arguments mirror those of q and v (the Hessian is
+/// symmetric); their own block is zero.
+void mirror_linear_arguments(int n_seeded, MatrixX<double>& H) {
+  const int n_linear = static_cast<int>(H.rows()) - n_seeded;
+  H.topRightCorner(n_seeded, n_linear) = H.bottomLeftCorner(n_linear, n_seeded).transpose();
+  H.bottomRightCorner(n_linear, n_linear).setZero();
+}
+
+}  // namespace
+
+struct SecondOrderDerivatives::Impl {
+  explicit Impl(const Model<double>& m) : model(m), dual_model(m.cast<D>()), dual_data(dual_model) {}
+  const Model<double>& model;
+  Model<D> dual_model;
+  Data<D> dual_data;
+
+  /// Runs `pass(qd, vd, count, first)` for each chunk of directions over (q, v) (or over q
+  /// alone when v is empty).
+  template <typename Pass>
+  void for_each_chunk(const VectorX<double>& q, const VectorX<double>& v, const Pass& pass) {
+    const int n = static_cast<int>(q.size() + v.size());
+    for (int first = 0; first < n; first += kChunk) {
+      const int count = std::min(kChunk, n - first);
+      const VectorX<D> qd = seed_directions<kChunk>(q, first, count);
+      const VectorX<D> vd = seed_directions<kChunk>(v, first - static_cast<int>(q.size()), count);
+      pass(qd, vd, count, first);
+    }
+  }
+};
+
+SecondOrderDerivatives::SecondOrderDerivatives(const Model<double>& model) : impl_(std::make_unique<Impl>(model)) {}
+SecondOrderDerivatives::~SecondOrderDerivatives() = default;
+
+const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(const VectorX<double>& q,
+                                                                        const VectorX<double>& v,
+                                                                        const VectorX<double>& a, ContactList contacts,
+                                                                        const VectorX<double>& lambda,
+                                                                        const VectorX<double>& mu) {
+  const Model<double>& model = impl_->model;
+  check_size(mu.size(), model.nv, "mu (inverse dynamics weights)");
+  const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
+  hessian_.setZero(nq + 2 * nv + nl, nq + 2 * nv + nl);
+  const VectorX<D> ad = a.cast<D>(), ld = lambda.cast<D>(), mud = mu.cast<D>();
+  MatrixX<D> JT(nv, nl);
+  impl_->for_each_chunk(q, v, [&](const VectorX<D>& qd, const VectorX<D>& vd, int count, int first) {
+    Data<D>& data = impl_->dual_data;
+    inverse_dynamics_derivatives(impl_->dual_model, data, qd, vd, ad, contacts, ld);
+    contact_jacobian_transpose(impl_->dual_model, data, contacts, JT);
+    scatter(data.dtau_dq.transpose() * mud, count, 0, first, hessian_);
+    scatter(data.dtau_dv.transpose() * mud, count, nq, first, hessian_);
+    scatter(data.mass_matrix.transpose() * mud, count, nq + nv, first, hessian_);
+    scatter(-(JT.transpose() * mud), count, nq + 2 * nv, first, hessian_);
+  });
+  mirror_linear_arguments(nq + nv, hessian_);
+  return hessian_;
+}
+
+const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(const VectorX<double>& q,
+                                                                        const VectorX<double>& v,
+                                                                        const VectorX<double>& tau,
+                                                                        ContactList contacts,
+                                                                        const VectorX<double>& lambda,
+                                                                        const VectorX<double>& mu) {
+  const Model<double>& model = impl_->model;
+  check_size(mu.size(), model.nv, "mu (forward dynamics weights)");
+  const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
+  hessian_.setZero(nq + 2 * nv + nl, nq + 2 * nv + nl);
+  const VectorX<D> taud = tau.cast<D>(), ld = lambda.cast<D>(), mud = mu.cast<D>();
+  MatrixX<D> ddq_dlambda(nv, nl);
+  impl_->for_each_chunk(q, v, [&](const VectorX<D>& qd, const VectorX<D>& vd, int count, int first) {
+    Data<D>& data = impl_->dual_data;
+    forward_dynamics_derivatives(impl_->dual_model, data, qd, vd, taud, contacts, ld);
+    forward_dynamics_contact_derivative(impl_->dual_model, data, contacts, ddq_dlambda);
+    scatter(data.ddq_dq.transpose() * mud, count, 0, first, hessian_);
+    scatter(data.ddq_dv.transpose() * mud, count, nq, first, hessian_);
+    scatter(data.ddq_dtau.transpose() * mud, count, nq + nv, first, hessian_);
+    scatter(ddq_dlambda.transpose() * mud, count, nq + 2 * nv, first, hessian_);
+  });
+  mirror_linear_arguments(nq + nv, hessian_);
+  return hessian_;
+}
+
+const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(const VectorX<double>& q, int frame,
+                                                                      const Vector3<double>& mu) {
+  const Model<D>& dual_model = impl_->dual_model;
+  hessian_.setZero(q.size(), q.size());
+  const Vector3<D> mud = mu.cast<D>();
+  Matrix6X<D> J6(6, dual_model.nv);
+  Matrix3X<D> dp_dq(3, dual_model.nq);
+  impl_->for_each_chunk(q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
+    compute_joint_jacobians(dual_model, impl_->dual_data, qd);
+    frame_position_derivative(dual_model, impl_->dual_data, qd, frame, J6, dp_dq);
+    scatter(dp_dq.transpose() * mud, count, 0, first, hessian_);
+  });
+  return hessian_;
+}
+
+const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(const VectorX<double>& q, int frame,
+                                                                               const Matrix3<double>& reference_rotation,
+                                                                               const Vector3<double>& mu) {
+  const Model<D>& dual_model = impl_->dual_model;
+  hessian_.setZero(q.size(), q.size());
+  const Vector3<D> mud = mu.cast<D>();
+  const Matrix3<D> reference = reference_rotation.cast<D>();
+  Matrix6X<D> J6(6, dual_model.nv);
+  Matrix3X<D> de_dq(3, dual_model.nq);
+  impl_->for_each_chunk(q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
+    compute_joint_jacobians(dual_model, impl_->dual_data, qd);
+    frame_orientation_error_derivative(dual_model, impl_->dual_data, qd, frame, reference, J6, de_dq);
+    scatter(de_dq.transpose() * mud, count, 0, first, hessian_);
+  });
+  return hessian_;
+}
+
+const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(const VectorX<double>& q,
+                                                                          const VectorX<double>& v,
+                                                                          const VectorX<double>& mu) {
+  const Model<D>& dual_model = impl_->dual_model;
+  check_size(mu.size(), dual_model.nq, "mu (configuration rate weights)");
+  const int nq = dual_model.nq, nv = dual_model.nv;
+  hessian_.setZero(nq + nv, nq + nv);
+  const VectorX<D> vd = v.cast<D>(), mud = mu.cast<D>();
+  impl_->for_each_chunk(q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
+    scatter(configuration_rate_derivative(dual_model, qd, vd).transpose() * mud, count, 0, first, hessian_);
+    scatter(configuration_rate_matrix(dual_model, qd).transpose() * mud, count, nq, first, hessian_);
+  });
+  mirror_linear_arguments(nq, hessian_);
+  return hessian_;
+}
+
+}  // namespace torq
