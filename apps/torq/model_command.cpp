@@ -27,7 +27,7 @@ constexpr const char* kModelOptionsHelp = R"(model options:
 void print_model_help(std::ostream& out) {
   out << R"(usage: torq model info ROBOT [model options] [--json]
        torq model eval ROBOT (--input STATE.json | --random SEED) [model options]
-                       [--frame NAME]... [--output FILE]
+                       [--frame NAME]... [--derivatives] [--output FILE]
 
   info   what the model contains: sizes, base, joints and limits, frames, locked joints,
          reference poses, mass
@@ -55,7 +55,7 @@ body, the locked joints, the reference poses and the total mass.
 
 void print_eval_help(std::ostream& out) {
   out << R"(usage: torq model eval ROBOT (--input STATE.json | --random SEED) [model options]
-                       [--frame NAME]... [--output FILE]
+                       [--frame NAME]... [--derivatives] [--output FILE]
 
 Evaluates the dynamics M(q) vdot + h(q, v) = S^T tau + J^T lambda at one state and prints
 JSON with: inverse_dynamics (nv: M a + h - J^T lambda), forward_dynamics (nv: vdot under
@@ -82,6 +82,10 @@ input format, so that it can be fed back with --input).
                           [-10, 10], no contacts. SEED is an integer in [0, 2^32); the
                           state drawn is printed under "state".
   --frame NAME            also report the placement of frame NAME; repeatable
+  --derivatives           also report d_inverse_dynamics {dq, dv, da} and
+                          d_forward_dynamics {dq, dv, dtau}, each nv x nv (rows), with
+                          respect to q (MRP for a floating base), v, a and the generalized
+                          forces tau, with the contact forces of the state held fixed
   --output FILE           write the JSON to FILE (atomically: complete or untouched)
                           instead of standard output
 
@@ -173,6 +177,7 @@ struct EvalArguments {
   std::optional<std::uint32_t> random_seed;
   std::vector<std::string> frames;
   std::optional<std::string> output_path;
+  bool derivatives = false;
 };
 
 /// Consumes an option of `eval` only; false if `option` is not one.
@@ -192,6 +197,9 @@ bool take_eval_option(const Option& option, ArgumentReader& args, EvalArguments&
     once(eval.output_path, args.value_of(option));
   } else if (option.name == "--frame") {
     eval.frames.push_back(args.value_of(option));
+  } else if (option.name == "--derivatives") {
+    args.expect_no_value(option);
+    eval.derivatives = true;
   } else {
     return false;
   }
@@ -227,6 +235,7 @@ int run_eval(ArgumentReader args) {
   Json out = {{"robot", robot.source}};
   if (eval.random_seed) out["random_seed"] = *eval.random_seed;
   out.update(evaluate_dynamics(robot, state));
+  if (eval.derivatives) out.update(evaluate_dynamics_derivatives(robot, state));
   // Everything is computed before anything is written: an error leaves no output behind.
   if (eval.output_path)
     write_file_atomically(*eval.output_path, to_text(out));

@@ -3,6 +3,7 @@
 #include "torq/algorithms/center_of_mass.hpp"
 #include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/forward_dynamics.hpp"
+#include "torq/algorithms/forward_dynamics_derivatives.hpp"
 #include "torq/algorithms/inverse_dynamics.hpp"
 #include "torq/algorithms/jacobian.hpp"
 #include "torq/algorithms/kinematics.hpp"
@@ -85,6 +86,21 @@ Json evaluate_dynamics(const Robot& robot, const EvalState& state) {
   out["center_of_mass"] = center_of_mass_or_null(model, data, state.q);
   out["contact_jacobian"] = to_json(contact_jacobian(model, data, state.q, contacts));
   out["frames"] = frame_placements(model, data, state.q, state.frames);
+  return out;
+}
+
+Json evaluate_dynamics_derivatives(const Robot& robot, const EvalState& state) {
+  const Model<double>& model = robot.model;
+  Data<double> data(model);
+  const auto& [contacts, lambda] = stack_contact_forces(model, state);
+  Json out;
+  inverse_dynamics_derivatives(model, data, state.q, state.v, state.a, contacts, lambda);
+  out["d_inverse_dynamics"] = {
+      {"dq", to_json(data.dtau_dq)}, {"dv", to_json(data.dtau_dv)}, {"da", to_json(data.mass_matrix)}};
+  const VectorX<double> tau = generalized_force_from_actuation(model, state.tau);
+  forward_dynamics_derivatives(model, data, state.q, state.v, tau, contacts, lambda);
+  out["d_forward_dynamics"] = {
+      {"dq", to_json(data.ddq_dq)}, {"dv", to_json(data.ddq_dv)}, {"dtau", to_json(data.ddq_dtau)}};
   return out;
 }
 

@@ -10,4 +10,7 @@ namespace torq::cli {
 /// center_of_mass, contact_jacobian, frames and the state they were computed at.
 Json evaluate_dynamics(const Robot& robot, const EvalState& state);
 
+/// d_inverse_dynamics {dq, dv, da} and d_forward_dynamics {dq, dv, dtau} at the state.
+Json evaluate_dynamics_derivatives(const Robot& robot, const EvalState& state);
+
 }  // namespace torq::cli

@@ -226,6 +226,10 @@ std::vector<HarnessCase> every_routine_on_every_robot() {
   return cases;
 }
 
+void PrintTo(const HarnessCase& c, std::ostream* out) {
+  *out << c.robot.name << " " << derivative_routine_name(c.routine);
+}
+
 class DerivativeHarness : public ::testing::TestWithParam<HarnessCase> {};
 
 TEST_P(DerivativeHarness, MatchesCentralDifferences) {

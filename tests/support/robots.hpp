@@ -1,5 +1,6 @@
 #pragma once
 // Shared fixtures for the tests: the bundled robots and random kinematic trees.
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -13,6 +14,9 @@ struct TestRobot {
   std::string name;
   Model<double> model;
 };
+
+/// GoogleTest prints a robot parameter by its name.
+inline void PrintTo(const TestRobot& robot, std::ostream* out) { *out << robot.name; }
 
 /// The three bundled robots with their default options.
 const std::vector<TestRobot>& bundled_robots();
