@@ -30,8 +30,9 @@ void mirror_linear_arguments(int n_seeded, MatrixX<double>& H) {
 }  // namespace
 
 struct SecondOrderDerivatives::Impl {
-  explicit Impl(const Model<double>& m) : model(m), dual_model(m.cast<D>()), dual_data(dual_model) {}
+  explicit Impl(const Model<double>& m) : model(m), data(m), dual_model(m.cast<D>()), dual_data(dual_model) {}
   const Model<double>& model;
+  Data<double> data;
   Model<D> dual_model;
   Data<D> dual_data;
 
@@ -82,22 +83,40 @@ const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(const Ve
                                                                         ContactList contacts,
                                                                         const VectorX<double>& lambda,
                                                                         const VectorX<double>& mu) {
+  // FD is defined implicitly by ID(q, v, FD, lambda) = tau. With y = M^-1 mu and
+  // D = d FD / dz the first derivatives (z = (q, v, tau, lambda)), the second-order
+  // implicit-function rule gives
+  //   d2 (mu^T FD) / dz2 = -(H_zz + H_za D + D^T H_az),
+  // where H is the Hessian of y^T ID at a = FD over (z, a) (tau enters ID - tau linearly,
+  // so its rows of H are zero). One inverse-dynamics Hessian and the first derivatives
+  // replace differentiating a factorization of M.
   const Model<double>& model = impl_->model;
   check_size(mu.size(), model.nv, "mu (forward dynamics weights)");
   const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
-  hessian_.setZero(nq + 2 * nv + nl, nq + 2 * nv + nl);
-  const VectorX<D> taud = tau.cast<D>(), ld = lambda.cast<D>(), mud = mu.cast<D>();
-  MatrixX<D> ddq_dlambda(nv, nl);
-  impl_->for_each_chunk(q, v, [&](const VectorX<D>& qd, const VectorX<D>& vd, int count, int first) {
-    Data<D>& data = impl_->dual_data;
-    forward_dynamics_derivatives(impl_->dual_model, data, qd, vd, taud, contacts, ld);
-    forward_dynamics_contact_derivative(impl_->dual_model, data, contacts, ddq_dlambda);
-    scatter(data.ddq_dq.transpose() * mud, count, 0, first, hessian_);
-    scatter(data.ddq_dv.transpose() * mud, count, nq, first, hessian_);
-    scatter(data.ddq_dtau.transpose() * mud, count, nq + nv, first, hessian_);
-    scatter(ddq_dlambda.transpose() * mud, count, nq + 2 * nv, first, hessian_);
-  });
-  mirror_linear_arguments(nq + nv, hessian_);
+  const int nz = nq + 2 * nv + nl;
+  Data<double>& data = impl_->data;
+  forward_dynamics_derivatives(model, data, q, v, tau, contacts, lambda);
+  const VectorX<double> ddq = data.ddq;
+  const VectorX<double> y = data.mass_matrix_cholesky.solve(mu);
+  MatrixX<double> D(nv, nz);
+  D << data.ddq_dq, data.ddq_dv, data.ddq_dtau, MatrixX<double>(nv, nl);
+  if (nl > 0) {
+    MatrixX<double> ddq_dlambda(nv, nl);
+    forward_dynamics_contact_derivative(model, data, contacts, ddq_dlambda);
+    D.rightCols(nl) = ddq_dlambda;
+  }
+  // Hessian of y^T ID over (q, v, a, lambda), rearranged to the blocks over z and a.
+  const MatrixX<double> H_id = inverse_dynamics_hessian(q, v, ddq, contacts, lambda, y);
+  MatrixX<double> H_zz = MatrixX<double>::Zero(nz, nz), H_za = MatrixX<double>::Zero(nz, nv);
+  // In H_id the order is (q, v, a, lambda); in z it is (q, v, tau, lambda).
+  const int qv = nq + nv;
+  H_zz.topLeftCorner(qv, qv) = H_id.topLeftCorner(qv, qv);
+  H_zz.topRightCorner(qv, nl) = H_id.block(0, qv + nv, qv, nl);
+  H_zz.bottomLeftCorner(nl, qv) = H_id.block(qv + nv, 0, nl, qv);
+  H_za.topRows(qv) = H_id.block(0, qv, qv, nv);
+  H_za.bottomRows(nl) = H_id.block(qv + nv, qv, nl, nv);
+  const MatrixX<double> cross = H_za * D;
+  hessian_ = -(H_zz + cross + cross.transpose());
   return hessian_;
 }
 

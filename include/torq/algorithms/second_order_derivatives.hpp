@@ -4,10 +4,11 @@
 // dynamics, frame position and orientation error, the floating-base map G(q) v).
 //
 // Method: forward-mode automatic differentiation (Dual numbers, a chunk of directions per
-// pass) over torq's analytical first-order routines. Only q and v are seeded: the functions
-// are linear in a, tau and lambda and have no cross terms among those (ID = M a + h - J^T
-// lambda, FD = M^-1 (tau + J^T lambda - h)), so the remaining blocks follow by symmetry or
-// are zero.
+// pass) over torq's analytical first-order routines. Only q and v are seeded: inverse
+// dynamics is linear in a and lambda with no cross term between them (ID = M a + h - J^T
+// lambda), so the remaining blocks follow by symmetry or are zero. The forward-dynamics
+// Hessian follows from the inverse-dynamics one by the implicit-function rule (see the
+// implementation), which avoids differentiating a factorization of M.
 #include <memory>
 
 #include "torq/algorithms/contact.hpp"
