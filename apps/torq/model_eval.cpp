@@ -95,8 +95,9 @@ Json evaluate_dynamics_derivatives(const Robot& robot, const EvalState& state) {
   const auto& [contacts, lambda] = stack_contact_forces(model, state);
   Json out;
   inverse_dynamics_derivatives(model, data, state.q, state.v, state.a, contacts, lambda);
-  out["d_inverse_dynamics"] = {
-      {"dq", to_json(data.dtau_dq)}, {"dv", to_json(data.dtau_dv)}, {"da", to_json(data.mass_matrix)}};
+  out["d_inverse_dynamics"] = {{"dq", to_json(data.dtau_dq)},
+                               {"dv", to_json(data.dtau_dv)},
+                               {"da", to_json(data.mass_matrix)}};
   const VectorX<double> tau = generalized_force_from_actuation(model, state.tau);
   forward_dynamics_derivatives(model, data, state.q, state.v, tau, contacts, lambda);
   out["d_forward_dynamics"] = {

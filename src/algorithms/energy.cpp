@@ -3,8 +3,10 @@
 
 namespace torq {
 
-template double kinetic_energy<double>(const Model<double>&, Data<double>&, const ConstVectorRef<double>&,
+template double kinetic_energy<double>(const Model<double>&, Data<double>&,
+                                       const ConstVectorRef<double>&,
                                        const ConstVectorRef<double>&);
-template double potential_energy<double>(const Model<double>&, Data<double>&, const ConstVectorRef<double>&);
+template double potential_energy<double>(const Model<double>&, Data<double>&,
+                                         const ConstVectorRef<double>&);
 
 }  // namespace torq

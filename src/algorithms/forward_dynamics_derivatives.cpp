@@ -3,8 +3,10 @@
 
 namespace torq {
 
-template void forward_dynamics_derivatives<double>(const Model<double>&, Data<double>&, const ConstVectorRef<double>&,
-                                                   const ConstVectorRef<double>&, const ConstVectorRef<double>&,
-                                                   ContactList, const ConstVectorRef<double>&);
+template void forward_dynamics_derivatives<double>(const Model<double>&, Data<double>&,
+                                                   const ConstVectorRef<double>&,
+                                                   const ConstVectorRef<double>&,
+                                                   const ConstVectorRef<double>&, ContactList,
+                                                   const ConstVectorRef<double>&);
 
 }  // namespace torq

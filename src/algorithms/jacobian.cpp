@@ -3,6 +3,7 @@
 
 namespace torq {
 
-template void compute_joint_jacobians<double>(const Model<double>&, Data<double>&, const ConstVectorRef<double>&);
+template void compute_joint_jacobians<double>(const Model<double>&, Data<double>&,
+                                              const ConstVectorRef<double>&);
 
 }  // namespace torq

@@ -3,7 +3,8 @@
 
 namespace torq {
 
-template void forward_kinematics<double>(const Model<double>&, Data<double>&, const ConstVectorRef<double>&);
+template void forward_kinematics<double>(const Model<double>&, Data<double>&,
+                                         const ConstVectorRef<double>&);
 template void update_frame_placements<double>(const Model<double>&, Data<double>&);
 
 }  // namespace torq

@@ -30,7 +30,8 @@ void mirror_linear_arguments(int n_seeded, MatrixX<double>& H) {
 }  // namespace
 
 struct SecondOrderDerivatives::Impl {
-  explicit Impl(const Model<double>& m) : model(m), data(m), dual_model(m.cast<D>()), dual_data(dual_model) {}
+  explicit Impl(const Model<double>& m)
+      : model(m), data(m), dual_model(m.cast<D>()), dual_data(dual_model) {}
   const Model<double>& model;
   Data<double> data;
   Model<D> dual_model;
@@ -50,39 +51,36 @@ struct SecondOrderDerivatives::Impl {
   }
 };
 
-SecondOrderDerivatives::SecondOrderDerivatives(const Model<double>& model) : impl_(std::make_unique<Impl>(model)) {}
+SecondOrderDerivatives::SecondOrderDerivatives(const Model<double>& model)
+    : impl_(std::make_unique<Impl>(model)) {}
 SecondOrderDerivatives::~SecondOrderDerivatives() = default;
 
-const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(const VectorX<double>& q,
-                                                                        const VectorX<double>& v,
-                                                                        const VectorX<double>& a, ContactList contacts,
-                                                                        const VectorX<double>& lambda,
-                                                                        const VectorX<double>& mu) {
+const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
+    const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& a,
+    ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu) {
   const Model<double>& model = impl_->model;
   check_size(mu.size(), model.nv, "mu (inverse dynamics weights)");
   const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
   hessian_.setZero(nq + 2 * nv + nl, nq + 2 * nv + nl);
   const VectorX<D> ad = a.cast<D>(), ld = lambda.cast<D>(), mud = mu.cast<D>();
   MatrixX<D> JT(nv, nl);
-  impl_->for_each_chunk(q, v, [&](const VectorX<D>& qd, const VectorX<D>& vd, int count, int first) {
-    Data<D>& data = impl_->dual_data;
-    inverse_dynamics_derivatives(impl_->dual_model, data, qd, vd, ad, contacts, ld);
-    contact_jacobian_transpose(impl_->dual_model, data, contacts, JT);
-    scatter(data.dtau_dq.transpose() * mud, count, 0, first, hessian_);
-    scatter(data.dtau_dv.transpose() * mud, count, nq, first, hessian_);
-    scatter(data.mass_matrix.transpose() * mud, count, nq + nv, first, hessian_);
-    scatter(-(JT.transpose() * mud), count, nq + 2 * nv, first, hessian_);
-  });
+  impl_->for_each_chunk(
+      q, v, [&](const VectorX<D>& qd, const VectorX<D>& vd, int count, int first) {
+        Data<D>& data = impl_->dual_data;
+        inverse_dynamics_derivatives(impl_->dual_model, data, qd, vd, ad, contacts, ld);
+        contact_jacobian_transpose(impl_->dual_model, data, contacts, JT);
+        scatter(data.dtau_dq.transpose() * mud, count, 0, first, hessian_);
+        scatter(data.dtau_dv.transpose() * mud, count, nq, first, hessian_);
+        scatter(data.mass_matrix.transpose() * mud, count, nq + nv, first, hessian_);
+        scatter(-(JT.transpose() * mud), count, nq + 2 * nv, first, hessian_);
+      });
   mirror_linear_arguments(nq + nv, hessian_);
   return hessian_;
 }
 
-const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(const VectorX<double>& q,
-                                                                        const VectorX<double>& v,
-                                                                        const VectorX<double>& tau,
-                                                                        ContactList contacts,
-                                                                        const VectorX<double>& lambda,
-                                                                        const VectorX<double>& mu) {
+const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
+    const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& tau,
+    ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu) {
   // FD is defined implicitly by ID(q, v, FD, lambda) = tau. With y = M^-1 mu and
   // D = d FD / dz the first derivatives (z = (q, v, tau, lambda)), the second-order
   // implicit-function rule gives
@@ -120,50 +118,56 @@ const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(const Ve
   return hessian_;
 }
 
-const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(const VectorX<double>& q, int frame,
+const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(const VectorX<double>& q,
+                                                                      int frame,
                                                                       const Vector3<double>& mu) {
   const Model<D>& dual_model = impl_->dual_model;
   hessian_.setZero(q.size(), q.size());
   const Vector3<D> mud = mu.cast<D>();
   Matrix6X<D> J6(6, dual_model.nv);
   Matrix3X<D> dp_dq(3, dual_model.nq);
-  impl_->for_each_chunk(q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
-    compute_joint_jacobians(dual_model, impl_->dual_data, qd);
-    frame_position_derivative(dual_model, impl_->dual_data, qd, frame, J6, dp_dq);
-    scatter(dp_dq.transpose() * mud, count, 0, first, hessian_);
-  });
+  impl_->for_each_chunk(
+      q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
+        compute_joint_jacobians(dual_model, impl_->dual_data, qd);
+        frame_position_derivative(dual_model, impl_->dual_data, qd, frame, J6, dp_dq);
+        scatter(dp_dq.transpose() * mud, count, 0, first, hessian_);
+      });
   return hessian_;
 }
 
-const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(const VectorX<double>& q, int frame,
-                                                                               const Matrix3<double>& reference_rotation,
-                                                                               const Vector3<double>& mu) {
+const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(
+    const VectorX<double>& q, int frame, const Matrix3<double>& reference_rotation,
+    const Vector3<double>& mu) {
   const Model<D>& dual_model = impl_->dual_model;
   hessian_.setZero(q.size(), q.size());
   const Vector3<D> mud = mu.cast<D>();
   const Matrix3<D> reference = reference_rotation.cast<D>();
   Matrix6X<D> J6(6, dual_model.nv);
   Matrix3X<D> de_dq(3, dual_model.nq);
-  impl_->for_each_chunk(q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
-    compute_joint_jacobians(dual_model, impl_->dual_data, qd);
-    frame_orientation_error_derivative(dual_model, impl_->dual_data, qd, frame, reference, J6, de_dq);
-    scatter(de_dq.transpose() * mud, count, 0, first, hessian_);
-  });
+  impl_->for_each_chunk(q, VectorX<double>(),
+                        [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
+                          compute_joint_jacobians(dual_model, impl_->dual_data, qd);
+                          frame_orientation_error_derivative(dual_model, impl_->dual_data, qd,
+                                                             frame, reference, J6, de_dq);
+                          scatter(de_dq.transpose() * mud, count, 0, first, hessian_);
+                        });
   return hessian_;
 }
 
-const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(const VectorX<double>& q,
-                                                                          const VectorX<double>& v,
-                                                                          const VectorX<double>& mu) {
+const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(
+    const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& mu) {
   const Model<D>& dual_model = impl_->dual_model;
   check_size(mu.size(), dual_model.nq, "mu (configuration rate weights)");
   const int nq = dual_model.nq, nv = dual_model.nv;
   hessian_.setZero(nq + nv, nq + nv);
   const VectorX<D> vd = v.cast<D>(), mud = mu.cast<D>();
-  impl_->for_each_chunk(q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
-    scatter(configuration_rate_derivative(dual_model, qd, vd).transpose() * mud, count, 0, first, hessian_);
-    scatter(configuration_rate_matrix(dual_model, qd).transpose() * mud, count, nq, first, hessian_);
-  });
+  impl_->for_each_chunk(
+      q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
+        scatter(configuration_rate_derivative(dual_model, qd, vd).transpose() * mud, count, 0,
+                first, hessian_);
+        scatter(configuration_rate_matrix(dual_model, qd).transpose() * mud, count, nq, first,
+                hessian_);
+      });
   mirror_linear_arguments(nq, hessian_);
   return hessian_;
 }

@@ -35,7 +35,8 @@ const std::vector<BuiltinRobot>& builtin_robots() {
        "talos/talos.srdf",
        true,
        "half_sitting",
-       {"torso_2_joint", "head_1_joint", "head_2_joint", "gripper_left_joint", "gripper_right_joint"}},
+       {"torso_2_joint", "head_1_joint", "head_2_joint", "gripper_left_joint",
+        "gripper_right_joint"}},
   };
   return robots;
 }
@@ -45,7 +46,9 @@ std::string read_text_file(const std::string& path, const char* what) {
   if (std::filesystem::is_directory(path, error))
     throw InputError(path + ": is a directory, not a " + std::string(what) + " file");
   std::ifstream file(path);
-  if (!file) throw InputError(path + ": cannot open the " + std::string(what) + " file (missing or unreadable)");
+  if (!file)
+    throw InputError(path + ": cannot open the " + std::string(what) +
+                     " file (missing or unreadable)");
   std::stringstream text;
   text << file.rdbuf();
   return text.str();
@@ -94,11 +97,13 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
     if (!std::filesystem::exists(name_or_path, error)) {
       std::string names;
       for (const auto& n : builtin_robot_names()) names += (names.empty() ? "" : ", ") + n;
-      throw InputError(name_or_path + ": no such URDF file, and not a bundled robot (" + names + ")");
+      throw InputError(name_or_path + ": no such URDF file, and not a bundled robot (" + names +
+                       ")");
     }
     urdf_xml = read_text_file(name_or_path, "URDF");
     model_options.floating_base = options.floating_base.value_or(false);
-    const std::filesystem::path beside = std::filesystem::path(name_or_path).replace_extension(".srdf");
+    const std::filesystem::path beside =
+        std::filesystem::path(name_or_path).replace_extension(".srdf");
     if (!options.srdf_path && std::filesystem::is_regular_file(beside, error)) {
       srdf_xml = read_text_file(beside.string(), "SRDF");
       srdf_source = beside.string();
@@ -116,15 +121,17 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
     // A user SRDF (--srdf) replaces the bundled one and may lack the pose.
     const auto found = poses.find(builtin->locking_pose);
     if (found == poses.end())
-      throw InputError(srdf_source + ": has no <group_state name=\"" + builtin->locking_pose + "\">, which " +
-                       builtin->name + " needs for the values of its locked joints");
+      throw InputError(srdf_source + ": has no <group_state name=\"" + builtin->locking_pose +
+                       "\">, which " + builtin->name +
+                       " needs for the values of its locked joints");
     const JointValues& pose = found->second.joints;
     for (const auto& joint : builtin->locked_joints) {
       const auto it = pose.find(joint);
       model_options.locked_joints[joint] = it == pose.end() ? 0.0 : it->second;
     }
   }
-  for (const auto& [joint, value] : options.locked_joints) model_options.locked_joints[joint] = value;
+  for (const auto& [joint, value] : options.locked_joints)
+    model_options.locked_joints[joint] = value;
 
   robot.model = model_from_urdf_string(urdf_xml, model_options, urdf_source);
   for (const auto& [pose_name, values] : poses)

@@ -22,7 +22,8 @@ std::optional<double> parse_finite_number(std::string_view text) {
   text = text.substr(first, text.find_last_not_of(" \t\n\r") - first + 1);
   double value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+    return std::nullopt;
   return value;
 }
 
@@ -44,7 +45,8 @@ std::optional<std::vector<double>> parse_number_list(std::string_view text) {
 SE3<double> read_base_placement(std::string_view text, const std::string& where) {
   const auto numbers = parse_number_list(text);
   if (!numbers || numbers->size() != 7)
-    throw InputError(where + ": expected 7 numbers (position x y z, then quaternion x y z w), got '" +
+    throw InputError(where +
+                     ": expected 7 numbers (position x y z, then quaternion x y z w), got '" +
                      std::string(text) + "'");
   const auto& n = *numbers;
   const Eigen::Quaterniond quat(n[6], n[3], n[4], n[5]);
@@ -55,7 +57,8 @@ SE3<double> read_base_placement(std::string_view text, const std::string& where)
 /// The joint values of one <group_state>; `where` names it in error messages.
 ReferencePose read_group_state(const tinyxml2::XMLElement& state, const std::string& where) {
   ReferencePose pose;
-  for (const auto* joint = state.FirstChildElement("joint"); joint; joint = joint->NextSiblingElement("joint")) {
+  for (const auto* joint = state.FirstChildElement("joint"); joint;
+       joint = joint->NextSiblingElement("joint")) {
     const char* joint_name = joint->Attribute("name");
     if (!joint_name) throw InputError(where + ": a <joint> without a 'name' attribute");
     const std::string joint_where = where + ", joint '" + joint_name + "'";
@@ -67,15 +70,18 @@ ReferencePose read_group_state(const tinyxml2::XMLElement& state, const std::str
       continue;
     }
     const std::optional<double> value = parse_finite_number(text);
-    if (!value) throw InputError(joint_where + ": value '" + std::string(text) + "' is not a finite number");
-    if (!pose.joints.emplace(joint_name, *value).second) throw InputError(joint_where + ": given twice");
+    if (!value)
+      throw InputError(joint_where + ": value '" + std::string(text) + "' is not a finite number");
+    if (!pose.joints.emplace(joint_name, *value).second)
+      throw InputError(joint_where + ": given twice");
   }
   return pose;
 }
 
 }  // namespace
 
-std::map<std::string, ReferencePose> read_srdf_poses(const std::string& srdf_xml, const std::string& source) {
+std::map<std::string, ReferencePose> read_srdf_poses(const std::string& srdf_xml,
+                                                     const std::string& source) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(srdf_xml.c_str(), srdf_xml.size()) != tinyxml2::XML_SUCCESS)
     throw InputError(source + ": malformed SRDF XML: " + std::string(doc.ErrorStr()));
@@ -94,11 +100,13 @@ std::map<std::string, ReferencePose> read_srdf_poses(const std::string& srdf_xml
   return poses;
 }
 
-VectorX<double> configuration_from_joint_values(const Model<double>& model, const JointValues& values) {
+VectorX<double> configuration_from_joint_values(const Model<double>& model,
+                                                const JointValues& values) {
   VectorX<double> q = VectorX<double>::Zero(model.nq);
   for (const auto& [name, value] : values) {
     const int body = model.find_joint(name);
-    if (body > 0 && model.joint_types[body] != JointType::FloatingBaseMRP) q[model.idx_q[body]] = value;
+    if (body > 0 && model.joint_types[body] != JointType::FloatingBaseMRP)
+      q[model.idx_q[body]] = value;
   }
   return q;
 }

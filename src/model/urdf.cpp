@@ -1,6 +1,7 @@
 #include "torq/model/urdf.hpp"
 
 #include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -9,7 +10,6 @@
 #include <limits>
 #include <set>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 
 #include "torq/common/error.hpp"
 
@@ -24,7 +24,8 @@ class CapturedUrdfLog : public console_bridge::OutputHandler {
   CapturedUrdfLog() { console_bridge::useOutputHandler(this); }
   ~CapturedUrdfLog() override { console_bridge::restorePreviousOutputHandler(); }
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) messages_ += (messages_.empty() ? "" : "; ") + text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      messages_ += (messages_.empty() ? "" : "; ") + text;
   }
   const std::string& messages() const { return messages_; }
 
@@ -32,7 +33,9 @@ class CapturedUrdfLog : public console_bridge::OutputHandler {
   std::string messages_;
 };
 
-bool finite(const urdf::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const urdf::Vector3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 SE3<double> to_se3(const urdf::Pose& pose) {
   const Eigen::Quaterniond quat(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
@@ -41,14 +44,16 @@ SE3<double> to_se3(const urdf::Pose& pose) {
 }
 
 bool finite(const urdf::Pose& pose) {
-  return finite(pose.position) && std::isfinite(pose.rotation.x) && std::isfinite(pose.rotation.y) &&
-         std::isfinite(pose.rotation.z) && std::isfinite(pose.rotation.w);
+  return finite(pose.position) && std::isfinite(pose.rotation.x) &&
+         std::isfinite(pose.rotation.y) && std::isfinite(pose.rotation.z) &&
+         std::isfinite(pose.rotation.w);
 }
 
 /// Builds the torq model while walking the URDF tree depth first.
 class UrdfModelBuilder {
  public:
-  UrdfModelBuilder(const urdf::ModelInterface& urdf, const ModelOptions& options, std::string source)
+  UrdfModelBuilder(const urdf::ModelInterface& urdf, const ModelOptions& options,
+                   std::string source)
       : urdf_(urdf), options_(options), source_(std::move(source)) {}
 
   Model<double> build() {
@@ -78,19 +83,21 @@ class UrdfModelBuilder {
       const urdf::JointConstSharedPtr joint = urdf_.getJoint(name);
       if (!joint || joint->type == urdf::Joint::FIXED)
         fail("cannot lock joint '" + name + "': the URDF has no movable joint of that name");
-      if (!std::isfinite(value)) fail("locked joint '" + name + "': the value must be a finite number");
+      if (!std::isfinite(value))
+        fail("locked joint '" + name + "': the value must be a finite number");
       if (joint->limits && joint->type != urdf::Joint::CONTINUOUS &&
           (value < joint->limits->lower || value > joint->limits->upper)) {
         std::ostringstream msg;
-        msg << "locked joint '" << name << "' = " << value << " is outside its limits [" << joint->limits->lower
-            << ", " << joint->limits->upper << "]";
+        msg << "locked joint '" << name << "' = " << value << " is outside its limits ["
+            << joint->limits->lower << ", " << joint->limits->upper << "]";
         fail(msg.str());
       }
     }
   }
 
-  int add_body(int parent, JointType type, const Vector3<double>& axis, const SE3<double>& placement,
-               const std::string& body_name, const std::string& joint_name) {
+  int add_body(int parent, JointType type, const Vector3<double>& axis,
+               const SE3<double>& placement, const std::string& body_name,
+               const std::string& joint_name) {
     model_.parents.push_back(parent);
     model_.joint_types.push_back(type);
     model_.joint_axes.push_back(axis);
@@ -134,7 +141,8 @@ class UrdfModelBuilder {
   }
 
   /// Adds the inertia of `link` (at bodyMlink) to body `body`, then its subtree.
-  void add_link(const urdf::Link& link, int body, const SE3<double>& bodyMlink, FrameType frame_type) {
+  void add_link(const urdf::Link& link, int body, const SE3<double>& bodyMlink,
+                FrameType frame_type) {
     add_frame(link.name, body, bodyMlink, frame_type);
     if (link.inertial) add_inertial(link, body, bodyMlink);
     for (const urdf::JointSharedPtr& joint : link.child_joints) add_joint(*joint, body, bodyMlink);
@@ -145,7 +153,8 @@ class UrdfModelBuilder {
     const double values[] = {in.mass, in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz};
     for (double x : values)
       if (!std::isfinite(x)) fail("link '" + link.name + "': <inertial> has a non-finite number");
-    if (!finite(in.origin)) fail("link '" + link.name + "': <inertial><origin> has a non-finite number");
+    if (!finite(in.origin))
+      fail("link '" + link.name + "': <inertial><origin> has a non-finite number");
     if (in.mass < 0) fail("link '" + link.name + "': <mass> must be >= 0");
     const SE3<double> linkMinertial = to_se3(in.origin);
     Matrix3<double> I;
@@ -160,27 +169,32 @@ class UrdfModelBuilder {
   /// A rotational inertia with a negative principal moment is not a physical body; it can
   /// make the mass matrix indefinite, so that forward dynamics silently returns nonsense.
   void check_positive_semidefinite(const urdf::Link& link, const Matrix3<double>& I) const {
-    const double smallest = Eigen::SelfAdjointEigenSolver<Matrix3<double>>(I).eigenvalues().minCoeff();
+    const double smallest =
+        Eigen::SelfAdjointEigenSolver<Matrix3<double>>(I).eigenvalues().minCoeff();
     const double tolerance = 1e-12 * std::max(1.0, I.cwiseAbs().maxCoeff());
     if (smallest < -tolerance) {
       std::ostringstream msg;
-      msg << "link '" << link.name << "': <inertia> is not positive semi-definite (smallest principal moment "
-          << smallest << ")";
+      msg << "link '" << link.name
+          << "': <inertia> is not positive semi-definite (smallest principal moment " << smallest
+          << ")";
       fail(msg.str());
     }
   }
 
   void check_position_limits(const urdf::Joint& joint) const {
-    if (!joint.limits || joint.type == urdf::Joint::CONTINUOUS || joint.limits->lower <= joint.limits->upper) return;
+    if (!joint.limits || joint.type == urdf::Joint::CONTINUOUS ||
+        joint.limits->lower <= joint.limits->upper)
+      return;
     std::ostringstream msg;
-    msg << "joint '" << joint.name << "': <limit> lower = " << joint.limits->lower << " is above upper = "
-        << joint.limits->upper;
+    msg << "joint '" << joint.name << "': <limit> lower = " << joint.limits->lower
+        << " is above upper = " << joint.limits->upper;
     fail(msg.str());
   }
 
   void add_joint(const urdf::Joint& joint, int parent_body, const SE3<double>& bodyMlink) {
     const urdf::LinkConstSharedPtr child = urdf_.getLink(joint.child_link_name);
-    if (!child) fail("joint '" + joint.name + "': unknown child link '" + joint.child_link_name + "'");
+    if (!child)
+      fail("joint '" + joint.name + "': unknown child link '" + joint.child_link_name + "'");
     if (!finite(joint.parent_to_joint_origin_transform) || !finite(joint.axis))
       fail("joint '" + joint.name + "': <origin> or <axis> has a non-finite number");
     const SE3<double> bodyMjoint = bodyMlink * to_se3(joint.parent_to_joint_origin_transform);
@@ -193,18 +207,26 @@ class UrdfModelBuilder {
         add_link(*child, parent_body, bodyMjoint, FrameType::Link);
         return;
       case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS: type = JointType::Revolute; break;
-      case urdf::Joint::PRISMATIC: type = JointType::Prismatic; break;
+      case urdf::Joint::CONTINUOUS:
+        type = JointType::Revolute;
+        break;
+      case urdf::Joint::PRISMATIC:
+        type = JointType::Prismatic;
+        break;
       case urdf::Joint::FLOATING:
-        fail("joint '" + joint.name + "': type 'floating' is not supported (use the floating-base option)");
-      case urdf::Joint::PLANAR: fail("joint '" + joint.name + "': type 'planar' is not supported");
-      default: fail("joint '" + joint.name + "': unsupported joint type");
+        fail("joint '" + joint.name +
+             "': type 'floating' is not supported (use the floating-base option)");
+      case urdf::Joint::PLANAR:
+        fail("joint '" + joint.name + "': type 'planar' is not supported");
+      default:
+        fail("joint '" + joint.name + "': unsupported joint type");
     }
     if (axis.norm() < 1e-12) fail("joint '" + joint.name + "': <axis> must be a non-zero vector");
     axis.normalize();
     check_position_limits(joint);
 
-    if (const auto locked = options_.locked_joints.find(joint.name); locked != options_.locked_joints.end()) {
+    if (const auto locked = options_.locked_joints.find(joint.name);
+        locked != options_.locked_joints.end()) {
       const SE3<double> moved = bodyMjoint * one_dof_joint_transform(type, axis, locked->second);
       add_frame(joint.name, parent_body, moved, FrameType::FixedJoint);
       add_link(*child, parent_body, moved, FrameType::Link);
@@ -258,7 +280,8 @@ Model<double> model_from_urdf_string(const std::string& urdf_xml, const ModelOpt
     // urdfdom logs some errors and still returns a model: an unparsable <inertial> (e.g. mass
     // "nan") is dropped or zeroed and the link kept. Such a model is not what the file says.
     if (!urdf || !log.messages().empty()) {
-      throw InputError(source + ": invalid URDF" + (log.messages().empty() ? "" : ": " + log.messages()));
+      throw InputError(source + ": invalid URDF" +
+                       (log.messages().empty() ? "" : ": " + log.messages()));
     }
   }
   return UrdfModelBuilder(*urdf, options, source).build();

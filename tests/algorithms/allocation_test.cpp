@@ -35,7 +35,8 @@ TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
     Data<double> data(model);
     std::mt19937 rng(61);
     const auto s = test::random_state(model, rng);
-    const std::vector<Contact> contacts = {{static_cast<int>(model.frames.size()) - 1, ContactType::Point}};
+    const std::vector<Contact> contacts = {
+        {static_cast<int>(model.frames.size()) - 1, ContactType::Point}};
     const VectorX<double> lambda = VectorX<double>::Ones(3);
     Matrix6X<double> J(6, model.nv);
 

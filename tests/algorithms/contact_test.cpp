@@ -19,7 +19,8 @@ class ContactForces : public ::testing::TestWithParam<test::TestRobot> {};
 
 // Sum of J_i^T lambda_i with the conventions of FORMULATION.md.
 VectorX<double> contact_generalized_force(const Model<double>& model, const VectorX<double>& q,
-                                          const std::vector<Contact>& contacts, const VectorX<double>& lambda) {
+                                          const std::vector<Contact>& contacts,
+                                          const VectorX<double>& lambda) {
   Data<double> data(model);
   compute_joint_jacobians(model, data, q);
   VectorX<double> total = VectorX<double>::Zero(model.nv);
@@ -44,13 +45,15 @@ TEST_P(ContactForces, EnterTheDynamicsAsJacobianTransposeTimesLambda) {
   std::mt19937 rng(31);
   // A point and a surface contact on the last two frames (tips of the tree).
   const int n = static_cast<int>(model.frames.size());
-  const std::vector<Contact> contacts = {{n - 1, ContactType::Point}, {n - 2, ContactType::Surface}};
+  const std::vector<Contact> contacts = {{n - 1, ContactType::Point},
+                                         {n - 2, ContactType::Surface}};
   for (int trial = 0; trial < 5; ++trial) {
     const auto s = test::random_state(model, rng);
     VectorX<double> lambda = VectorX<double>::Random(contact_dimension(contacts)) * 20;
     const VectorX<double> Jt_lambda = contact_generalized_force(model, s.q, contacts, lambda);
     const VectorX<double> free = inverse_dynamics(model, data, s.q, s.v, s.a);
-    const VectorX<double> with_contacts = inverse_dynamics(model, data, s.q, s.v, s.a, contacts, lambda);
+    const VectorX<double> with_contacts =
+        inverse_dynamics(model, data, s.q, s.v, s.a, contacts, lambda);
     EXPECT_LT((with_contacts - (free - Jt_lambda)).norm(), 1e-9 * (1 + free.norm()));
 
     const MatrixX<double> M = mass_matrix(model, data, s.q);

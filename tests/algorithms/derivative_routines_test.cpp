@@ -85,15 +85,15 @@ struct CheckPoint {
   // The analytical gradients of the weighted functions, for the second-order checks.
   VectorX<double> inverse_dynamics_gradient(const VectorX<double>& z) {
     inverse_dynamics_derivatives(model, data, q_of(z), v_of(z), x_of(z), contacts, lambda_of(z));
-    return join({data.dtau_dq.transpose() * mu, data.dtau_dv.transpose() * mu, data.mass_matrix * mu,
-                 -contact_jacobian_transpose_at().transpose() * mu});
+    return join({data.dtau_dq.transpose() * mu, data.dtau_dv.transpose() * mu,
+                 data.mass_matrix * mu, -contact_jacobian_transpose_at().transpose() * mu});
   }
   VectorX<double> forward_dynamics_gradient(const VectorX<double>& z) {
     forward_dynamics_derivatives(model, data, q_of(z), v_of(z), x_of(z), contacts, lambda_of(z));
     MatrixX<double> ddq_dlambda(nv(), nl());
     forward_dynamics_contact_derivative(model, data, contacts, ddq_dlambda);
-    return join({data.ddq_dq.transpose() * mu, data.ddq_dv.transpose() * mu, data.ddq_dtau.transpose() * mu,
-                 ddq_dlambda.transpose() * mu});
+    return join({data.ddq_dq.transpose() * mu, data.ddq_dv.transpose() * mu,
+                 data.ddq_dtau.transpose() * mu, ddq_dlambda.transpose() * mu});
   }
   MatrixX<double> frame_position_jacobian(const VectorX<double>& q) {
     Matrix6X<double> J6(6, nv());
@@ -129,25 +129,31 @@ struct CheckPoint {
 /// The check of one catalogue entry. Every entry must have a case here.
 DerivativeCheck make_check(DerivativeRoutine routine, CheckPoint& s) {
   const auto& x = s.state;
-  const VectorX<double> z_id = join({x.q, x.v, x.a, s.lambda}), z_fd = join({x.q, x.v, x.tau, s.lambda});
+  const VectorX<double> z_id = join({x.q, x.v, x.a, s.lambda}),
+                        z_fd = join({x.q, x.v, x.tau, s.lambda});
   const VectorX<double> z_qv = join({x.q, x.v});
   switch (routine) {
     case DerivativeRoutine::InverseDynamics:
       return {"d ID / d(q, v, a, lambda)", z_id,
               [&s](const VectorX<double>& z) -> VectorX<double> {
-                return inverse_dynamics(s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z), s.contacts, s.lambda_of(z));
+                return inverse_dynamics(s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z),
+                                        s.contacts, s.lambda_of(z));
               },
               [&s](const VectorX<double>& z) {
-                inverse_dynamics_derivatives(s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z), s.contacts, s.lambda_of(z));
-                return join_columns({s.data.dtau_dq, s.data.dtau_dv, s.data.mass_matrix, -s.contact_jacobian_transpose_at()});
+                inverse_dynamics_derivatives(s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z),
+                                             s.contacts, s.lambda_of(z));
+                return join_columns({s.data.dtau_dq, s.data.dtau_dv, s.data.mass_matrix,
+                                     -s.contact_jacobian_transpose_at()});
               }};
     case DerivativeRoutine::ForwardDynamics:
       return {"d FD / d(q, v, tau, lambda)", z_fd,
               [&s](const VectorX<double>& z) -> VectorX<double> {
-                return forward_dynamics(s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z), s.contacts, s.lambda_of(z));
+                return forward_dynamics(s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z),
+                                        s.contacts, s.lambda_of(z));
               },
               [&s](const VectorX<double>& z) {
-                forward_dynamics_derivatives(s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z), s.contacts, s.lambda_of(z));
+                forward_dynamics_derivatives(s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z),
+                                             s.contacts, s.lambda_of(z));
                 MatrixX<double> ddq_dlambda(s.nv(), s.nl());
                 forward_dynamics_contact_derivative(s.model, s.data, s.contacts, ddq_dlambda);
                 return join_columns({s.data.ddq_dq, s.data.ddq_dv, s.data.ddq_dtau, ddq_dlambda});
@@ -160,13 +166,14 @@ DerivativeCheck make_check(DerivativeRoutine routine, CheckPoint& s) {
               },
               [&s](const VectorX<double>& q) { return s.frame_position_jacobian(q); }};
     case DerivativeRoutine::FrameOrientationError:
-      return {"d log(R_ref^T R) / dq", x.q,
-              [&s](const VectorX<double>& q) -> VectorX<double> {
-                forward_kinematics(s.model, s.data, q);
-                return rotation_log_vector<double>(s.reference_rotation.transpose() *
-                                                   frame_placement(s.model, s.data, s.frame).rotation);
-              },
-              [&s](const VectorX<double>& q) { return s.frame_orientation_jacobian(q); }};
+      return {
+          "d log(R_ref^T R) / dq", x.q,
+          [&s](const VectorX<double>& q) -> VectorX<double> {
+            forward_kinematics(s.model, s.data, q);
+            return rotation_log_vector<double>(s.reference_rotation.transpose() *
+                                               frame_placement(s.model, s.data, s.frame).rotation);
+          },
+          [&s](const VectorX<double>& q) { return s.frame_orientation_jacobian(q); }};
     case DerivativeRoutine::ConfigurationRate:
       return {"d G(q) v / d(q, v)", z_qv,
               [&s](const VectorX<double>& z) -> VectorX<double> {
@@ -174,23 +181,28 @@ DerivativeCheck make_check(DerivativeRoutine routine, CheckPoint& s) {
               },
               [&s](const VectorX<double>& z) {
                 const VectorX<double> q = z.head(s.nq()), v = z.tail(s.nv());
-                return join_columns({configuration_rate_derivative(s.model, q, v), configuration_rate_matrix(s.model, q)});
+                return join_columns({configuration_rate_derivative(s.model, q, v),
+                                     configuration_rate_matrix(s.model, q)});
               }};
     case DerivativeRoutine::InverseDynamicsHessian:
-      return {"d2 mu^T ID", z_id, [&s](const VectorX<double>& z) { return s.inverse_dynamics_gradient(z); },
+      return {"d2 mu^T ID", z_id,
+              [&s](const VectorX<double>& z) { return s.inverse_dynamics_gradient(z); },
               [&s](const VectorX<double>& z) {
-                return MatrixX<double>(s.second_order.inverse_dynamics_hessian(s.q_of(z), s.v_of(z), s.x_of(z),
-                                                                               s.contacts, s.lambda_of(z), s.mu));
+                return MatrixX<double>(s.second_order.inverse_dynamics_hessian(
+                    s.q_of(z), s.v_of(z), s.x_of(z), s.contacts, s.lambda_of(z), s.mu));
               }};
     case DerivativeRoutine::ForwardDynamicsHessian:
-      return {"d2 mu^T FD", z_fd, [&s](const VectorX<double>& z) { return s.forward_dynamics_gradient(z); },
+      return {"d2 mu^T FD", z_fd,
+              [&s](const VectorX<double>& z) { return s.forward_dynamics_gradient(z); },
               [&s](const VectorX<double>& z) {
-                return MatrixX<double>(s.second_order.forward_dynamics_hessian(s.q_of(z), s.v_of(z), s.x_of(z),
-                                                                               s.contacts, s.lambda_of(z), s.mu));
+                return MatrixX<double>(s.second_order.forward_dynamics_hessian(
+                    s.q_of(z), s.v_of(z), s.x_of(z), s.contacts, s.lambda_of(z), s.mu));
               }};
     case DerivativeRoutine::FramePositionHessian:
       return {"d2 mu^T p", x.q,
-              [&s](const VectorX<double>& q) -> VectorX<double> { return s.frame_position_jacobian(q).transpose() * s.mu3; },
+              [&s](const VectorX<double>& q) -> VectorX<double> {
+                return s.frame_position_jacobian(q).transpose() * s.mu3;
+              },
               [&s](const VectorX<double>& q) {
                 return MatrixX<double>(s.second_order.frame_position_hessian(q, s.frame, s.mu3));
               }};
@@ -200,15 +212,18 @@ DerivativeCheck make_check(DerivativeRoutine routine, CheckPoint& s) {
                 return s.frame_orientation_jacobian(q).transpose() * s.mu3;
               },
               [&s](const VectorX<double>& q) {
-                return MatrixX<double>(
-                    s.second_order.frame_orientation_error_hessian(q, s.frame, s.reference_rotation, s.mu3));
+                return MatrixX<double>(s.second_order.frame_orientation_error_hessian(
+                    q, s.frame, s.reference_rotation, s.mu3));
               }};
     case DerivativeRoutine::ConfigurationRateHessian:
-      return {"d2 mu^T G(q) v", z_qv, [&s](const VectorX<double>& z) { return s.configuration_rate_gradient(z); },
+      return {"d2 mu^T G(q) v", z_qv,
+              [&s](const VectorX<double>& z) { return s.configuration_rate_gradient(z); },
               [&s](const VectorX<double>& z) {
-                return MatrixX<double>(s.second_order.configuration_rate_hessian(z.head(s.nq()), z.tail(s.nv()), s.mu_q));
+                return MatrixX<double>(s.second_order.configuration_rate_hessian(
+                    z.head(s.nq()), z.tail(s.nv()), s.mu_q));
               }};
-    case DerivativeRoutine::Count: break;
+    case DerivativeRoutine::Count:
+      break;
   }
   throw std::logic_error("derivative routine '" + std::string(derivative_routine_name(routine)) +
                          "' has no finite-difference check in the harness");
@@ -238,13 +253,15 @@ TEST_P(DerivativeHarness, MatchesCentralDifferences) {
   const MatrixX<double> expected = test::central_differences(check.reference, check.point);
   const MatrixX<double> analytic = check.derivative(check.point);
   EXPECT_TRUE(test::matches(analytic, expected, 1e-6)) << check.what;
-  if (analytic.rows() == analytic.cols() && GetParam().routine >= DerivativeRoutine::InverseDynamicsHessian) {
-    EXPECT_LT((analytic - analytic.transpose()).norm(), 1e-9 * (1 + analytic.norm())) << "Hessian not symmetric";
+  if (analytic.rows() == analytic.cols() &&
+      GetParam().routine >= DerivativeRoutine::InverseDynamicsHessian) {
+    EXPECT_LT((analytic - analytic.transpose()).norm(), 1e-9 * (1 + analytic.norm()))
+        << "Hessian not symmetric";
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, DerivativeHarness, ::testing::ValuesIn(every_routine_on_every_robot()),
-                         [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(Catalogue, DerivativeHarness,
+                         ::testing::ValuesIn(every_routine_on_every_robot()), [](const auto& info) {
                            return info.param.robot.name + "_" +
                                   std::string(derivative_routine_name(info.param.routine));
                          });

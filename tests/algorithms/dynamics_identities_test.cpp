@@ -46,7 +46,9 @@ TEST_P(DynamicsIdentities, MassMatrixAndNonlinearEffectsReproduceInverseDynamics
     const VectorX<double> g = gravity_terms(model, data, s.q);
     for (int k = 0; k < model.nv; ++k) {
       const VectorX<double> column =
-          inverse_dynamics(model, data, s.q, VectorX<double>::Zero(model.nv), VectorX<double>::Unit(model.nv, k)) - g;
+          inverse_dynamics(model, data, s.q, VectorX<double>::Zero(model.nv),
+                           VectorX<double>::Unit(model.nv, k)) -
+          g;
       EXPECT_LT(relative_error(column, M.col(k)), 1e-10) << "column " << k;
     }
   }

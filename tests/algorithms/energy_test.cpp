@@ -65,7 +65,8 @@ TEST_P(Energy, PowerBalanceHoldsAlongASimulatedMotion) {
   std::mt19937 rng(44);
   const auto s = test::random_state(model, rng);
   const int n = static_cast<int>(model.frames.size());
-  const std::vector<Contact> contacts = {{n - 1, ContactType::Point}, {n - 2, ContactType::Surface}};
+  const std::vector<Contact> contacts = {{n - 1, ContactType::Point},
+                                         {n - 2, ContactType::Surface}};
   const VectorX<double> lambda = VectorX<double>::Random(contact_dimension(contacts)) * 5;
   const VectorX<double> tau = s.tau * 0.2;
   Matrix6X<double> J(6, model.nv);
@@ -78,8 +79,10 @@ TEST_P(Energy, PowerBalanceHoldsAlongASimulatedMotion) {
     int k = 0;
     for (const Contact& c : contacts) {
       const bool point = c.type == ContactType::Point;
-      frame_jacobian(model, data, c.frame, point ? ReferenceFrame::LocalWorldAligned : ReferenceFrame::Local, J);
-      power += point ? lambda.segment<3>(k).dot(J.topRows<3>() * x.v) : lambda.segment<6>(k).dot(J * x.v);
+      frame_jacobian(model, data, c.frame,
+                     point ? ReferenceFrame::LocalWorldAligned : ReferenceFrame::Local, J);
+      power += point ? lambda.segment<3>(k).dot(J.topRows<3>() * x.v)
+                     : lambda.segment<6>(k).dot(J * x.v);
       k += c.dimension();
     }
     return State{configuration_rate(model, x.q, x.v), vdot, power};
@@ -99,7 +102,8 @@ TEST_P(Energy, PowerBalanceHoldsAlongASimulatedMotion) {
     const State k2 = derivative(step(x, k1, h / 2));
     const State k3 = derivative(step(x, k2, h / 2));
     const State k4 = derivative(step(x, k3, h));
-    x = State{x.q + h / 6 * (k1.q + 2 * k2.q + 2 * k3.q + k4.q), x.v + h / 6 * (k1.v + 2 * k2.v + 2 * k3.v + k4.v),
+    x = State{x.q + h / 6 * (k1.q + 2 * k2.q + 2 * k3.q + k4.q),
+              x.v + h / 6 * (k1.v + 2 * k2.v + 2 * k3.v + k4.v),
               x.work + h / 6 * (k1.work + 2 * k2.work + 2 * k3.work + k4.work)};
   }
   const double energy_change = energy(x) - E0;
@@ -118,10 +122,12 @@ TEST(FloatingBase, BaseBlockOfTheMassMatrixHoldsTheTotalMass) {
     const auto s = test::random_state(robot.model, rng);
     const double mass = robot.model.total_mass();
     const MatrixX<double> M = mass_matrix(robot.model, data, s.q);
-    EXPECT_LT((M.topLeftCorner<3, 3>() - mass * Matrix3<double>::Identity()).norm(), 1e-10 * mass) << robot.name;
+    EXPECT_LT((M.topLeftCorner<3, 3>() - mass * Matrix3<double>::Identity()).norm(), 1e-10 * mass)
+        << robot.name;
     // Gravity on the base: the weight, along world z (v_B is in world axes).
     const VectorX<double> g = gravity_terms(robot.model, data, s.q);
-    EXPECT_LT((g.head<3>() - Vector3<double>(0, 0, 9.81 * mass)).norm(), 1e-10 * mass) << robot.name;
+    EXPECT_LT((g.head<3>() - Vector3<double>(0, 0, 9.81 * mass)).norm(), 1e-10 * mass)
+        << robot.name;
   }
 }
 

@@ -17,8 +17,8 @@ struct FrameVelocity {
 
 // Velocity of a frame by central differences of its placement along the motion q(t) with
 // qdot = G(q) v.
-FrameVelocity finite_difference_velocity(const Model<double>& model, int frame, const VectorX<double>& q,
-                                         const VectorX<double>& v) {
+FrameVelocity finite_difference_velocity(const Model<double>& model, int frame,
+                                         const VectorX<double>& q, const VectorX<double>& v) {
   const double h = 1e-6;
   Data<double> data(model);
   const VectorX<double> qdot = configuration_rate(model, q, v);
@@ -30,7 +30,8 @@ FrameVelocity finite_difference_velocity(const Model<double>& model, int frame, 
   const SE3<double> at = frame_placement(model, data, frame);
   const Matrix3<double> R_dot = (plus.rotation - minus.rotation) / (2 * h);
   const Matrix3<double> W = R_dot * at.rotation.transpose();  // [w]x in world axes
-  return {(plus.translation - minus.translation) / (2 * h), Vector3<double>(W(2, 1), W(0, 2), W(1, 0))};
+  return {(plus.translation - minus.translation) / (2 * h),
+          Vector3<double>(W(2, 1), W(0, 2), W(1, 0))};
 }
 
 TEST_P(FrameJacobian, MatchesFiniteDifferencesOfKinematicsForEveryFrame) {
@@ -47,11 +48,15 @@ TEST_P(FrameJacobian, MatchesFiniteDifferencesOfKinematicsForEveryFrame) {
       const FrameVelocity expected = finite_difference_velocity(model, f, s.q, s.v);
       const Vector6<double> world = J_world * s.v, local = J_local * s.v;
       const std::string where = model.frames[f].name + ", trial " + std::to_string(trial);
-      EXPECT_LT((world.head<3>() - expected.linear).norm(), 1e-7 * (1 + expected.linear.norm())) << where;
-      EXPECT_LT((world.tail<3>() - expected.angular).norm(), 1e-7 * (1 + expected.angular.norm())) << where;
+      EXPECT_LT((world.head<3>() - expected.linear).norm(), 1e-7 * (1 + expected.linear.norm()))
+          << where;
+      EXPECT_LT((world.tail<3>() - expected.angular).norm(), 1e-7 * (1 + expected.angular.norm()))
+          << where;
       const Matrix3<double> R = frame_placement(model, data, f).rotation;
-      EXPECT_LT((R * local.head<3>() - world.head<3>()).norm(), 1e-12 * (1 + world.norm())) << where;
-      EXPECT_LT((R * local.tail<3>() - world.tail<3>()).norm(), 1e-12 * (1 + world.norm())) << where;
+      EXPECT_LT((R * local.head<3>() - world.head<3>()).norm(), 1e-12 * (1 + world.norm()))
+          << where;
+      EXPECT_LT((R * local.tail<3>() - world.tail<3>()).norm(), 1e-12 * (1 + world.norm()))
+          << where;
     }
   }
 }

@@ -2,15 +2,15 @@
 // back and checked against the equations of motion and against the library.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "apps/cli_runner.hpp"
 #include "support/finite_differences.hpp"
+#include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/forward_dynamics.hpp"
 #include "torq/algorithms/inverse_dynamics.hpp"
-#include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/jacobian.hpp"
 #include "torq/algorithms/kinematics.hpp"
 #include "torq/model/robot_library.hpp"
@@ -376,12 +376,15 @@ TEST(ModelEval, DerivativesMatchCentralDifferencesOfTheDynamics) {
     std::ofstream file(path);
     file << input.dump();
   }
-  const nlohmann::json out = run_for_json({"model", "eval", "anymal_b", "--input", path, "--derivatives"});
-  ASSERT_TRUE(out.contains("d_inverse_dynamics") && out.contains("d_forward_dynamics")) << out.dump();
+  const nlohmann::json out =
+      run_for_json({"model", "eval", "anymal_b", "--input", path, "--derivatives"});
+  ASSERT_TRUE(out.contains("d_inverse_dynamics") && out.contains("d_forward_dynamics"))
+      << out.dump();
   const int nv = model.nv;
   const VectorX<double> q = to_vector(out["state"]["q"]), v = to_vector(out["state"]["v"]);
   const VectorX<double> a = to_vector(out["state"]["a"]);
-  const VectorX<double> tau = generalized_force_from_actuation(model, to_vector(out["state"]["tau"]));
+  const VectorX<double> tau =
+      generalized_force_from_actuation(model, to_vector(out["state"]["tau"]));
   const std::vector<Contact> contacts = {{model.frame_index("LF_FOOT"), ContactType::Point}};
   const VectorX<double> lambda = Vector3<double>(10.0, -5.0, 80.0);
   Data<double> data(model);
@@ -391,12 +394,18 @@ TEST(ModelEval, DerivativesMatchCentralDifferencesOfTheDynamics) {
   const auto fd_of_v = [&](const VectorX<double>& x) -> VectorX<double> {
     return forward_dynamics(model, data, q, x, tau, contacts, lambda);
   };
-  EXPECT_TRUE(test::matches(to_matrix(out["d_inverse_dynamics"]["dq"], nv), test::central_differences(id_of_q, q), 1e-6));
-  EXPECT_TRUE(test::matches(to_matrix(out["d_forward_dynamics"]["dv"], nv), test::central_differences(fd_of_v, v), 1e-6));
+  EXPECT_TRUE(test::matches(to_matrix(out["d_inverse_dynamics"]["dq"], nv),
+                            test::central_differences(id_of_q, q), 1e-6));
+  EXPECT_TRUE(test::matches(to_matrix(out["d_forward_dynamics"]["dv"], nv),
+                            test::central_differences(fd_of_v, v), 1e-6));
   const MatrixX<double> M = to_matrix(out["mass_matrix"], nv);
   EXPECT_LT((to_matrix(out["d_inverse_dynamics"]["da"], nv) - M).norm(), 1e-12 * M.norm());
-  EXPECT_LT((to_matrix(out["d_forward_dynamics"]["dtau"], nv) * M - MatrixX<double>::Identity(nv, nv)).norm(), 1e-9);
-  for (const char* block : {"dq", "dv"}) EXPECT_EQ(out["d_forward_dynamics"][block].size(), static_cast<std::size_t>(nv));
+  EXPECT_LT(
+      (to_matrix(out["d_forward_dynamics"]["dtau"], nv) * M - MatrixX<double>::Identity(nv, nv))
+          .norm(),
+      1e-9);
+  for (const char* block : {"dq", "dv"})
+    EXPECT_EQ(out["d_forward_dynamics"][block].size(), static_cast<std::size_t>(nv));
 }
 
 }  // namespace

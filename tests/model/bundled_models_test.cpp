@@ -45,29 +45,44 @@ void expect_same_model(const Model<double>& bundled, const Model<double>& refere
     EXPECT_EQ(bundled.parents[i], reference.parents[i]) << body;
     EXPECT_EQ(bundled.joint_types[i], reference.joint_types[i]) << body;
     EXPECT_LT((bundled.joint_axes[i] - reference.joint_axes[i]).norm(), 1e-12) << body;
-    EXPECT_LT((bundled.joint_placements[i].translation - reference.joint_placements[i].translation).norm(), 1e-12)
+    EXPECT_LT((bundled.joint_placements[i].translation - reference.joint_placements[i].translation)
+                  .norm(),
+              1e-12)
         << body;
-    EXPECT_LT((bundled.joint_placements[i].rotation - reference.joint_placements[i].rotation).norm(), 1e-12) << body;
+    EXPECT_LT(
+        (bundled.joint_placements[i].rotation - reference.joint_placements[i].rotation).norm(),
+        1e-12)
+        << body;
     EXPECT_NEAR(bundled.inertias[i].mass, reference.inertias[i].mass, 1e-12) << body;
     EXPECT_LT((bundled.inertias[i].com - reference.inertias[i].com).norm(), 1e-12) << body;
-    EXPECT_LT((bundled.inertias[i].inertia_about_com - reference.inertias[i].inertia_about_com).norm(), 1e-12)
+    EXPECT_LT(
+        (bundled.inertias[i].inertia_about_com - reference.inertias[i].inertia_about_com).norm(),
+        1e-12)
         << body;
   }
   for (int k = 0; k < bundled.nq; ++k) {
-    expect_near(bundled.lower_position_limit[k], reference.lower_position_limit[k], "lower limit " + std::to_string(k));
-    expect_near(bundled.upper_position_limit[k], reference.upper_position_limit[k], "upper limit " + std::to_string(k));
+    expect_near(bundled.lower_position_limit[k], reference.lower_position_limit[k],
+                "lower limit " + std::to_string(k));
+    expect_near(bundled.upper_position_limit[k], reference.upper_position_limit[k],
+                "upper limit " + std::to_string(k));
   }
   for (int k = 0; k < bundled.nv; ++k) {
-    expect_near(bundled.velocity_limit[k], reference.velocity_limit[k], "velocity limit " + std::to_string(k));
-    expect_near(bundled.effort_limit[k], reference.effort_limit[k], "effort limit " + std::to_string(k));
+    expect_near(bundled.velocity_limit[k], reference.velocity_limit[k],
+                "velocity limit " + std::to_string(k));
+    expect_near(bundled.effort_limit[k], reference.effort_limit[k],
+                "effort limit " + std::to_string(k));
   }
   ASSERT_EQ(bundled.frames.size(), reference.frames.size());
   for (std::size_t f = 0; f < bundled.frames.size(); ++f) {
     EXPECT_EQ(bundled.frames[f].name, reference.frames[f].name);
     EXPECT_EQ(bundled.frames[f].body, reference.frames[f].body) << reference.frames[f].name;
-    EXPECT_LT((bundled.frames[f].placement.translation - reference.frames[f].placement.translation).norm(), 1e-12)
+    EXPECT_LT((bundled.frames[f].placement.translation - reference.frames[f].placement.translation)
+                  .norm(),
+              1e-12)
         << reference.frames[f].name;
-    EXPECT_LT((bundled.frames[f].placement.rotation - reference.frames[f].placement.rotation).norm(), 1e-12)
+    EXPECT_LT(
+        (bundled.frames[f].placement.rotation - reference.frames[f].placement.rotation).norm(),
+        1e-12)
         << reference.frames[f].name;
   }
 }
@@ -96,14 +111,16 @@ TEST_P(BundledModels, MatchTheReferenceFiles) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, BundledModels,
-                         ::testing::Values(BundledCase{"iiwa14", "iiwa14/iiwa14.urdf", ""},
-                                           BundledCase{"anymal_b", "anymal_b/anymal.urdf", "anymal_b/anymal.srdf"},
-                                           BundledCase{"talos", "talos/talos_reduced.urdf", "talos/talos.srdf"}),
-                         [](const auto& info) { return info.param.robot; });
+INSTANTIATE_TEST_SUITE_P(
+    Robots, BundledModels,
+    ::testing::Values(BundledCase{"iiwa14", "iiwa14/iiwa14.urdf", ""},
+                      BundledCase{"anymal_b", "anymal_b/anymal.urdf", "anymal_b/anymal.srdf"},
+                      BundledCase{"talos", "talos/talos_reduced.urdf", "talos/talos.srdf"}),
+    [](const auto& info) { return info.param.robot; });
 
 TEST(BundledModels, HaveThePaperDegreesOfFreedom) {
-  const Robot iiwa = load_robot("iiwa14"), anymal = load_robot("anymal_b"), talos = load_robot("talos");
+  const Robot iiwa = load_robot("iiwa14"), anymal = load_robot("anymal_b"),
+              talos = load_robot("talos");
   EXPECT_FALSE(iiwa.model.floating_base);
   EXPECT_EQ(iiwa.model.nv, 7);
   EXPECT_TRUE(anymal.model.floating_base);
@@ -113,8 +130,10 @@ TEST(BundledModels, HaveThePaperDegreesOfFreedom) {
   EXPECT_TRUE(talos.model.floating_base);
   EXPECT_EQ(talos.model.num_actuated(), 27);
   EXPECT_TRUE(talos.reference_configurations.count("half_sitting"));
-  for (const char* frame : {"left_sole_link", "right_sole_link"}) EXPECT_TRUE(talos.model.has_frame(frame));
-  for (const char* frame : {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"}) EXPECT_TRUE(anymal.model.has_frame(frame));
+  for (const char* frame : {"left_sole_link", "right_sole_link"})
+    EXPECT_TRUE(talos.model.has_frame(frame));
+  for (const char* frame : {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"})
+    EXPECT_TRUE(anymal.model.has_frame(frame));
   EXPECT_TRUE(iiwa.model.has_frame("iiwa_link_ee"));
 }
 

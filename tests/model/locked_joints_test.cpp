@@ -26,8 +26,10 @@ CoordinateMap map_coordinates(const Model<double>& full, const Model<double>& re
   CoordinateMap map;
   for (int i = 1; i < reduced.num_bodies(); ++i) {
     const int body = full.find_joint(reduced.joint_names[i]);
-    for (int k = 0; k < joint_nq(reduced.joint_types[i]); ++k) map.q.push_back(full.idx_q[body] + k);
-    for (int k = 0; k < joint_nv(reduced.joint_types[i]); ++k) map.v.push_back(full.idx_v[body] + k);
+    for (int k = 0; k < joint_nq(reduced.joint_types[i]); ++k)
+      map.q.push_back(full.idx_q[body] + k);
+    for (int k = 0; k < joint_nv(reduced.joint_types[i]); ++k)
+      map.v.push_back(full.idx_v[body] + k);
   }
   return map;
 }
@@ -39,8 +41,10 @@ void expect_same_dynamics(const LockCase& c) {
   std::mt19937 rng(51);
   for (int trial = 0; trial < 5; ++trial) {
     const auto s = test::random_state(c.reduced, rng);
-    VectorX<double> q = VectorX<double>::Zero(c.full.nq), v = VectorX<double>::Zero(c.full.nv), a = v;
-    for (const auto& [joint, value] : c.reduced.locked_joints) q[c.full.idx_q[c.full.find_joint(joint)]] = value;
+    VectorX<double> q = VectorX<double>::Zero(c.full.nq), v = VectorX<double>::Zero(c.full.nv),
+                    a = v;
+    for (const auto& [joint, value] : c.reduced.locked_joints)
+      q[c.full.idx_q[c.full.find_joint(joint)]] = value;
     for (int k = 0; k < c.reduced.nq; ++k) q[map.q[k]] = s.q[k];
     for (int k = 0; k < c.reduced.nv; ++k) {
       v[map.v[k]] = s.v[k];
@@ -67,7 +71,8 @@ void expect_same_dynamics(const LockCase& c) {
     for (int f = 0; f < static_cast<int>(c.full.frames.size()); ++f) {
       const int g = c.reduced.find_frame(c.full.frames[f].name);
       ASSERT_GE(g, 0) << c.full.frames[f].name;
-      const SE3<double> a_pose = frame_placement(c.full, full_data, f), b_pose = frame_placement(c.reduced, reduced_data, g);
+      const SE3<double> a_pose = frame_placement(c.full, full_data, f),
+                        b_pose = frame_placement(c.reduced, reduced_data, g);
       EXPECT_LT((a_pose.translation - b_pose.translation).norm(), 1e-12) << c.full.frames[f].name;
       EXPECT_LT((a_pose.rotation - b_pose.rotation).norm(), 1e-12) << c.full.frames[f].name;
     }
@@ -80,7 +85,8 @@ TEST(LockedJoints, TalosReducedModelEqualsFullModelAtTheLockedValues) {
   EXPECT_EQ(talos.model.locked_joints.size(), 5u);
   ModelOptions full_options;
   full_options.floating_base = true;
-  const Model<double> full = model_from_urdf_string(builtin_model_file("talos/talos.urdf"), full_options);
+  const Model<double> full =
+      model_from_urdf_string(builtin_model_file("talos/talos.urdf"), full_options);
   EXPECT_EQ(full.num_actuated(), 32);
   expect_same_dynamics({"talos", full, talos.model});
 }

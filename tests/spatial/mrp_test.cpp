@@ -48,8 +48,9 @@ TEST(Mrp, RateMatrixMatchesFiniteDifferencesOfTheRotation) {
     const Vector3<double> psi = random_mrp(rng);
     const Vector3<double> w(unit(rng), unit(rng), unit(rng));
     const Vector3<double> psi_dot = mrp_rate_matrix(psi) * w;
-    const Matrix3<double> R_dot =
-        (rotation_from_mrp<double>(psi + h * psi_dot) - rotation_from_mrp<double>(psi - h * psi_dot)) / (2 * h);
+    const Matrix3<double> R_dot = (rotation_from_mrp<double>(psi + h * psi_dot) -
+                                   rotation_from_mrp<double>(psi - h * psi_dot)) /
+                                  (2 * h);
     EXPECT_LT((R_dot - rotation_from_mrp(psi) * skew(w)).norm(), 1e-8) << "trial " << trial;
   }
 }

@@ -22,16 +22,17 @@ MatrixX<double> central_differences(const F& f, const VectorX<double>& x, double
 
 /// |analytic - reference| <= tolerance (1 + |reference|) (Frobenius norms), with both
 /// matrices printed on failure.
-inline ::testing::AssertionResult matches(const MatrixX<double>& analytic, const MatrixX<double>& reference,
-                                          double tolerance) {
+inline ::testing::AssertionResult matches(const MatrixX<double>& analytic,
+                                          const MatrixX<double>& reference, double tolerance) {
   if (analytic.rows() != reference.rows() || analytic.cols() != reference.cols())
-    return ::testing::AssertionFailure() << "sizes differ: " << analytic.rows() << "x" << analytic.cols() << " vs "
-                                         << reference.rows() << "x" << reference.cols();
+    return ::testing::AssertionFailure()
+           << "sizes differ: " << analytic.rows() << "x" << analytic.cols() << " vs "
+           << reference.rows() << "x" << reference.cols();
   const double error = (analytic - reference).norm(), scale = 1 + reference.norm();
   if (error <= tolerance * scale) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "error " << error << " > " << tolerance << " * " << scale
-                                       << "\nanalytic - reference:\n"
-                                       << (analytic - reference);
+  return ::testing::AssertionFailure()
+         << "error " << error << " > " << tolerance << " * " << scale << "\nanalytic - reference:\n"
+         << (analytic - reference);
 }
 
 }  // namespace torq::test

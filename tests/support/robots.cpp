@@ -24,10 +24,11 @@ std::string random_tree_urdf(int links, unsigned seed) {
     // A random positive-definite inertia satisfying the triangle inequality: a box of random
     // sides, rotated by a random rpy, offset by a random centre of mass.
     const double m = positive(rng) * 2, a = positive(rng), b = positive(rng), c = positive(rng);
-    out << "<inertial><origin xyz=\"" << 0.1 * unit(rng) << " " << 0.1 * unit(rng) << " " << 0.1 * unit(rng)
-        << "\" rpy=\"" << unit(rng) << " " << unit(rng) << " " << unit(rng) << "\"/><mass value=\"" << m
-        << "\"/><inertia ixx=\"" << m * (b * b + c * c) / 12 << "\" ixy=\"0\" ixz=\"0\" iyy=\""
-        << m * (a * a + c * c) / 12 << "\" iyz=\"0\" izz=\"" << m * (a * a + b * b) / 12 << "\"/></inertial>";
+    out << "<inertial><origin xyz=\"" << 0.1 * unit(rng) << " " << 0.1 * unit(rng) << " "
+        << 0.1 * unit(rng) << "\" rpy=\"" << unit(rng) << " " << unit(rng) << " " << unit(rng)
+        << "\"/><mass value=\"" << m << "\"/><inertia ixx=\"" << m * (b * b + c * c) / 12
+        << "\" ixy=\"0\" ixz=\"0\" iyy=\"" << m * (a * a + c * c) / 12 << "\" iyz=\"0\" izz=\""
+        << m * (a * a + b * b) / 12 << "\"/></inertial>";
   };
   urdf << "<robot name=\"random_tree_" << seed << "\">\n<link name=\"link0\">";
   inertial(urdf);
@@ -39,10 +40,11 @@ std::string random_tree_urdf(int links, unsigned seed) {
     const char* type = types[i <= 4 ? i - 1 : std::uniform_int_distribution<int>(0, 3)(rng)];
     urdf << "<link name=\"link" << i << "\">";
     inertial(urdf);
-    urdf << "</link>\n<joint name=\"joint" << i << "\" type=\"" << type << "\"><parent link=\"link" << parent
-         << "\"/><child link=\"link" << i << "\"/><origin xyz=\"" << 0.3 * unit(rng) << " " << 0.3 * unit(rng)
-         << " " << 0.3 * unit(rng) << "\" rpy=\"" << unit(rng) << " " << unit(rng) << " " << unit(rng)
-         << "\"/><axis xyz=\"" << unit(rng) << " " << unit(rng) << " " << unit(rng) << "\"/>"
+    urdf << "</link>\n<joint name=\"joint" << i << "\" type=\"" << type << "\"><parent link=\"link"
+         << parent << "\"/><child link=\"link" << i << "\"/><origin xyz=\"" << 0.3 * unit(rng)
+         << " " << 0.3 * unit(rng) << " " << 0.3 * unit(rng) << "\" rpy=\"" << unit(rng) << " "
+         << unit(rng) << " " << unit(rng) << "\"/><axis xyz=\"" << unit(rng) << " " << unit(rng)
+         << " " << unit(rng) << "\"/>"
          << "<limit lower=\"-2\" upper=\"2\" effort=\"50\" velocity=\"5\"/></joint>\n";
     if (i % 3 == 0) {
       // A frame-only link (no inertial) on a fixed joint, as URDFs use for tool frames.

@@ -10,12 +10,14 @@ namespace torq {
 
 /// qdot = G(q) v.
 template <typename S>
-VectorX<S> configuration_rate(const Model<S>& model, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v) {
+VectorX<S> configuration_rate(const Model<S>& model, const ConstVectorRef<S>& q,
+                              const ConstVectorRef<S>& v) {
   check_size(q.size(), model.nq, "q");
   check_size(v.size(), model.nv, "v");
   VectorX<S> qdot = v;
   if (model.floating_base)
-    qdot.template segment<3>(3) = mrp_rate_matrix<S>(q.template segment<3>(3)) * v.template segment<3>(3);
+    qdot.template segment<3>(3) =
+        mrp_rate_matrix<S>(q.template segment<3>(3)) * v.template segment<3>(3);
   return qdot;
 }
 
@@ -24,14 +26,16 @@ template <typename S>
 MatrixX<S> configuration_rate_matrix(const Model<S>& model, const ConstVectorRef<S>& q) {
   check_size(q.size(), model.nq, "q");
   MatrixX<S> G = MatrixX<S>::Identity(model.nq, model.nv);
-  if (model.floating_base) G.template block<3, 3>(3, 3) = mrp_rate_matrix<S>(q.template segment<3>(3));
+  if (model.floating_base)
+    G.template block<3, 3>(3, 3) = mrp_rate_matrix<S>(q.template segment<3>(3));
   return G;
 }
 
 /// d(G(q) v)/dq (nq x nq): nonzero only in the MRP block, where
 /// d(E(psi) w)/dpsi = 1/2 (-w psi^T - [w]x + (psi . w) I + psi w^T). d(G(q) v)/dv = G(q).
 template <typename S>
-MatrixX<S> configuration_rate_derivative(const Model<S>& model, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v) {
+MatrixX<S> configuration_rate_derivative(const Model<S>& model, const ConstVectorRef<S>& q,
+                                         const ConstVectorRef<S>& v) {
   check_size(q.size(), model.nq, "q");
   check_size(v.size(), model.nv, "v");
   MatrixX<S> D = MatrixX<S>::Zero(model.nq, model.nq);
@@ -46,13 +50,15 @@ MatrixX<S> configuration_rate_derivative(const Model<S>& model, const ConstVecto
 
 /// q + h G(q) v.
 template <typename S>
-VectorX<S> integrate(const Model<S>& model, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v, const S& h) {
+VectorX<S> integrate(const Model<S>& model, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v,
+                     const S& h) {
   return q + h * configuration_rate(model, q, v);
 }
 
 /// Generalized forces from actuated joint torques: S^T tau (zeros on the floating base).
 template <typename S>
-VectorX<S> generalized_force_from_actuation(const Model<S>& model, const ConstVectorRef<S>& tau_actuated) {
+VectorX<S> generalized_force_from_actuation(const Model<S>& model,
+                                            const ConstVectorRef<S>& tau_actuated) {
   check_size(tau_actuated.size(), model.num_actuated(), "tau (actuated joints)");
   VectorX<S> tau = VectorX<S>::Zero(model.nv);
   tau.tail(model.num_actuated()) = tau_actuated;

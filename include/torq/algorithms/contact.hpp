@@ -38,8 +38,9 @@ void set_contact_wrenches(const Model<S>& model, Data<S>& data, ContactList cont
     Force<S> wrench;
     if (contact.type == ContactType::Point) {
       const Vector3<S> f_world = lambda.template segment<3>(k);
-      wrench.linear = frame.body > 0 ? Vector3<S>(data.oMi[frame.body].rotation.transpose() * f_world)
-                                     : f_world;
+      wrench.linear = frame.body > 0
+                          ? Vector3<S>(data.oMi[frame.body].rotation.transpose() * f_world)
+                          : f_world;
       wrench.angular = frame.placement.translation.cross(wrench.linear);
     } else {
       const Force<S> in_frame(lambda.template segment<3>(k), lambda.template segment<3>(k + 3));

@@ -11,40 +11,57 @@
 namespace torq {
 
 enum class DerivativeRoutine {
-  InverseDynamics,           // inverse_dynamics_derivatives + contact_jacobian_transpose
-  ForwardDynamics,           // forward_dynamics_derivatives + forward_dynamics_contact_derivative
-  FramePosition,             // frame_position_derivative
-  FrameOrientationError,     // frame_orientation_error_derivative
-  ConfigurationRate,         // configuration_rate_derivative, configuration_rate_matrix
-  InverseDynamicsHessian,    // SecondOrderDerivatives::inverse_dynamics_hessian
-  ForwardDynamicsHessian,    // SecondOrderDerivatives::forward_dynamics_hessian
-  FramePositionHessian,      // SecondOrderDerivatives::frame_position_hessian
+  InverseDynamics,         // inverse_dynamics_derivatives + contact_jacobian_transpose
+  ForwardDynamics,         // forward_dynamics_derivatives + forward_dynamics_contact_derivative
+  FramePosition,           // frame_position_derivative
+  FrameOrientationError,   // frame_orientation_error_derivative
+  ConfigurationRate,       // configuration_rate_derivative, configuration_rate_matrix
+  InverseDynamicsHessian,  // SecondOrderDerivatives::inverse_dynamics_hessian
+  ForwardDynamicsHessian,  // SecondOrderDerivatives::forward_dynamics_hessian
+  FramePositionHessian,    // SecondOrderDerivatives::frame_position_hessian
   FrameOrientationErrorHessian,  // SecondOrderDerivatives::frame_orientation_error_hessian
-  ConfigurationRateHessian,  // SecondOrderDerivatives::configuration_rate_hessian
+  ConfigurationRateHessian,      // SecondOrderDerivatives::configuration_rate_hessian
   Count,
 };
 
-inline constexpr std::array<DerivativeRoutine, static_cast<int>(DerivativeRoutine::Count)> kDerivativeRoutines = {
-    DerivativeRoutine::InverseDynamics,        DerivativeRoutine::ForwardDynamics,
-    DerivativeRoutine::FramePosition,          DerivativeRoutine::FrameOrientationError,
-    DerivativeRoutine::ConfigurationRate,      DerivativeRoutine::InverseDynamicsHessian,
-    DerivativeRoutine::ForwardDynamicsHessian, DerivativeRoutine::FramePositionHessian,
-    DerivativeRoutine::FrameOrientationErrorHessian, DerivativeRoutine::ConfigurationRateHessian,
+inline constexpr std::array<DerivativeRoutine, static_cast<int>(DerivativeRoutine::Count)>
+    kDerivativeRoutines = {
+        DerivativeRoutine::InverseDynamics,
+        DerivativeRoutine::ForwardDynamics,
+        DerivativeRoutine::FramePosition,
+        DerivativeRoutine::FrameOrientationError,
+        DerivativeRoutine::ConfigurationRate,
+        DerivativeRoutine::InverseDynamicsHessian,
+        DerivativeRoutine::ForwardDynamicsHessian,
+        DerivativeRoutine::FramePositionHessian,
+        DerivativeRoutine::FrameOrientationErrorHessian,
+        DerivativeRoutine::ConfigurationRateHessian,
 };
 
 constexpr std::string_view derivative_routine_name(DerivativeRoutine routine) {
   switch (routine) {
-    case DerivativeRoutine::InverseDynamics: return "inverse_dynamics";
-    case DerivativeRoutine::ForwardDynamics: return "forward_dynamics";
-    case DerivativeRoutine::FramePosition: return "frame_position";
-    case DerivativeRoutine::FrameOrientationError: return "frame_orientation_error";
-    case DerivativeRoutine::ConfigurationRate: return "configuration_rate";
-    case DerivativeRoutine::InverseDynamicsHessian: return "inverse_dynamics_hessian";
-    case DerivativeRoutine::ForwardDynamicsHessian: return "forward_dynamics_hessian";
-    case DerivativeRoutine::FramePositionHessian: return "frame_position_hessian";
-    case DerivativeRoutine::FrameOrientationErrorHessian: return "frame_orientation_error_hessian";
-    case DerivativeRoutine::ConfigurationRateHessian: return "configuration_rate_hessian";
-    case DerivativeRoutine::Count: break;
+    case DerivativeRoutine::InverseDynamics:
+      return "inverse_dynamics";
+    case DerivativeRoutine::ForwardDynamics:
+      return "forward_dynamics";
+    case DerivativeRoutine::FramePosition:
+      return "frame_position";
+    case DerivativeRoutine::FrameOrientationError:
+      return "frame_orientation_error";
+    case DerivativeRoutine::ConfigurationRate:
+      return "configuration_rate";
+    case DerivativeRoutine::InverseDynamicsHessian:
+      return "inverse_dynamics_hessian";
+    case DerivativeRoutine::ForwardDynamicsHessian:
+      return "forward_dynamics_hessian";
+    case DerivativeRoutine::FramePositionHessian:
+      return "frame_position_hessian";
+    case DerivativeRoutine::FrameOrientationErrorHessian:
+      return "frame_orientation_error_hessian";
+    case DerivativeRoutine::ConfigurationRateHessian:
+      return "configuration_rate_hessian";
+    case DerivativeRoutine::Count:
+      break;
   }
   return "unknown";
 }

@@ -11,7 +11,8 @@ S kinetic_energy(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& 
                  const ConstVectorRef<S>& v) {
   detail::propagate_kinematics(model, data, q, v);
   S energy(0);
-  for (int i = 1; i < model.num_bodies(); ++i) energy += model.inertias[i].kinetic_energy(data.v[i]);
+  for (int i = 1; i < model.num_bodies(); ++i)
+    energy += model.inertias[i].kinetic_energy(data.v[i]);
   data.kinetic_energy = energy;
   return energy;
 }
@@ -22,8 +23,8 @@ S potential_energy(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>
   forward_kinematics(model, data, q);
   S energy(0);
   for (int i = 1; i < model.num_bodies(); ++i)
-    energy -= model.inertias[i].mass *
-              model.gravity.linear.dot(data.oMi[i].act(model.inertias[i].com));
+    energy -=
+        model.inertias[i].mass * model.gravity.linear.dot(data.oMi[i].act(model.inertias[i].com));
   data.potential_energy = energy;
   return energy;
 }

@@ -37,7 +37,8 @@ const VectorX<S>& forward_dynamics(const Model<S>& model, Data<S>& data, const C
       const Matrix6<S> Sm = detail::floating_base_subspace(data.oMi[i].rotation);
       base_U = IA * Sm;
       base_D = Sm.transpose() * base_U;
-      base_u = tau.template segment<6>(iv) - detail::floating_base_project(data.oMi[i].rotation, pA);
+      base_u =
+          tau.template segment<6>(iv) - detail::floating_base_project(data.oMi[i].rotation, pA);
       continue;
     }
     const Vector3<S>& axis = model.joint_axes[i];
@@ -47,14 +48,13 @@ const VectorX<S>& forward_dynamics(const Model<S>& model, Data<S>& data, const C
     else
       U.noalias() = IA.template leftCols<3>() * axis;
     const S D = model.joint_types[i] == JointType::Revolute ? axis.dot(U.template tail<3>())
-                                                             : axis.dot(U.template head<3>());
+                                                            : axis.dot(U.template head<3>());
     data.D_inv[i] = S(1) / D;
     data.u[i] = tau[iv] - detail::one_dof_project(model.joint_types[i], axis, pA);
     const int p = model.parents[i];
     if (p > 0) {
       const Matrix6<S> Ia = IA - data.D_inv[i] * U * U.transpose();
-      const Vector6<S> pa =
-          pA.vector() + Ia * data.c[i].vector() + U * (data.D_inv[i] * data.u[i]);
+      const Vector6<S> pa = pA.vector() + Ia * data.c[i].vector() + U * (data.D_inv[i] * data.u[i]);
       data.articulated_inertia[p] += transform_inertia_matrix(data.liMi[i], Ia);
       data.articulated_bias[p] += data.liMi[i].act(Force<S>::FromVector(pa));
     }
@@ -70,7 +70,8 @@ const VectorX<S>& forward_dynamics(const Model<S>& model, Data<S>& data, const C
     if (model.joint_types[i] == JointType::FloatingBaseMRP) {
       const Vector6<S> ddq_base = base_D.llt().solve(base_u - base_U.transpose() * a);
       data.ddq.template segment<6>(iv) = ddq_base;
-      data.a[i] = Motion<S>::FromVector(a + detail::floating_base_subspace(data.oMi[i].rotation) * ddq_base);
+      data.a[i] = Motion<S>::FromVector(a + detail::floating_base_subspace(data.oMi[i].rotation) *
+                                                ddq_base);
     } else {
       const S ddq = data.D_inv[i] * (data.u[i] - data.U[i].dot(a));
       data.ddq[iv] = ddq;
@@ -88,9 +89,12 @@ const VectorX<S>& forward_dynamics(const Model<S>& model, Data<S>& data, const C
   return forward_dynamics(model, data, q, v, tau, ContactList{}, VectorX<S>());
 }
 
-extern template const VectorX<double>& forward_dynamics<double>(
-    const Model<double>&, Data<double>&, const ConstVectorRef<double>&, const ConstVectorRef<double>&,
-    const ConstVectorRef<double>&, ContactList, const ConstVectorRef<double>&);
+extern template const VectorX<double>& forward_dynamics<double>(const Model<double>&, Data<double>&,
+                                                                const ConstVectorRef<double>&,
+                                                                const ConstVectorRef<double>&,
+                                                                const ConstVectorRef<double>&,
+                                                                ContactList,
+                                                                const ConstVectorRef<double>&);
 extern template const VectorX<double>& forward_dynamics<double>(const Model<double>&, Data<double>&,
                                                                 const ConstVectorRef<double>&,
                                                                 const ConstVectorRef<double>&,

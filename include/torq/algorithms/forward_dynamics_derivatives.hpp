@@ -15,8 +15,8 @@ namespace torq {
 /// forward_dynamics_contact_derivative.
 template <typename S>
 void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
-                                  const ConstVectorRef<S>& v, const ConstVectorRef<S>& tau, ContactList contacts,
-                                  const ConstVectorRef<S>& lambda) {
+                                  const ConstVectorRef<S>& v, const ConstVectorRef<S>& tau,
+                                  ContactList contacts, const ConstVectorRef<S>& lambda) {
   forward_dynamics(model, data, q, v, tau, contacts, lambda);
   inverse_dynamics_derivatives(model, data, q, v, data.ddq, contacts, lambda);
   data.mass_matrix_cholesky.compute(data.mass_matrix);
@@ -30,7 +30,8 @@ void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
 
 /// dFD/dlambda = M^-1 J_c^T (nv x dim lambda), after forward_dynamics_derivatives.
 template <typename S, typename Derived>
-void forward_dynamics_contact_derivative(const Model<S>& model, const Data<S>& data, ContactList contacts,
+void forward_dynamics_contact_derivative(const Model<S>& model, const Data<S>& data,
+                                         ContactList contacts,
                                          const Eigen::MatrixBase<Derived>& out) {
   auto& result = const_cast<Eigen::MatrixBase<Derived>&>(out);
   contact_jacobian_transpose(model, data, contacts, result);
@@ -38,8 +39,10 @@ void forward_dynamics_contact_derivative(const Model<S>& model, const Data<S>& d
 }
 
 extern template void forward_dynamics_derivatives<double>(const Model<double>&, Data<double>&,
-                                                          const ConstVectorRef<double>&, const ConstVectorRef<double>&,
-                                                          const ConstVectorRef<double>&, ContactList,
+                                                          const ConstVectorRef<double>&,
+                                                          const ConstVectorRef<double>&,
+                                                          const ConstVectorRef<double>&,
+                                                          ContactList,
                                                           const ConstVectorRef<double>&);
 
 }  // namespace torq

@@ -29,9 +29,11 @@ template <typename S>
 Vector3<S> rotation_log_vector(const Matrix3<S>& R) {
   using std::acos;
   using std::sin;
-  const Vector3<S> axis_sin(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));  // 2 sin(theta) e
+  const Vector3<S> axis_sin(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0),
+                            R(1, 0) - R(0, 1));  // 2 sin(theta) e
   const S cos_theta = (R.trace() - S(1)) / S(2);
-  if (cos_theta > S(1) - S(1e-10)) return axis_sin / S(2) * (S(1) + (S(1) - cos_theta) / S(3));  // theta -> 0
+  if (cos_theta > S(1) - S(1e-10))
+    return axis_sin / S(2) * (S(1) + (S(1) - cos_theta) / S(3));  // theta -> 0
   const S theta = acos(cos_theta < S(-1) ? S(-1) : cos_theta);
   return axis_sin * (theta / (S(2) * sin(theta)));
 }
@@ -58,7 +60,8 @@ Matrix3<S> rotation_log_jacobian(const Vector3<S>& e) {
 /// World position of a frame and its derivative with respect to q (3 x nq). Call
 /// compute_joint_jacobians(model, data, q) first; J6 is 6 x nv work space.
 template <typename S, typename DerivedJ, typename DerivedOut>
-Vector3<S> frame_position_derivative(const Model<S>& model, const Data<S>& data, const ConstVectorRef<S>& q, int frame,
+Vector3<S> frame_position_derivative(const Model<S>& model, const Data<S>& data,
+                                     const ConstVectorRef<S>& q, int frame,
                                      const Eigen::MatrixBase<DerivedJ>& J6_work,
                                      const Eigen::MatrixBase<DerivedOut>& dp_dq_out) {
   auto& J6 = const_cast<Eigen::MatrixBase<DerivedJ>&>(J6_work);
@@ -72,14 +75,16 @@ Vector3<S> frame_position_derivative(const Model<S>& model, const Data<S>& data,
 /// Orientation error e = log(R_ref^T R(q)) of a frame and its derivative with respect to q
 /// (3 x nq). Call compute_joint_jacobians(model, data, q) first; J6 is 6 x nv work space.
 template <typename S, typename DerivedJ, typename DerivedOut>
-Vector3<S> frame_orientation_error_derivative(const Model<S>& model, const Data<S>& data, const ConstVectorRef<S>& q,
-                                              int frame, const Matrix3<S>& reference_rotation,
+Vector3<S> frame_orientation_error_derivative(const Model<S>& model, const Data<S>& data,
+                                              const ConstVectorRef<S>& q, int frame,
+                                              const Matrix3<S>& reference_rotation,
                                               const Eigen::MatrixBase<DerivedJ>& J6_work,
                                               const Eigen::MatrixBase<DerivedOut>& de_dq_out) {
   auto& J6 = const_cast<Eigen::MatrixBase<DerivedJ>&>(J6_work);
   auto& de_dq = const_cast<Eigen::MatrixBase<DerivedOut>&>(de_dq_out);
   frame_jacobian(model, data, frame, ReferenceFrame::Local, J6);
-  const Vector3<S> e = rotation_log_vector<S>(reference_rotation.transpose() * frame_placement(model, data, frame).rotation);
+  const Vector3<S> e = rotation_log_vector<S>(reference_rotation.transpose() *
+                                              frame_placement(model, data, frame).rotation);
   de_dq = rotation_log_jacobian(e) * J6.template bottomRows<3>();
   tangent_to_configuration_derivative(model, q, de_dq);
   return e;

@@ -15,7 +15,8 @@ void accumulate_joint_forces(const Model<S>& model, Data<S>& data) {
   for (int i = model.num_bodies() - 1; i >= 1; --i) {
     const int iv = model.idx_v[i];
     if (model.joint_types[i] == JointType::FloatingBaseMRP)
-      data.tau.template segment<6>(iv) = detail::floating_base_project(data.oMi[i].rotation, data.f[i]);
+      data.tau.template segment<6>(iv) =
+          detail::floating_base_project(data.oMi[i].rotation, data.f[i]);
     else
       data.tau[iv] = detail::one_dof_project(model.joint_types[i], model.joint_axes[i], data.f[i]);
     const int p = model.parents[i];
@@ -38,9 +39,11 @@ const VectorX<S>& inverse_dynamics(const Model<S>& model, Data<S>& data, const C
     const int iv = model.idx_v[i];
     Motion<S> joint_acceleration;
     if (model.joint_types[i] == JointType::FloatingBaseMRP)
-      joint_acceleration = detail::floating_base_twist(data.oMi[i].rotation, a.template segment<6>(iv));
+      joint_acceleration =
+          detail::floating_base_twist(data.oMi[i].rotation, a.template segment<6>(iv));
     else
-      joint_acceleration = one_dof_motion_subspace(model.joint_types[i], model.joint_axes[i]) * a[iv];
+      joint_acceleration =
+          one_dof_motion_subspace(model.joint_types[i], model.joint_axes[i]) * a[iv];
     const Motion<S>& parent_acceleration = p > 0 ? data.a[p] : world_acceleration;
     data.a[i] = data.liMi[i].act_inverse(parent_acceleration) + joint_acceleration + data.c[i];
     const Inertia<S>& I = model.inertias[i];
@@ -61,8 +64,8 @@ const VectorX<S>& inverse_dynamics(const Model<S>& model, Data<S>& data, const C
 /// h(q, v) = C(q, v) v + g(q), the generalized forces at zero acceleration. Result in
 /// data.nonlinear_effects.
 template <typename S>
-const VectorX<S>& nonlinear_effects(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
-                                    const ConstVectorRef<S>& v) {
+const VectorX<S>& nonlinear_effects(const Model<S>& model, Data<S>& data,
+                                    const ConstVectorRef<S>& q, const ConstVectorRef<S>& v) {
   data.nonlinear_effects = inverse_dynamics(model, data, q, v, data.zeros);
   return data.nonlinear_effects;
 }
@@ -74,14 +77,18 @@ const VectorX<S>& gravity_terms(const Model<S>& model, Data<S>& data, const Cons
   return data.gravity_torque;
 }
 
-extern template const VectorX<double>& inverse_dynamics<double>(
-    const Model<double>&, Data<double>&, const ConstVectorRef<double>&, const ConstVectorRef<double>&,
-    const ConstVectorRef<double>&, ContactList, const ConstVectorRef<double>&);
+extern template const VectorX<double>& inverse_dynamics<double>(const Model<double>&, Data<double>&,
+                                                                const ConstVectorRef<double>&,
+                                                                const ConstVectorRef<double>&,
+                                                                const ConstVectorRef<double>&,
+                                                                ContactList,
+                                                                const ConstVectorRef<double>&);
 extern template const VectorX<double>& inverse_dynamics<double>(const Model<double>&, Data<double>&,
                                                                 const ConstVectorRef<double>&,
                                                                 const ConstVectorRef<double>&,
                                                                 const ConstVectorRef<double>&);
-extern template const VectorX<double>& nonlinear_effects<double>(const Model<double>&, Data<double>&,
+extern template const VectorX<double>& nonlinear_effects<double>(const Model<double>&,
+                                                                 Data<double>&,
                                                                  const ConstVectorRef<double>&,
                                                                  const ConstVectorRef<double>&);
 extern template const VectorX<double>& gravity_terms<double>(const Model<double>&, Data<double>&,

@@ -63,8 +63,8 @@ DofKind dof_kind(const Model<S>& model, const Data<S>& data, int dof) {
 /// (contact_jacobian_transpose below).
 template <typename S>
 void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
-                                  const ConstVectorRef<S>& v, const ConstVectorRef<S>& a, ContactList contacts,
-                                  const ConstVectorRef<S>& lambda) {
+                                  const ConstVectorRef<S>& v, const ConstVectorRef<S>& a,
+                                  ContactList contacts, const ConstVectorRef<S>& lambda) {
   using detail::DofKind;
   inverse_dynamics(model, data, q, v, a, contacts, lambda);
   compute_joint_jacobians(model, data, q);
@@ -175,9 +175,11 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
       if (!in_subtree && !ancestor) continue;
       // A base rotation does not move the base translation columns.
       const bool transported =
-          in_subtree && !(kind_j == DofKind::BaseRotation && detail::dof_kind(model, data, i) == DofKind::BaseTranslation);
+          in_subtree && !(kind_j == DofKind::BaseRotation &&
+                          detail::dof_kind(model, data, i) == DofKind::BaseTranslation);
       if (transported)
-        data.dtau_dq(i, j) = -IcS.col(i).dot(W.col(j)) - BcTS.col(i).dot(U.col(j)) + CcTS.col(i).dot(Sw.col(j));
+        data.dtau_dq(i, j) =
+            -IcS.col(i).dot(W.col(j)) - BcTS.col(i).dot(U.col(j)) + CcTS.col(i).dot(Sw.col(j));
       else
         data.dtau_dq(i, j) = Sw.col(i).dot(Gq.col(j));
       if (in_subtree)
@@ -193,9 +195,9 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
   tangent_to_configuration_derivative(model, q, data.dtau_dq);
 }
 
-/// J_c^T (nv x dim lambda), so that dtau/dlambda = -J_c^T: the point-contact rows of the world-aligned
-/// frame Jacobians, the surface-contact rows of the local ones. Call compute_joint_jacobians
-/// first.
+/// J_c^T (nv x dim lambda), so that dtau/dlambda = -J_c^T: the point-contact rows of the
+/// world-aligned frame Jacobians, the surface-contact rows of the local ones. Call
+/// compute_joint_jacobians first.
 template <typename S, typename Derived>
 void contact_jacobian_transpose(const Model<S>& model, const Data<S>& data, ContactList contacts,
                                 const Eigen::MatrixBase<Derived>& out) {
@@ -216,8 +218,10 @@ void contact_jacobian_transpose(const Model<S>& model, const Data<S>& data, Cont
 }
 
 extern template void inverse_dynamics_derivatives<double>(const Model<double>&, Data<double>&,
-                                                          const ConstVectorRef<double>&, const ConstVectorRef<double>&,
-                                                          const ConstVectorRef<double>&, ContactList,
+                                                          const ConstVectorRef<double>&,
+                                                          const ConstVectorRef<double>&,
+                                                          const ConstVectorRef<double>&,
+                                                          ContactList,
                                                           const ConstVectorRef<double>&);
 
 }  // namespace torq

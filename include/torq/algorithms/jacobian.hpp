@@ -5,8 +5,8 @@
 namespace torq {
 
 enum class ReferenceFrame {
-  Local,               // velocity of the frame origin, in frame axes
-  LocalWorldAligned,   // velocity of the frame origin, in world axes
+  Local,              // velocity of the frame origin, in frame axes
+  LocalWorldAligned,  // velocity of the frame origin, in world axes
 };
 
 /// Fills data.oMi and data.joint_jacobian_world (the columns of every joint, as twists at

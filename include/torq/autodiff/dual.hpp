@@ -99,13 +99,19 @@ Dual<N> operator/(double b, const Dual<N>& a) {
 }
 
 // Comparisons look at values only: branches follow the value, as in the double code.
-#define TORQ_DUAL_COMPARISON(op)                                                        \
-  template <int N>                                                                      \
-  bool operator op(const Dual<N>& a, const Dual<N>& b) { return a.value op b.value; }   \
-  template <int N>                                                                      \
-  bool operator op(const Dual<N>& a, double b) { return a.value op b; }                 \
-  template <int N>                                                                      \
-  bool operator op(double a, const Dual<N>& b) { return a op b.value; }
+#define TORQ_DUAL_COMPARISON(op)                         \
+  template <int N>                                       \
+  bool operator op(const Dual<N>& a, const Dual<N>& b) { \
+    return a.value op b.value;                           \
+  }                                                      \
+  template <int N>                                       \
+  bool operator op(const Dual<N>& a, double b) {         \
+    return a.value op b;                                 \
+  }                                                      \
+  template <int N>                                       \
+  bool operator op(double a, const Dual<N>& b) {         \
+    return a op b.value;                                 \
+  }
 TORQ_DUAL_COMPARISON(<)
 TORQ_DUAL_COMPARISON(>)
 TORQ_DUAL_COMPARISON(<=)
@@ -143,7 +149,8 @@ bool isfinite(const Dual<N>& a) {
 /// A vector of duals seeded so that entry `first + k` has unit derivative along direction
 /// k (for k < count), and every other entry none.
 template <int N>
-Eigen::Matrix<Dual<N>, Eigen::Dynamic, 1> seed_directions(const Eigen::VectorXd& x, int first, int count) {
+Eigen::Matrix<Dual<N>, Eigen::Dynamic, 1> seed_directions(const Eigen::VectorXd& x, int first,
+                                                          int count) {
   Eigen::Matrix<Dual<N>, Eigen::Dynamic, 1> out(x.size());
   for (int i = 0; i < x.size(); ++i) {
     out[i] = Dual<N>(x[i]);

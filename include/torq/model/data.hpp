@@ -62,10 +62,11 @@ struct Data {
 
   // Inverse-dynamics derivatives (inverse_dynamics_derivatives.hpp): world-frame work space
   // and results with respect to (q, v), q with MRP for a floating base.
-  std::vector<Motion<S>> ov, oa;          // body velocities and accelerations, world
-  std::vector<Force<S>> of;               // body forces, then subtree sums, world
-  std::vector<Matrix6<S>> oI, oB, oC;     // inertia, velocity-coupling, contact terms; then subtree sums
-  Matrix6X<S> column_work[8];             // per-dof work vectors
+  std::vector<Motion<S>> ov, oa;  // body velocities and accelerations, world
+  std::vector<Force<S>> of;       // body forces, then subtree sums, world
+  std::vector<Matrix6<S>> oI, oB,
+      oC;                      // inertia, velocity-coupling, contact terms; then subtree sums
+  Matrix6X<S> column_work[8];  // per-dof work vectors
   MatrixX<S> dtau_dq, dtau_dv;
 
   // Forward-dynamics derivatives (forward_dynamics_derivatives.hpp).
@@ -112,7 +113,8 @@ Data<S>::Data(const Model<S>& model)
       ddq_dtau(MatrixX<S>::Zero(model.nv, model.nv)) {
   for (int i = model.num_bodies() - 1; i >= 0; --i) {
     subtree_end[i] = std::max(subtree_end[i], i);
-    if (i > 0) subtree_end[model.parents[i]] = std::max(subtree_end[model.parents[i]], subtree_end[i]);
+    if (i > 0)
+      subtree_end[model.parents[i]] = std::max(subtree_end[model.parents[i]], subtree_end[i]);
   }
   for (int i = 1; i < model.num_bodies(); ++i)
     for (int k = 0; k < joint_nv(model.joint_types[i]); ++k) dof_body[model.idx_v[i] + k] = i;

@@ -16,8 +16,8 @@ enum class FrameType {
 template <typename S>
 struct Frame {
   std::string name;
-  int body = 0;       // index of the body it is attached to (0 = world)
-  SE3<S> placement;   // bodyMframe
+  int body = 0;      // index of the body it is attached to (0 = world)
+  SE3<S> placement;  // bodyMframe
   FrameType type = FrameType::Body;
 
   template <typename T>

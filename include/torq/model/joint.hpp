@@ -21,9 +21,12 @@ constexpr int joint_nv(JointType type) { return type == JointType::FloatingBaseM
 
 inline std::string_view joint_type_name(JointType type) {
   switch (type) {
-    case JointType::Revolute: return "revolute";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::FloatingBaseMRP: return "floating_base_mrp";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::FloatingBaseMRP:
+      return "floating_base_mrp";
   }
   return "unknown";
 }

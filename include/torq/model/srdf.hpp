@@ -17,18 +17,19 @@ inline constexpr const char* kFloatingBaseJointName = "root_joint";
 
 /// One named reference pose (an SRDF <group_state>).
 struct ReferencePose {
-  JointValues joints;                      // one-DoF joints
+  JointValues joints;                         // one-DoF joints
   std::optional<SE3<double>> base_placement;  // worldMbase, if the pose gives "root_joint"
 };
 
 /// Every <group_state> of an SRDF document, by name. Throws InputError naming `source`.
 std::map<std::string, ReferencePose> read_srdf_poses(const std::string& srdf_xml,
-                                                    const std::string& source = "<string>");
+                                                     const std::string& source = "<string>");
 
 /// A configuration: the floating base (if any) at the origin with identity orientation, the
 /// joints named in `values` at their values, the others at zero. Names the model does not
 /// have as movable joints (locked joints, or joints of a larger robot) are ignored.
-VectorX<double> configuration_from_joint_values(const Model<double>& model, const JointValues& values);
+VectorX<double> configuration_from_joint_values(const Model<double>& model,
+                                                const JointValues& values);
 
 /// A configuration from a reference pose: as configuration_from_joint_values, with the
 /// floating base (if the model has one) at the pose's base placement when it gives one.

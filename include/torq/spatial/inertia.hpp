@@ -37,8 +37,7 @@ struct Inertia {
 
   /// This inertia (expressed in frame b) expressed in frame a, given aMb.
   Inertia transformed_by(const SE3<S>& aMb) const {
-    return {mass, aMb.act(com),
-            aMb.rotation * inertia_about_com * aMb.rotation.transpose()};
+    return {mass, aMb.act(com), aMb.rotation * inertia_about_com * aMb.rotation.transpose()};
   }
 
   /// The 6x6 matrix acting on [linear; angular] motion vectors.

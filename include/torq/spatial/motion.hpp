@@ -43,7 +43,9 @@ struct Motion {
     v << linear, angular;
     return v;
   }
-  static Motion FromVector(const Vector6<S>& v) { return {v.template head<3>(), v.template tail<3>()}; }
+  static Motion FromVector(const Vector6<S>& v) {
+    return {v.template head<3>(), v.template tail<3>()};
+  }
 };
 
 template <typename S>
@@ -75,7 +77,9 @@ struct Force {
     v << linear, angular;
     return v;
   }
-  static Force FromVector(const Vector6<S>& v) { return {v.template head<3>(), v.template tail<3>()}; }
+  static Force FromVector(const Vector6<S>& v) {
+    return {v.template head<3>(), v.template tail<3>()};
+  }
 };
 
 template <typename S>

@@ -68,5 +68,4 @@ void propagate_kinematics(const Model<S>& model, Data<S>& data, const ConstVecto
   }
 }
 
-
 }  // namespace torq::detail
