@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "torq/common/error.hpp"
+#include "torq/common/text_file.hpp"
 
 namespace torq::cli {
 
@@ -40,16 +41,6 @@ void JsonLocation::fail(const std::string& what) const {
 
 namespace {
 
-std::string read_text_file(const std::string& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error))
-    throw InputError(path + ": is a directory, not a JSON file");
-  std::ifstream file(path);
-  if (!file) throw InputError(path + ": cannot open the input file (missing or unreadable)");
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 /// nlohmann's messages start with "[json.exception.parse_error.101] ", which only helps
 /// someone reading its source.
@@ -93,7 +84,7 @@ class DuplicateKeyCheck {
 }  // namespace
 
 Json read_json_file(const std::string& path) {
-  const std::string text = read_text_file(path);
+  const std::string text = read_text_file(path, "JSON input");
   try {
     return Json::parse(text, DuplicateKeyCheck(path));
   } catch (const Json::exception& e) {

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "torq/common/error.hpp"
+#include "torq/common/text_file.hpp"
 
 namespace torq {
 namespace detail {
@@ -41,18 +42,6 @@ const std::vector<BuiltinRobot>& builtin_robots() {
   return robots;
 }
 
-std::string read_text_file(const std::string& path, const char* what) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error))
-    throw InputError(path + ": is a directory, not a " + std::string(what) + " file");
-  std::ifstream file(path);
-  if (!file)
-    throw InputError(path + ": cannot open the " + std::string(what) +
-                     " file (missing or unreadable)");
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "torq/common/error.hpp"
+#include "torq/common/text_file.hpp"
 
 namespace torq {
 namespace {
@@ -288,15 +289,7 @@ Model<double> model_from_urdf_string(const std::string& urdf_xml, const ModelOpt
 }
 
 Model<double> model_from_urdf_file(const std::string& path, const ModelOptions& options) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error))
-    throw InputError(path + ": is a directory, not a URDF file");
-  std::ifstream file(path);
-  if (!file) throw InputError(path + ": cannot open the URDF file (missing or unreadable)");
-  std::stringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw InputError(path + ": cannot read the URDF file");
-  return model_from_urdf_string(text.str(), options, path);
+  return model_from_urdf_string(read_text_file(path, "URDF"), options, path);
 }
 
 }  // namespace torq
