@@ -13,16 +13,6 @@ const MatrixX<S>& mass_matrix(const Model<S>& model, Data<S>& data, const ConstV
   for (int i = 1; i < nb; ++i) data.composite_inertia[i] = model.inertias[i];
   MatrixX<S>& M = data.mass_matrix;
 
-  // Projects a force at body j onto the velocity coordinates of joint j.
-  auto project = [&](int j, const Force<S>& F) -> Vector6<S> {
-    Vector6<S> out = Vector6<S>::Zero();
-    if (model.joint_types[j] == JointType::FloatingBaseMRP)
-      out = detail::floating_base_project(data.oMi[j].rotation, F);
-    else
-      out[0] = detail::one_dof_project(model.joint_types[j], model.joint_axes[j], F);
-    return out;
-  };
-
   for (int i = nb - 1; i >= 1; --i) {
     const Inertia<S>& Ic = data.composite_inertia[i];
     const int iv = model.idx_v[i];
@@ -32,15 +22,18 @@ const MatrixX<S>& mass_matrix(const Model<S>& model, Data<S>& data, const ConstV
       M.template block<6, 6>(iv, iv) = Sm.transpose() * Ic.matrix() * Sm;
     } else {
       Force<S> F = Ic * one_dof_motion_subspace(model.joint_types[i], model.joint_axes[i]);
-      M(iv, iv) = project(i, F)[0];
+      M(iv, iv) = detail::one_dof_project(model.joint_types[i], model.joint_axes[i], F);
       for (int j = i; model.parents[j] > 0;) {
         F = data.liMi[j].act(F);
         j = model.parents[j];
         const int jv = model.idx_v[j];
-        const Vector6<S> column = project(j, F);
-        const int nvj = joint_nv(model.joint_types[j]);
-        M.block(jv, iv, nvj, 1) = column.head(nvj);
-        M.block(iv, jv, 1, nvj) = column.head(nvj).transpose();
+        if (model.joint_types[j] == JointType::FloatingBaseMRP) {
+          const Vector6<S> column = detail::floating_base_project(data.oMi[j].rotation, F);
+          M.template block<6, 1>(jv, iv) = column;
+          M.template block<1, 6>(iv, jv) = column.transpose();
+        } else {
+          M(jv, iv) = M(iv, jv) = detail::one_dof_project(model.joint_types[j], model.joint_axes[j], F);
+        }
       }
     }
     const int p = model.parents[i];
