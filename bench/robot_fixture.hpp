@@ -24,15 +24,28 @@ using torq::VectorX;
 constexpr int kStatePoolSize = 64;  // power of two: the pool index wraps with a mask
 
 struct RobotSpec {
-  const char* name;
+  const char* name;   // benchmark prefix
   const char* frame;  // end-effector / foot frame of the Jacobian benchmarks
+  // Bundled URDF loaded with a floating base and no locked joints, or nullptr for the
+  // bundled robot `name` with its defaults.
+  const char* unlocked_urdf = nullptr;
 };
 
 constexpr RobotSpec kRobots[] = {
     {"iiwa14", "iiwa_link_ee"},
     {"anymal_b", "LF_FOOT"},
     {"talos", "left_sole_link"},
+    // All 32 joints of the reduced TALOS URDF (nv = 38), the model Pinocchio's published
+    // TALOS figures are for; the paper's 27-joint model is `talos`.
+    {"talos_38dof", "left_sole_link", "talos/talos.urdf"},
 };
+
+inline Model<double> load_benchmark_model(const RobotSpec& spec) {
+  if (!spec.unlocked_urdf) return torq::load_robot(spec.name).model;
+  torq::ModelOptions options;
+  options.floating_base = true;
+  return torq::model_from_urdf_string(torq::builtin_model_file(spec.unlocked_urdf), options);
+}
 
 struct State {
   VectorX<double> q, v, a, tau;
@@ -50,7 +63,7 @@ inline const Fixture& fixture(const RobotSpec& spec) {
   auto& slot = cache[spec.name];
   if (!slot) {
     auto fx = std::make_unique<Fixture>();
-    fx->model = torq::load_robot(spec.name).model;
+    fx->model = load_benchmark_model(spec);
     fx->frame = fx->model.frame_index(spec.frame);
     std::mt19937 rng(20240610u);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);

@@ -95,7 +95,8 @@ const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
   Data<double>& data = impl_->data;
   forward_dynamics_derivatives(model, data, q, v, tau, contacts, lambda);
   const VectorX<double> ddq = data.ddq;
-  const VectorX<double> y = data.mass_matrix_cholesky.solve(mu);
+  VectorX<double> y = mu;
+  solve_with_mass_matrix(model, data, y);
   MatrixX<double> D(nv, nz);
   D << data.ddq_dq, data.ddq_dv, data.ddq_dtau, MatrixX<double>(nv, nl);
   if (nl > 0) {

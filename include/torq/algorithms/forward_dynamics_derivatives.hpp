@@ -2,16 +2,17 @@
 // Exact first derivatives of forward dynamics, ddq = FD(q, v, tau, lambda). Differentiating
 // ID(q, v, FD(q, v, tau, lambda), lambda) = tau gives
 //   dFD/dq = -M^-1 dID/dq,  dFD/dv = -M^-1 dID/dv,  dFD/dtau = M^-1,  dFD/dlambda = M^-1 J^T,
-// with dID evaluated at a = FD (Carpentier and Mansard, RSS 2018, sec. IV). One Cholesky
+// with dID evaluated at a = FD (Carpentier and Mansard, RSS 2018, sec. IV). One tree-sparse
 // factorization of M serves every column.
 #include "torq/algorithms/forward_dynamics.hpp"
 #include "torq/algorithms/inverse_dynamics_derivatives.hpp"
+#include "torq/algorithms/mass_matrix_factorization.hpp"
 
 namespace torq {
 
 /// Computes ddq = FD(q, v, tau, lambda) (data.ddq) and its derivatives data.ddq_dq (w.r.t.
 /// q, MRP for a floating base), data.ddq_dv and data.ddq_dtau = M^-1 (tau: generalized
-/// forces, nv). Leaves the Cholesky factor of M in data.mass_matrix_cholesky, for
+/// forces, nv). Leaves the factor of M in data.mass_matrix_ltl, for
 /// forward_dynamics_contact_derivative.
 template <typename S>
 void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
@@ -19,13 +20,13 @@ void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
                                   ContactList contacts, const ConstVectorRef<S>& lambda) {
   forward_dynamics(model, data, q, v, tau, contacts, lambda);
   inverse_dynamics_derivatives(model, data, q, v, data.ddq, contacts, lambda);
-  data.mass_matrix_cholesky.compute(data.mass_matrix);
+  factorize_mass_matrix(model, data);
   data.ddq_dq = -data.dtau_dq;
-  data.mass_matrix_cholesky.solveInPlace(data.ddq_dq);
+  solve_with_mass_matrix(model, data, data.ddq_dq);
   data.ddq_dv = -data.dtau_dv;
-  data.mass_matrix_cholesky.solveInPlace(data.ddq_dv);
+  solve_with_mass_matrix(model, data, data.ddq_dv);
   data.ddq_dtau.setIdentity();
-  data.mass_matrix_cholesky.solveInPlace(data.ddq_dtau);
+  solve_with_mass_matrix(model, data, data.ddq_dtau);
 }
 
 /// dFD/dlambda = M^-1 J_c^T (nv x dim lambda), after forward_dynamics_derivatives.
@@ -35,7 +36,7 @@ void forward_dynamics_contact_derivative(const Model<S>& model, const Data<S>& d
                                          const Eigen::MatrixBase<Derived>& out) {
   auto& result = const_cast<Eigen::MatrixBase<Derived>&>(out);
   contact_jacobian_transpose(model, data, contacts, result);
-  data.mass_matrix_cholesky.solveInPlace(result);
+  solve_with_mass_matrix(model, data, result);
 }
 
 extern template void forward_dynamics_derivatives<double>(const Model<double>&, Data<double>&,

@@ -1,7 +1,6 @@
 #pragma once
 // Work space and results of the algorithms for one model. Sized once from the model; the
 // algorithms write into it and allocate nothing.
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <vector>
 
@@ -58,7 +57,8 @@ struct Data {
   // Tree structure, derived once from the model. Bodies are numbered depth first, so the
   // subtree of body i is the range [i, subtree_end[i]].
   std::vector<int> subtree_end;
-  std::vector<int> dof_body;  // the body each velocity coordinate moves
+  std::vector<int> dof_body;    // the body each velocity coordinate moves
+  std::vector<int> dof_parent;  // the coordinate that supports it directly, or -1
 
   // Inverse-dynamics derivatives (inverse_dynamics_derivatives.hpp): world-frame work space
   // and results with respect to (q, v), q with MRP for a floating base.
@@ -70,7 +70,7 @@ struct Data {
   MatrixX<S> dtau_dq, dtau_dv;
 
   // Forward-dynamics derivatives (forward_dynamics_derivatives.hpp).
-  Eigen::LLT<MatrixX<S>> mass_matrix_cholesky;
+  MatrixX<S> mass_matrix_ltl;  // M = L^T L, tree-sparse (mass_matrix_factorization.hpp)
   MatrixX<S> ddq_dq, ddq_dv, ddq_dtau;  // ddq_dtau = M^-1
 };
 
@@ -99,6 +99,7 @@ Data<S>::Data(const Model<S>& model)
       zeros(VectorX<S>::Zero(model.nv)),
       subtree_end(model.num_bodies()),
       dof_body(model.nv),
+      dof_parent(model.nv, -1),
       ov(model.num_bodies()),
       oa(model.num_bodies()),
       of(model.num_bodies()),
@@ -107,7 +108,7 @@ Data<S>::Data(const Model<S>& model)
       oC(model.num_bodies(), Matrix6<S>::Zero()),
       dtau_dq(MatrixX<S>::Zero(model.nv, model.nv)),
       dtau_dv(MatrixX<S>::Zero(model.nv, model.nv)),
-      mass_matrix_cholesky(model.nv),
+      mass_matrix_ltl(MatrixX<S>::Zero(model.nv, model.nv)),
       ddq_dq(MatrixX<S>::Zero(model.nv, model.nv)),
       ddq_dv(MatrixX<S>::Zero(model.nv, model.nv)),
       ddq_dtau(MatrixX<S>::Zero(model.nv, model.nv)) {
@@ -116,8 +117,15 @@ Data<S>::Data(const Model<S>& model)
     if (i > 0)
       subtree_end[model.parents[i]] = std::max(subtree_end[model.parents[i]], subtree_end[i]);
   }
-  for (int i = 1; i < model.num_bodies(); ++i)
-    for (int k = 0; k < joint_nv(model.joint_types[i]); ++k) dof_body[model.idx_v[i] + k] = i;
+  for (int i = 1; i < model.num_bodies(); ++i) {
+    const int first = model.idx_v[i], p = model.parents[i];
+    for (int k = 0; k < joint_nv(model.joint_types[i]); ++k) {
+      dof_body[first + k] = i;
+      // Within a joint each coordinate supports the next; the first hangs off the last
+      // coordinate of the parent joint.
+      dof_parent[first + k] = k > 0 ? first + k - 1 : (p > 0 ? model.idx_v[p] + joint_nv(model.joint_types[p]) - 1 : -1);
+    }
+  }
   for (auto& work : column_work) work = Matrix6X<S>::Zero(6, model.nv);
 }
 
