@@ -1,6 +1,8 @@
 # torq: top-level entry points. Every target installs what it needs first.
 BUILD_DIR ?= build
 JOBS ?= 2
+# Extra CMake options, e.g. CMAKE_FLAGS=-DTORQ_WERROR=ON (as CI does).
+CMAKE_FLAGS ?=
 APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxml2-dev \
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev \
   libqhull-dev
@@ -20,7 +22,7 @@ deps:
 	fi
 
 $(BUILD_DIR)/CMakeCache.txt:
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 
 build: $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j$(JOBS)
