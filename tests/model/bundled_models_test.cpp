@@ -87,6 +87,8 @@ void expect_same_model(const Model<double>& bundled, const Model<double>& refere
   }
 }
 
+void PrintTo(const BundledCase& c, std::ostream* out) { *out << c.robot; }
+
 class BundledModels : public ::testing::TestWithParam<BundledCase> {};
 
 TEST_P(BundledModels, MatchTheReferenceFiles) {
