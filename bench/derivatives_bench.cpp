@@ -34,7 +34,9 @@ void bench_aba_derivatives(benchmark::State& st, const RobotSpec& spec) {
 /// Runs `body(second_order, state)` per iteration with one workspace per robot.
 template <typename Body>
 void run_second_order(benchmark::State& st, const RobotSpec& spec, Body body) {
-  const Fixture& fx = fixture(spec);
+  const Fixture* fixture = fixture_or_skip(st, spec);
+  if (!fixture) return;
+  const Fixture& fx = *fixture;
   torq::SecondOrderDerivatives second_order(fx.model);
   int k = 0;
   for (auto _ : st) {

@@ -37,13 +37,8 @@ void bench_fk(benchmark::State& st, const RobotSpec& spec) {
 }
 
 void bench_jacobian(benchmark::State& st, const RobotSpec& spec) {
-  const Fixture* fx = nullptr;
-  try {
-    fx = &fixture(spec);
-  } catch (const std::exception& e) {
-    st.SkipWithError(e.what());
-    return;
-  }
+  const Fixture* fx = fixture_or_skip(st, spec);
+  if (!fx) return;
   torq::Matrix6X<double> J(6, fx->model.nv);
   run(st, spec, [&J](const Fixture& f, Data<double>& data, const State& s) {
     torq::compute_joint_jacobians(f.model, data, s.q);
@@ -54,13 +49,8 @@ void bench_jacobian(benchmark::State& st, const RobotSpec& spec) {
 }
 
 void bench_frame_jacobian(benchmark::State& st, const RobotSpec& spec) {
-  const Fixture* fx = nullptr;
-  try {
-    fx = &fixture(spec);
-  } catch (const std::exception& e) {
-    st.SkipWithError(e.what());
-    return;
-  }
+  const Fixture* fx = fixture_or_skip(st, spec);
+  if (!fx) return;
   const Model<double>& model = fx->model;
   Data<double> data(model);
   torq::compute_joint_jacobians(model, data, fx->states[0].q);

@@ -81,16 +81,22 @@ inline const Fixture& fixture(const RobotSpec& spec) {
   return *slot;
 }
 
+/// The fixture of a robot, or nullptr after marking the benchmark skipped with the reason
+/// (a robot that fails to load).
+inline const Fixture* fixture_or_skip(benchmark::State& st, const RobotSpec& spec) {
+  try {
+    return &fixture(spec);
+  } catch (const std::exception& e) {
+    st.SkipWithError(e.what());
+    return nullptr;
+  }
+}
+
 /// Runs `body(fixture, data, state)` once per iteration, cycling over the state pool.
 template <typename Body>
 void run(benchmark::State& st, const RobotSpec& spec, Body body) {
-  const Fixture* fx = nullptr;
-  try {
-    fx = &fixture(spec);
-  } catch (const std::exception& e) {
-    st.SkipWithError(e.what());
-    return;
-  }
+  const Fixture* fx = fixture_or_skip(st, spec);
+  if (!fx) return;
   Data<double> data(fx->model);
   int k = 0;
   for (auto _ : st) {
