@@ -69,3 +69,20 @@ endif()
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)
+
+# --- transcription and the Ipopt adapter (issue 4) ----------------------------------------
+# The transcription (src/transcription) is part of `torq` and needs nothing new. The Ipopt
+# adapter (src/solvers) is the only code that includes Ipopt's headers: it is taken out of
+# `torq` (whose glob collects every source) and built as `torq_ipopt`, so that the core
+# library does not depend on Ipopt.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+get_target_property(TORQ_CORE_SOURCES torq SOURCES)
+list(FILTER TORQ_CORE_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/solvers/")
+set_property(TARGET torq PROPERTY SOURCES ${TORQ_CORE_SOURCES})
+file(GLOB_RECURSE TORQ_IPOPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/solvers/*.cpp)
+add_library(torq_ipopt ${TORQ_IPOPT_SOURCES})
+target_link_libraries(torq_ipopt PUBLIC torq PRIVATE PkgConfig::IPOPT)
+if(TARGET torq_solvers_tests)
+  target_link_libraries(torq_solvers_tests PRIVATE torq_ipopt)
+endif()
+# --- end of transcription and the Ipopt adapter --------------------------------------------

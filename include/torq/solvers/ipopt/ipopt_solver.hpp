@@ -1,0 +1,47 @@
+#pragma once
+// Solving a transcription with Ipopt (Waechter and Biegler, Math. Programming 2006). The
+// adapter only delegates to the Transcription; it lives for one solve, and only its sources
+// include Ipopt's headers.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "torq/solvers/solve_result.hpp"
+#include "torq/transcription/transcription.hpp"
+
+namespace torq {
+
+enum class HessianApproximation { Exact, LimitedMemory };
+enum class MuStrategy { Monotone, Adaptive };
+enum class MuOracle { QualityFunction, Probing, Loqo };
+enum class DerivativeTest { None, FirstOrder, SecondOrder };
+
+struct IpoptOptions {
+  double tolerance = 1e-8;      // tol
+  int max_iterations = 3000;    // max_iter
+  double max_cpu_time_s = 1e6;  // max_cpu_time
+  HessianApproximation hessian = HessianApproximation::Exact;
+  MuStrategy mu_strategy = MuStrategy::Monotone;
+  std::optional<MuOracle> mu_oracle;  // for the adaptive strategy; unset: Ipopt's default
+  std::string linear_solver = "mumps";
+  int print_level = 0;  // Ipopt's console output, 0..12
+  /// Ipopt's derivative checker at the initial guess; its verdict goes to the result.
+  DerivativeTest derivative_test = DerivativeTest::None;
+  /// Any other Ipopt option, by name and type.
+  std::map<std::string, std::string> string_options;
+  std::map<std::string, int> integer_options;
+  std::map<std::string, double> numeric_options;
+};
+
+/// The linear solvers this Ipopt build can use, found once per process by trying each on a
+/// one-variable problem (HSL and Pardiso solvers are loaded at run time, if at all).
+const std::vector<std::string>& available_linear_solvers();
+
+/// Solves the transcription from `initial_guess`. Throws InputError for an unknown option,
+/// an option value of the wrong type or range, or a linear solver this build lacks; every
+/// other outcome is a status of the result.
+SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>& initial_guess,
+                             const IpoptOptions& options = {});
+
+}  // namespace torq

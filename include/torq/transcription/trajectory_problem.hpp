@@ -1,0 +1,58 @@
+#pragma once
+// What a transcription is asked to solve (FORMULATION.md, "Transcription" and
+// "Constraints"): the dynamics formulation, the knots, bounds, boundary conditions,
+// end-effector position targets, the contact schedule and the optional effort cost. Knots
+// are numbered from 0 (knot 0 is FORMULATION.md's k = 1).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "torq/algorithms/contact.hpp"
+#include "torq/transcription/dynamics_formulation.hpp"
+
+namespace torq {
+
+/// A contact frame and the knots at which it is in stance. Outside stance its force is zero;
+/// in stance the frame stays at the given placement (point: position; surface: position and
+/// orientation) and a point contact's force lies in the friction pyramid of the ground
+/// (normal: world z). Surface contacts get a nonnegative normal force only: their contact
+/// wrench cone is not part of the transcription yet.
+struct ContactSchedule {
+  std::string frame;
+  ContactType type = ContactType::Point;
+  std::vector<int> stance_knots;
+  Vector3<double> position = Vector3<double>::Zero();      // world position in stance
+  Matrix3<double> rotation = Matrix3<double>::Identity();  // world orientation (surface)
+  double friction_coefficient = 0.7;
+};
+
+/// The world position of a frame's origin at one knot.
+struct FramePositionTarget {
+  std::string frame;
+  int knot = 0;
+  Vector3<double> position = Vector3<double>::Zero();
+};
+
+/// Bounds that replace the model's limits (URDF); unset entries keep the model's.
+struct BoundOverrides {
+  std::optional<VectorX<double>> lower_configuration, upper_configuration;  // nq each
+  std::optional<VectorX<double>> velocity_limit;                            // nv: |v| <= limit
+  std::optional<VectorX<double>> torque_limit;  // actuated joints: |tau| <= limit
+};
+
+struct TrajectoryProblem {
+  DynamicsFormulation dynamics = DynamicsFormulation::Inverse;
+  int num_knots = 2;        // M >= 2
+  double time_step = 0.01;  // h > 0, seconds
+  /// Fixes q at knot 0 when set. v is zero at the first and last knots regardless.
+  std::optional<VectorX<double>> initial_configuration;
+  /// Fixes q at the last knot when set (for tasks that end in a given configuration).
+  std::optional<VectorX<double>> final_configuration;
+  BoundOverrides bounds;
+  std::vector<ContactSchedule> contacts;  // their order is the order of lambda
+  std::vector<FramePositionTarget> position_targets;
+  /// Adds the cost sum_k (tau_k^T tau_k + lambda_k^T lambda_k) / (M - 1) (paper sec. V-C).
+  bool minimize_effort = false;
+};
+
+}  // namespace torq

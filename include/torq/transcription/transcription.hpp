@@ -1,0 +1,106 @@
+#pragma once
+// The NLP of a trajectory problem by direct transcription (FORMULATION.md): the decision
+// variables and their bounds, the constraint blocks stacked in sets (dynamics defects at
+// every knot, position targets, contact placements, friction pyramids), the cost, and the
+// sparsity of the constraint Jacobian and of the lower triangle of the Hessian of the
+// Lagrangian, fixed once at construction. A solver adapter only delegates to it.
+//
+// A block whose variables are all fixed by their bounds (e.g. a contact at knot 0 when the
+// initial configuration is given) is checked once and left out of the NLP.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "torq/transcription/constraint_block.hpp"
+#include "torq/transcription/cost_block.hpp"
+#include "torq/transcription/trajectory_problem.hpp"
+#include "torq/transcription/transcription_context.hpp"
+
+namespace torq {
+
+class Transcription {
+ public:
+  /// Builds the NLP of `problem` for `model`, which must outlive it. Throws InputError naming
+  /// the field of an inconsistent problem.
+  Transcription(const Model<double>& model, const TrajectoryProblem& problem);
+  ~Transcription();
+  Transcription(const Transcription&) = delete;
+  Transcription& operator=(const Transcription&) = delete;
+
+  const Model<double>& model() const { return context_->model; }
+  DynamicsFormulation dynamics() const { return dynamics_; }
+  const TrajectoryVariables& variables() const { return context_->variables; }
+  /// The contacts in the order of lambda.
+  const std::vector<Contact>& contacts() const { return context_->contacts; }
+
+  int num_variables() const { return variables().size(); }
+  int num_constraints() const { return num_constraints_; }
+  const VectorX<double>& variable_lower_bounds() const { return variable_lower_; }
+  const VectorX<double>& variable_upper_bounds() const { return variable_upper_; }
+  const VectorX<double>& constraint_lower_bounds() const { return constraint_lower_; }
+  const VectorX<double>& constraint_upper_bounds() const { return constraint_upper_; }
+
+  /// FORMULATION.md's initial guess: `configuration` at every knot, zero v, tau and lambda.
+  VectorX<double> initial_guess(const VectorX<double>& configuration) const;
+
+  /// The rows of each constraint block, in order (for messages and tests).
+  struct BlockRows {
+    std::string name;
+    int first_row = 0;
+    int num_rows = 0;
+  };
+  std::vector<BlockRows> constraint_blocks() const;
+
+  // Sparsity: the entries (row, column) of the constraint Jacobian, and of the lower
+  // triangle of the Hessian of the Lagrangian (row >= column, each entry once).
+  const std::vector<int>& jacobian_rows() const { return jacobian_rows_; }
+  const std::vector<int>& jacobian_columns() const { return jacobian_columns_; }
+  const std::vector<int>& hessian_rows() const { return hessian_rows_; }
+  const std::vector<int>& hessian_columns() const { return hessian_columns_; }
+
+  /// Sets the point at which the functions below are evaluated. Each of them computes its
+  /// result at most once per point; the Jacobian pass also yields the constraint values, so
+  /// the dynamics run once for both.
+  void set_point(const VectorX<double>& x);
+  double objective();
+  const VectorX<double>& objective_gradient();
+  const VectorX<double>& constraint_values();
+  /// In the order of jacobian_rows() / jacobian_columns().
+  const VectorX<double>& jacobian_values();
+  /// The Hessian of objective_factor f + multipliers^T g, in the order of hessian_rows().
+  const VectorX<double>& hessian_values(double objective_factor,
+                                        const VectorX<double>& multipliers);
+
+  /// The largest violation of a constraint or variable bound at x (0 if x is feasible).
+  double constraint_violation(const VectorX<double>& x);
+
+ private:
+  struct PlacedConstraint;
+  struct PlacedCost;
+
+  void validate(const TrajectoryProblem& problem) const;
+  void add_constraints(const TrajectoryProblem& problem);
+  void add(std::unique_ptr<ConstraintBlock> block);
+  void add(std::unique_ptr<CostBlock> block);
+  bool depends_only_on_fixed_variables(const ConstraintBlock& block) const;
+  /// Throws InputError if a block over fixed variables only is violated.
+  void check_constant_block(ConstraintBlock& block) const;
+  void build_sparsity();
+
+  DynamicsFormulation dynamics_;
+  std::unique_ptr<TranscriptionContext> context_;
+  std::vector<PlacedConstraint> constraints_;
+  std::vector<PlacedCost> costs_;
+  int num_constraints_ = 0;
+  VectorX<double> variable_lower_, variable_upper_, constraint_lower_, constraint_upper_;
+  std::vector<int> jacobian_rows_, jacobian_columns_, hessian_rows_, hessian_columns_;
+
+  // The evaluation point and what has been computed there.
+  VectorX<double> x_;
+  bool objective_ready_ = false, gradient_ready_ = false, constraints_ready_ = false,
+       jacobian_ready_ = false;
+  double objective_ = 0;
+  VectorX<double> gradient_, constraint_values_, jacobian_values_, hessian_values_;
+};
+
+}  // namespace torq

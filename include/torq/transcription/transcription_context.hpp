@@ -1,0 +1,30 @@
+#pragma once
+// What the blocks of one transcription share: the model, the contacts in the order of
+// lambda, the variable layout, the time step, and the dynamics work space. The work space
+// is used by one block at a time (evaluation is sequential) and holds nothing between calls.
+#include <vector>
+
+#include "torq/algorithms/contact.hpp"
+#include "torq/algorithms/second_order_derivatives.hpp"
+#include "torq/model/data.hpp"
+#include "torq/transcription/trajectory_variables.hpp"
+
+namespace torq {
+
+struct TranscriptionContext {
+  TranscriptionContext(const Model<double>& model, std::vector<Contact> contacts, int num_knots,
+                       double time_step);
+
+  const Model<double>& model;
+  std::vector<Contact> contacts;
+  std::vector<int> contact_offsets;  // of each contact in lambda
+  int contact_dimension;
+  TrajectoryVariables variables;
+  double time_step;
+
+  Data<double> data;
+  SecondOrderDerivatives second_order;
+  Matrix6X<double> frame_jacobian;  // 6 x nv
+};
+
+}  // namespace torq

@@ -1,0 +1,189 @@
+#include "torq/solvers/ipopt/ipopt_solver.hpp"
+
+#include <IpoptConfig.h>
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <algorithm>
+#include <chrono>
+#include <regex>
+
+#include "capture_journal.hpp"
+#include "torq/algorithms/check.hpp"
+#include "torq/common/error.hpp"
+#include "transcription_nlp.hpp"
+
+namespace torq {
+
+namespace {
+
+using Ipopt::ApplicationReturnStatus;
+
+/// Sets Ipopt options, turning a rejected name or value into an InputError that names them.
+class OptionSetter {
+ public:
+  explicit OptionSetter(Ipopt::OptionsList& options) : options_(options) {}
+  void set(const std::string& name, const std::string& value) {
+    if (!options_.SetStringValue(name, value)) reject(name, "'" + value + "'");
+  }
+  void set(const std::string& name, int value) {
+    if (!options_.SetIntegerValue(name, value)) reject(name, std::to_string(value));
+  }
+  void set(const std::string& name, double value) {
+    if (!options_.SetNumericValue(name, value)) reject(name, std::to_string(value));
+  }
+
+ private:
+  [[noreturn]] static void reject(const std::string& name, const std::string& value) {
+    throw InputError("Ipopt option " + name + ": cannot set it to " + value +
+                     " (an unknown option, or a value of the wrong type or out of range)");
+  }
+  Ipopt::OptionsList& options_;
+};
+
+const char* mu_oracle_name(MuOracle oracle) {
+  switch (oracle) {
+    case MuOracle::QualityFunction:
+      return "quality-function";
+    case MuOracle::Probing:
+      return "probing";
+    case MuOracle::Loqo:
+      return "loqo";
+  }
+  return "quality-function";
+}
+
+void check_linear_solver(const std::string& name) {
+  const std::vector<std::string>& available = available_linear_solvers();
+  if (std::find(available.begin(), available.end(), name) != available.end()) return;
+  std::string list;
+  for (const std::string& solver : available) list += (list.empty() ? "" : ", ") + solver;
+  throw InputError("Ipopt option linear_solver: '" + name +
+                   "' is not available in this Ipopt build (" IPOPT_VERSION "); available: " +
+                   (list.empty() ? "none" : list));
+}
+
+void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
+  OptionSetter setter(list);
+  setter.set("sb", std::string("yes"));  // no banner
+  setter.set("print_level", options.print_level);
+  setter.set("tol", options.tolerance);
+  setter.set("max_iter", options.max_iterations);
+  setter.set("max_cpu_time", options.max_cpu_time_s);
+  setter.set(
+      "hessian_approximation",
+      std::string(options.hessian == HessianApproximation::Exact ? "exact" : "limited-memory"));
+  setter.set("mu_strategy",
+             std::string(options.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive"));
+  if (options.mu_oracle) setter.set("mu_oracle", std::string(mu_oracle_name(*options.mu_oracle)));
+  setter.set("linear_solver", options.linear_solver);
+  if (options.derivative_test != DerivativeTest::None)
+    setter.set("derivative_test",
+               std::string(options.derivative_test == DerivativeTest::FirstOrder ? "first-order"
+                                                                                 : "second-order"));
+  for (const auto& [name, value] : options.string_options) setter.set(name, value);
+  for (const auto& [name, value] : options.integer_options) setter.set(name, value);
+  for (const auto& [name, value] : options.numeric_options) setter.set(name, value);
+}
+
+struct StatusMeaning {
+  SolveStatus status;
+  const char* message;
+};
+
+StatusMeaning meaning_of(ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+      return {SolveStatus::Solved, "optimal solution found"};
+    case Ipopt::Solved_To_Acceptable_Level:
+      return {SolveStatus::SolvedToAcceptableLevel, "solved to an acceptable level"};
+    case Ipopt::Feasible_Point_Found:
+      return {SolveStatus::Solved, "feasible point found (square problem)"};
+    case Ipopt::Infeasible_Problem_Detected:
+      return {SolveStatus::Infeasible, "converged to a point of local infeasibility"};
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return {SolveStatus::SearchDirectionTooSmall, "search direction became too small"};
+    case Ipopt::Diverging_Iterates:
+      return {SolveStatus::Diverging, "iterates diverging"};
+    case Ipopt::User_Requested_Stop:
+      return {SolveStatus::UserStop, "stopped on request"};
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return {SolveStatus::IterationLimit, "maximum number of iterations exceeded"};
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return {SolveStatus::TimeLimit, "maximum CPU time exceeded"};
+    case Ipopt::Restoration_Failed:
+      return {SolveStatus::RestorationFailed, "restoration phase failed"};
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return {SolveStatus::NotEnoughDegreesOfFreedom, "more equality constraints than variables"};
+    case Ipopt::Invalid_Problem_Definition:
+      return {SolveStatus::InvalidProblem, "invalid problem definition"};
+    case Ipopt::Invalid_Option:
+      return {SolveStatus::InvalidOption, "invalid option"};
+    case Ipopt::Invalid_Number_Detected:
+      return {SolveStatus::EvaluationError, "a problem function returned an invalid number"};
+    case Ipopt::Error_In_Step_Computation:
+      return {SolveStatus::SolverError, "error in the step computation"};
+    default:
+      return {SolveStatus::SolverError, "Ipopt failed"};
+  }
+}
+
+/// The number of errors in the derivative checker's report, or none if it has no verdict.
+std::optional<int> derivative_check_errors(const std::string& report) {
+  if (report.find("No errors detected by derivative checker") != std::string::npos) return 0;
+  std::smatch match;
+  if (std::regex_search(report, match, std::regex("Derivative checker detected (\\d+) error")))
+    return std::stoi(match[1]);
+  return std::nullopt;
+}
+
+}  // namespace
+
+SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>& initial_guess,
+                             const IpoptOptions& options) {
+  check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
+  check_linear_solver(options.linear_solver);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> application =
+      new Ipopt::IpoptApplication(/*create_console_out=*/options.print_level > 0);
+  set_options(*application->Options(), options);
+  Ipopt::SmartPtr<detail::CaptureJournal> derivative_report;
+  if (options.derivative_test != DerivativeTest::None) {
+    derivative_report = new detail::CaptureJournal(Ipopt::J_NLP, Ipopt::J_WARNING);
+    application->Jnlst()->AddJournal(Ipopt::GetRawPtr(derivative_report));
+  }
+  if (application->Initialize() != Ipopt::Solve_Succeeded)
+    throw InputError("Ipopt: the options could not be initialized");
+
+  SolveResult result;
+  result.x = initial_guess;
+  Ipopt::SmartPtr<detail::TranscriptionNlp> nlp =
+      new detail::TranscriptionNlp(transcription, initial_guess, result);
+  const auto start = std::chrono::steady_clock::now();
+  const ApplicationReturnStatus status = application->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
+  result.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const StatusMeaning meaning = meaning_of(status);
+  result.status = meaning.status;
+  result.message = meaning.message;
+  const bool failed = status < 0 || status == Ipopt::Infeasible_Problem_Detected;
+  if (failed && nlp->last_evaluation_failed()) {
+    result.status = SolveStatus::EvaluationError;
+    result.message += std::string("; last evaluation failed: ") + nlp->evaluation_error();
+  }
+  // Ipopt reports its own scaled measures; the violation is measured on the problem as posed.
+  transcription.set_point(result.x);
+  result.objective = transcription.objective();
+  result.constraint_violation = transcription.constraint_violation(result.x);
+  if (Ipopt::IsValid(application->Statistics()))
+    result.iterations = application->Statistics()->IterationCount();
+  else if (!result.log.empty())
+    result.iterations = result.log.back().iteration;
+  if (Ipopt::IsValid(derivative_report)) {
+    result.derivative_check_report = derivative_report->text();
+    result.derivative_check_errors = derivative_check_errors(result.derivative_check_report);
+  }
+  return result;
+}
+
+}  // namespace torq

@@ -1,0 +1,135 @@
+#include "transcription_nlp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+namespace torq::detail {
+
+namespace {
+
+VectorX<double> as_vector(const Ipopt::Number* x, Ipopt::Index n) {
+  return Eigen::Map<const VectorX<double>>(x, n);
+}
+
+}  // namespace
+
+TranscriptionNlp::TranscriptionNlp(Transcription& transcription,
+                                   const VectorX<double>& initial_guess, SolveResult& result)
+    : transcription_(transcription),
+      initial_guess_(initial_guess),
+      result_(result),
+      start_(std::chrono::steady_clock::now()) {}
+
+bool TranscriptionNlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                                    IndexStyleEnum& index_style) {
+  n = transcription_.num_variables();
+  m = transcription_.num_constraints();
+  nnz_jac_g = static_cast<Index>(transcription_.jacobian_rows().size());
+  nnz_h_lag = static_cast<Index>(transcription_.hessian_rows().size());
+  index_style = C_STYLE;
+  return true;
+}
+
+bool TranscriptionNlp::get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                                       Number* g_u) {
+  // Infinite bounds are below Ipopt's nlp_lower_bound_inf (above nlp_upper_bound_inf): none.
+  std::copy_n(transcription_.variable_lower_bounds().data(), n, x_l);
+  std::copy_n(transcription_.variable_upper_bounds().data(), n, x_u);
+  std::copy_n(transcription_.constraint_lower_bounds().data(), m, g_l);
+  std::copy_n(transcription_.constraint_upper_bounds().data(), m, g_u);
+  return true;
+}
+
+bool TranscriptionNlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*,
+                                          Number*, Index, bool init_lambda, Number*) {
+  // Only a primal starting point: Ipopt's warm start options (init_z, init_lambda) are off.
+  if (init_z || init_lambda) return false;
+  if (init_x) std::copy_n(initial_guess_.data(), n, x);
+  return true;
+}
+
+template <typename Evaluate>
+bool TranscriptionNlp::guarded(const Number* x, bool new_x, const Evaluate& evaluate) {
+  try {
+    if (new_x) transcription_.set_point(as_vector(x, transcription_.num_variables()));
+    last_evaluation_failed_ = !evaluate();
+    if (last_evaluation_failed_) evaluation_error_ = "a problem function is not finite";
+  } catch (const std::exception& error) {
+    last_evaluation_failed_ = true;
+    evaluation_error_ = error.what();
+  }
+  return !last_evaluation_failed_;
+}
+
+bool TranscriptionNlp::eval_f(Index, const Number* x, bool new_x, Number& obj_value) {
+  return guarded(x, new_x, [&] {
+    obj_value = transcription_.objective();
+    return std::isfinite(obj_value);
+  });
+}
+
+bool TranscriptionNlp::eval_grad_f(Index n, const Number* x, bool new_x, Number* grad_f) {
+  return guarded(x, new_x, [&] {
+    const VectorX<double>& gradient = transcription_.objective_gradient();
+    std::copy_n(gradient.data(), n, grad_f);
+    return gradient.allFinite();
+  });
+}
+
+bool TranscriptionNlp::eval_g(Index, const Number* x, bool new_x, Index m, Number* g) {
+  return guarded(x, new_x, [&] {
+    const VectorX<double>& values = transcription_.constraint_values();
+    std::copy_n(values.data(), m, g);
+    return values.allFinite();
+  });
+}
+
+bool TranscriptionNlp::eval_jac_g(Index, const Number* x, bool new_x, Index, Index nele_jac,
+                                  Index* iRow, Index* jCol, Number* values) {
+  if (!values) {
+    std::copy_n(transcription_.jacobian_rows().data(), nele_jac, iRow);
+    std::copy_n(transcription_.jacobian_columns().data(), nele_jac, jCol);
+    return true;
+  }
+  return guarded(x, new_x, [&] {
+    const VectorX<double>& jacobian = transcription_.jacobian_values();
+    std::copy_n(jacobian.data(), nele_jac, values);
+    return jacobian.allFinite();
+  });
+}
+
+bool TranscriptionNlp::eval_h(Index, const Number* x, bool new_x, Number obj_factor, Index m,
+                              const Number* lambda, bool, Index nele_hess, Index* iRow, Index* jCol,
+                              Number* values) {
+  if (!values) {
+    std::copy_n(transcription_.hessian_rows().data(), nele_hess, iRow);
+    std::copy_n(transcription_.hessian_columns().data(), nele_hess, jCol);
+    return true;
+  }
+  return guarded(x, new_x, [&] {
+    const VectorX<double>& hessian =
+        transcription_.hessian_values(obj_factor, as_vector(lambda, m));
+    std::copy_n(hessian.data(), nele_hess, values);
+    return hessian.allFinite();
+  });
+}
+
+void TranscriptionNlp::finalize_solution(Ipopt::SolverReturn, Index n, const Number* x,
+                                         const Number*, const Number*, Index, const Number*,
+                                         const Number*, Number obj_value, const Ipopt::IpoptData*,
+                                         Ipopt::IpoptCalculatedQuantities*) {
+  result_.x = as_vector(x, n);
+  result_.objective = obj_value;
+}
+
+bool TranscriptionNlp::intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value,
+                                             Number inf_pr, Number, Number, Number, Number, Number,
+                                             Number, Index, const Ipopt::IpoptData*,
+                                             Ipopt::IpoptCalculatedQuantities*) {
+  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
+  result_.log.push_back({iter, obj_value, inf_pr, elapsed.count()});
+  return true;
+}
+
+}  // namespace torq::detail

@@ -1,0 +1,64 @@
+#pragma once
+// The Ipopt view of a Transcription (internal to the adapter, alive for one solve). Every
+// callback delegates: structure once, values in the same order, the new_x flag to set the
+// evaluation point once so that f, g and their derivatives share one dynamics pass.
+#include <IpTNLP.hpp>
+#include <chrono>
+
+#include "torq/solvers/solve_result.hpp"
+#include "torq/transcription/transcription.hpp"
+
+namespace torq::detail {
+
+class TranscriptionNlp : public Ipopt::TNLP {
+ public:
+  using Index = Ipopt::Index;
+  using Number = Ipopt::Number;
+
+  /// Writes the final point, objective, violation and per-iteration log into `result`.
+  TranscriptionNlp(Transcription& transcription, const VectorX<double>& initial_guess,
+                   SolveResult& result);
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override;
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override;
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
+                          Index m, bool init_lambda, Number* lambda) override;
+  bool eval_f(Index n, const Number* x, bool new_x, Number& obj_value) override;
+  bool eval_grad_f(Index n, const Number* x, bool new_x, Number* grad_f) override;
+  bool eval_g(Index n, const Number* x, bool new_x, Index m, Number* g) override;
+  bool eval_jac_g(Index n, const Number* x, bool new_x, Index m, Index nele_jac, Index* iRow,
+                  Index* jCol, Number* values) override;
+  bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m,
+              const Number* lambda, bool new_lambda, Index nele_hess, Index* iRow, Index* jCol,
+              Number* values) override;
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* z_L,
+                         const Number* z_U, Index m, const Number* g, const Number* lambda,
+                         Number obj_value, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj_value, Number inf_pr,
+                             Number inf_du, Number mu, Number d_norm, Number regularization_size,
+                             Number alpha_du, Number alpha_pr, Index ls_trials,
+                             const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+
+  /// Whether the last evaluation failed (an exception or a non-finite value), and why.
+  bool last_evaluation_failed() const { return last_evaluation_failed_; }
+  const std::string& evaluation_error() const { return evaluation_error_; }
+
+ private:
+  /// Sets the evaluation point when Ipopt says it is new, then runs `evaluate`, turning an
+  /// exception or a non-finite result into a failed evaluation.
+  template <typename Evaluate>
+  bool guarded(const Number* x, bool new_x, const Evaluate& evaluate);
+
+  Transcription& transcription_;
+  VectorX<double> initial_guess_;
+  SolveResult& result_;
+  std::chrono::steady_clock::time_point start_;
+  bool last_evaluation_failed_ = false;
+  std::string evaluation_error_;
+};
+
+}  // namespace torq::detail

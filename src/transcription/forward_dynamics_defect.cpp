@@ -1,0 +1,148 @@
+#include "torq/transcription/forward_dynamics_defect.hpp"
+
+#include "dynamics_defect_support.hpp"
+#include "torq/algorithms/configuration.hpp"
+#include "torq/algorithms/forward_dynamics_derivatives.hpp"
+
+namespace torq {
+
+namespace {
+// The arguments of FD, in the order of the local matrices (dv*/d(.) and the Hessian).
+enum Argument { kQ, kV, kTau, kLambda, kNumArguments };
+}  // namespace
+
+ForwardDynamicsDefect::ForwardDynamicsDefect(TranscriptionContext& context, int knot)
+    : context_(context), knot_(knot), hessian_({}) {
+  const detail::DefectVariables variables = detail::defect_variables(context.variables, knot);
+  q_ = variables.q;
+  v_ = variables.v;
+  tau_ = variables.tau;
+  lambda_ = variables.lambda;
+  next_q_ = variables.next_q;
+  next_v_ = variables.next_v;
+  arguments_ = {q_, v_, tau_, lambda_};
+  // FD = M(q)^-1 (S^T tau + J(q)^T lambda - h(q, v)) is linear in tau and lambda without a
+  // cross term, and v enters through h(q, v) alone; G(q) v* only adds terms in rows of q.
+  hessian_ = LocalHessian(arguments_);
+  hessian_.add_pair(kQ, kQ);
+  hessian_.add_pair(kV, kQ);
+  hessian_.add_pair(kV, kV);
+  hessian_.add_pair(kTau, kQ);
+  hessian_.add_pair(kLambda, kQ);
+  next_velocity_derivative_.setZero(context.model.nv, hessian_.size());
+  contact_derivative_.setZero(context.model.nv, lambda_.size);
+}
+
+std::string ForwardDynamicsDefect::name() const {
+  return "forward dynamics defect at knot " + std::to_string(knot_);
+}
+
+int ForwardDynamicsDefect::num_rows() const { return context_.model.nq + context_.model.nv; }
+
+std::vector<JacobianBlock> ForwardDynamicsDefect::jacobian_structure() const {
+  const int nq = context_.model.nq, nv = context_.model.nv;
+  std::vector<JacobianBlock> structure;
+  for (const VariableBlock& argument : arguments_) structure.push_back({0, nq, argument});
+  structure.push_back({0, nq, next_q_, BlockPattern::Diagonal});
+  for (const VariableBlock& argument : arguments_) structure.push_back({nq, nv, argument});
+  structure.push_back({nq, nv, next_v_, BlockPattern::Diagonal});
+  return structure;
+}
+
+std::vector<HessianBlock> ForwardDynamicsDefect::hessian_structure() const {
+  return hessian_.structure();
+}
+
+void ForwardDynamicsDefect::integrate_velocity(const VectorX<double>& x, bool with_derivatives) {
+  const Model<double>& model = context_.model;
+  Data<double>& data = context_.data;
+  const double h = context_.time_step;
+  q_value_ = segment(x, q_);
+  v_value_ = segment(x, v_);
+  generalized_force_ = generalized_force_from_actuation(model, segment(x, tau_));
+  lambda_value_ = segment(x, lambda_);
+  if (with_derivatives)
+    forward_dynamics_derivatives(model, data, q_value_, v_value_, generalized_force_,
+                                 context_.contacts, lambda_value_);
+  else
+    forward_dynamics(model, data, q_value_, v_value_, generalized_force_, context_.contacts,
+                     lambda_value_);
+  next_velocity_ = v_value_ + h * data.ddq;
+  if (!with_derivatives) return;
+  MatrixX<double>& D = next_velocity_derivative_;
+  D.middleCols(hessian_.offset(kQ), model.nq) = h * data.ddq_dq;
+  D.middleCols(hessian_.offset(kV), model.nv) = h * data.ddq_dv;
+  D.middleCols(hessian_.offset(kV), model.nv).diagonal().array() += 1.0;
+  // S^T tau puts the actuated torques in the last entries of the generalized forces.
+  D.middleCols(hessian_.offset(kTau), tau_.size) = h * data.ddq_dtau.rightCols(tau_.size);
+  if (!lambda_.empty()) {
+    forward_dynamics_contact_derivative(model, data, context_.contacts, contact_derivative_);
+    D.middleCols(hessian_.offset(kLambda), lambda_.size) = h * contact_derivative_;
+  }
+}
+
+void ForwardDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<double>> values,
+                                     JacobianWriter* jacobian) {
+  const Model<double>& model = context_.model;
+  const int nq = model.nq, nv = model.nv;
+  const double h = context_.time_step;
+  integrate_velocity(x, jacobian != nullptr);
+  values.head(nq) = integrate(model, q_value_, next_velocity_, h) - segment(x, next_q_);
+  values.tail(nv) = next_velocity_ - segment(x, next_v_);
+  if (!jacobian) return;
+
+  // dq*/d(.) = h G(q_k) dv*/d(.), plus I + h d(G(q) v*)/dq at fixed v* for q_k.
+  MatrixX<double> configuration_derivative =
+      h * configuration_rate_matrix(model, q_value_) * next_velocity_derivative_;
+  auto by_q = configuration_derivative.middleCols(hessian_.offset(kQ), nq);
+  by_q += h * configuration_rate_derivative(model, q_value_, next_velocity_);
+  by_q.diagonal().array() += 1.0;
+
+  for (int a = 0; a < kNumArguments; ++a)
+    jacobian->dense(configuration_derivative.middleCols(hessian_.offset(a), arguments_[a].size));
+  jacobian->diagonal(-1.0);
+  for (int a = 0; a < kNumArguments; ++a)
+    jacobian->dense(next_velocity_derivative_.middleCols(hessian_.offset(a), arguments_[a].size));
+  jacobian->diagonal(-1.0);
+}
+
+void ForwardDynamicsDefect::add_hessian(const VectorX<double>& x,
+                                        const VectorX<double>& multipliers,
+                                        HessianWriter& hessian) {
+  const Model<double>& model = context_.model;
+  const int nq = model.nq, nv = model.nv;
+  const double h = context_.time_step;
+  integrate_velocity(x, true);
+  const VectorX<double> mu_q = multipliers.head(nq), mu_v = multipliers.tail(nv);
+
+  // mu_q^T q* + mu_v^T v* = mu_q^T q_k + h mu_q^T G(q_k) v* + mu_v^T v*. Through v*, FD
+  // enters with the weights h mu_v + h^2 G^T mu_q; G(q_k) v* adds h d2(mu_q^T G(q) w)/dq2 and
+  // the cross terms h d2(mu_q^T G(q) w)/dq dw dv*/d(.).
+  const VectorX<double> weights =
+      h * mu_v + h * h * configuration_rate_matrix(model, q_value_).transpose() * mu_q;
+  const MatrixX<double>& fd_hessian = context_.second_order.forward_dynamics_hessian(
+      q_value_, v_value_, generalized_force_, context_.contacts, lambda_value_, weights);
+
+  // From FD's arguments (q, v, generalized forces, lambda) to (q_k, v_k, tau_k, lambda_k).
+  std::vector<int> fd_index;
+  for (int i = 0; i < nq + nv; ++i) fd_index.push_back(i);
+  for (int i = 0; i < tau_.size; ++i) fd_index.push_back(nq + nv + model.first_actuated_dof() + i);
+  for (int i = 0; i < lambda_.size; ++i) fd_index.push_back(nq + 2 * nv + i);
+  const int n = hessian_.size();
+  MatrixX<double> local(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) local(i, j) = fd_hessian(fd_index[i], fd_index[j]);
+
+  if (model.floating_base) {
+    const MatrixX<double>& rate_hessian =
+        context_.second_order.configuration_rate_hessian(q_value_, next_velocity_, mu_q);
+    local.topLeftCorner(nq, nq) += h * rate_hessian.topLeftCorner(nq, nq);
+    const MatrixX<double> cross =
+        h * rate_hessian.topRightCorner(nq, nv) * next_velocity_derivative_;
+    local.topRows(nq) += cross;
+    local.leftCols(nq) += cross.transpose();
+  }
+  hessian_.write(local, hessian);
+}
+
+}  // namespace torq

@@ -1,0 +1,346 @@
+#include "torq/transcription/transcription.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "torq/common/error.hpp"
+#include "torq/transcription/effort_cost.hpp"
+#include "torq/transcription/forward_dynamics_defect.hpp"
+#include "torq/transcription/frame_orientation_constraint.hpp"
+#include "torq/transcription/frame_position_constraint.hpp"
+#include "torq/transcription/friction_pyramid_constraint.hpp"
+#include "torq/transcription/inverse_dynamics_defect.hpp"
+#include "torq/transcription/variable_bounds.hpp"
+
+namespace torq {
+
+struct Transcription::PlacedConstraint {
+  std::unique_ptr<ConstraintBlock> block;
+  int first_row = 0;
+  std::vector<JacobianBlock> jacobian;
+  int first_jacobian_value = 0;
+  std::vector<HessianBlock> hessian;
+  std::vector<int> hessian_value_index;  // per stored entry of `hessian`
+};
+
+struct Transcription::PlacedCost {
+  std::unique_ptr<CostBlock> block;
+  std::vector<HessianBlock> hessian;
+  std::vector<int> hessian_value_index;
+};
+
+namespace {
+
+// How far a constant block may be from its bounds (metres, radians, newtons).
+constexpr double kConstantBlockTolerance = 1e-6;
+
+std::vector<Contact> contacts_of(const Model<double>& model, const TrajectoryProblem& problem) {
+  std::vector<Contact> contacts;
+  for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
+    const ContactSchedule& schedule = problem.contacts[c];
+    const int frame = model.find_frame(schedule.frame);
+    if (frame < 0)
+      throw InputError("trajectory problem: contacts[" + std::to_string(c) +
+                       "].frame: unknown frame '" + schedule.frame + "' in model '" + model.name +
+                       "'");
+    contacts.push_back({frame, schedule.type});
+  }
+  return contacts;
+}
+
+void check_problem_size(const std::optional<VectorX<double>>& vector, long expected,
+                        const std::string& field) {
+  if (vector && vector->size() != expected)
+    throw InputError("trajectory problem: " + field + ": expected " + std::to_string(expected) +
+                     " entries, got " + std::to_string(vector->size()));
+}
+
+/// The largest amount by which `values` leave [lower, upper] (0 inside, and for no values).
+double largest_bound_violation(const VectorX<double>& values, const VectorX<double>& lower,
+                               const VectorX<double>& upper) {
+  if (values.size() == 0) return 0.0;
+  return std::max({0.0, (lower - values).maxCoeff(), (values - upper).maxCoeff()});
+}
+
+void check_knot(int knot, int num_knots, const std::string& field) {
+  if (knot < 0 || knot >= num_knots)
+    throw InputError("trajectory problem: " + field + ": knot " + std::to_string(knot) +
+                     " is outside 0.." + std::to_string(num_knots - 1));
+}
+
+}  // namespace
+
+Transcription::Transcription(const Model<double>& model, const TrajectoryProblem& problem)
+    : dynamics_(problem.dynamics) {
+  if (problem.num_knots < 2)
+    throw InputError("trajectory problem: num_knots: expected at least 2, got " +
+                     std::to_string(problem.num_knots));
+  if (!(problem.time_step > 0) || !std::isfinite(problem.time_step))
+    throw InputError("trajectory problem: time_step: expected a positive number of seconds");
+  context_ = std::make_unique<TranscriptionContext>(model, contacts_of(model, problem),
+                                                    problem.num_knots, problem.time_step);
+  validate(problem);
+  const VariableBounds bounds = variable_bounds(problem, *context_);
+  variable_lower_ = bounds.lower;
+  variable_upper_ = bounds.upper;
+  add_constraints(problem);
+  if (problem.minimize_effort)
+    for (int k = 0; k + 1 < problem.num_knots; ++k)
+      add(std::make_unique<EffortCost>(variables().torque(k), variables().contact_force(k), k,
+                                       problem.num_knots));
+  build_sparsity();
+  x_ = initial_guess(VectorX<double>::Zero(model.nq));
+  gradient_.setZero(num_variables());
+  constraint_values_.setZero(num_constraints_);
+}
+
+Transcription::~Transcription() = default;
+
+void Transcription::validate(const TrajectoryProblem& problem) const {
+  const Model<double>& model = context_->model;
+  const int M = problem.num_knots;
+  check_problem_size(problem.initial_configuration, model.nq, "initial_configuration");
+  check_problem_size(problem.final_configuration, model.nq, "final_configuration");
+  check_problem_size(problem.bounds.lower_configuration, model.nq, "bounds.lower_configuration");
+  check_problem_size(problem.bounds.upper_configuration, model.nq, "bounds.upper_configuration");
+  check_problem_size(problem.bounds.velocity_limit, model.nv, "bounds.velocity_limit");
+  check_problem_size(problem.bounds.torque_limit, model.num_actuated(), "bounds.torque_limit");
+  for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
+    const ContactSchedule& schedule = problem.contacts[c];
+    const std::string field = "contacts[" + std::to_string(c) + "]";
+    for (int knot : schedule.stance_knots) check_knot(knot, M, field + ".stance_knots");
+    if (!(schedule.friction_coefficient >= 0))
+      throw InputError("trajectory problem: " + field +
+                       ".friction_coefficient: expected a nonnegative number");
+  }
+  for (std::size_t t = 0; t < problem.position_targets.size(); ++t) {
+    const FramePositionTarget& target = problem.position_targets[t];
+    const std::string field = "position_targets[" + std::to_string(t) + "]";
+    if (!model.has_frame(target.frame))
+      throw InputError("trajectory problem: " + field + ".frame: unknown frame '" + target.frame +
+                       "' in model '" + model.name + "'");
+    check_knot(target.knot, M, field + ".knot");
+  }
+}
+
+bool Transcription::depends_only_on_fixed_variables(const ConstraintBlock& block) const {
+  for (const JacobianBlock& part : block.jacobian_structure())
+    for (int column = part.columns.offset; column < part.columns.end(); ++column)
+      if (variable_lower_[column] != variable_upper_[column]) return false;
+  return true;
+}
+
+void Transcription::check_constant_block(ConstraintBlock& block) const {
+  const int rows = block.num_rows();
+  const VectorX<double> fixed_point =
+      (variable_lower_.array() == variable_upper_.array()).select(variable_lower_, 0.0);
+  VectorX<double> values(rows), lower(rows), upper(rows);
+  block.evaluate(fixed_point, values, nullptr);
+  block.bounds(lower, upper);
+  const double violation = largest_bound_violation(values, lower, upper);
+  if (violation > kConstantBlockTolerance)
+    throw InputError("trajectory problem: the " + block.name() +
+                     " depends only on fixed variables (initial or final configuration, "
+                     "bounds) and they violate it by " +
+                     std::to_string(violation));
+}
+
+void Transcription::add(std::unique_ptr<ConstraintBlock> block) {
+  // A block over fixed variables only (a contact at knot 0 with a fixed initial
+  // configuration, say) is constant: a check on the problem rather than a constraint. Kept,
+  // it would add zero rows to the Jacobian, which the linear solver can report as singular.
+  if (depends_only_on_fixed_variables(*block)) {
+    check_constant_block(*block);
+    return;
+  }
+  PlacedConstraint placed;
+  placed.first_row = num_constraints_;
+  num_constraints_ += block->num_rows();
+  placed.block = std::move(block);
+  constraints_.push_back(std::move(placed));
+}
+
+void Transcription::add(std::unique_ptr<CostBlock> block) {
+  PlacedCost placed;
+  placed.block = std::move(block);
+  costs_.push_back(std::move(placed));
+}
+
+void Transcription::add_constraints(const TrajectoryProblem& problem) {
+  TranscriptionContext& context = *context_;
+  const Model<double>& model = context.model;
+  const int M = problem.num_knots;
+  // The dynamics defects, the only part that depends on the formulation.
+  for (int k = 0; k + 1 < M; ++k) {
+    if (dynamics_ == DynamicsFormulation::Forward)
+      add(std::make_unique<ForwardDynamicsDefect>(context, k));
+    else
+      add(std::make_unique<InverseDynamicsDefect>(context, k));
+  }
+  for (const FramePositionTarget& target : problem.position_targets)
+    add(std::make_unique<FramePositionConstraint>(
+        context, target.knot, model.frame_index(target.frame), target.position, "target"));
+  // Contacts in stance keep their placement.
+  for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
+    const ContactSchedule& schedule = problem.contacts[c];
+    const int frame = context.contacts[c].frame;
+    for (int k : schedule.stance_knots) {
+      add(std::make_unique<FramePositionConstraint>(context, k, frame, schedule.position,
+                                                    "contact"));
+      if (schedule.type == ContactType::Surface)
+        add(std::make_unique<FrameOrientationConstraint>(context, k, frame, schedule.rotation,
+                                                         "contact"));
+    }
+  }
+  // Friction pyramids of the point contacts in stance (a knot with a force: k < M - 1).
+  for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
+    const ContactSchedule& schedule = problem.contacts[c];
+    if (schedule.type != ContactType::Point) continue;
+    for (int k : schedule.stance_knots)
+      if (k + 1 < M)
+        add(std::make_unique<FrictionPyramidConstraint>(
+            variables().contact_force(k).sub(context.contact_offsets[c], 3),
+            schedule.friction_coefficient, schedule.frame, k));
+  }
+  constraint_lower_.setZero(num_constraints_);
+  constraint_upper_.setZero(num_constraints_);
+  for (const PlacedConstraint& placed : constraints_) {
+    const int rows = placed.block->num_rows();
+    placed.block->bounds(constraint_lower_.segment(placed.first_row, rows),
+                         constraint_upper_.segment(placed.first_row, rows));
+  }
+}
+
+void Transcription::build_sparsity() {
+  for (PlacedConstraint& placed : constraints_) {
+    placed.jacobian = placed.block->jacobian_structure();
+    placed.first_jacobian_value = static_cast<int>(jacobian_rows_.size());
+    for (const JacobianBlock& block : placed.jacobian)
+      for_each_jacobian_entry(block, [&](int i, int j) {
+        jacobian_rows_.push_back(placed.first_row + block.first_row + i);
+        jacobian_columns_.push_back(block.columns.offset + j);
+      });
+  }
+  jacobian_values_.setZero(static_cast<int>(jacobian_rows_.size()));
+
+  // Blocks add to shared entries of the Hessian; each entry is stored once.
+  std::map<std::pair<int, int>, int> entry_index;
+  auto index_entries = [&](const std::vector<HessianBlock>& structure, std::vector<int>& index) {
+    for (const HessianBlock& block : structure)
+      for_each_hessian_entry(block, [&](int, int, int row, int column) {
+        const auto [it, inserted] =
+            entry_index.try_emplace({row, column}, static_cast<int>(hessian_rows_.size()));
+        if (inserted) {
+          hessian_rows_.push_back(row);
+          hessian_columns_.push_back(column);
+        }
+        index.push_back(it->second);
+      });
+  };
+  for (PlacedConstraint& placed : constraints_) {
+    placed.hessian = placed.block->hessian_structure();
+    index_entries(placed.hessian, placed.hessian_value_index);
+  }
+  for (PlacedCost& placed : costs_) {
+    placed.hessian = placed.block->hessian_structure();
+    index_entries(placed.hessian, placed.hessian_value_index);
+  }
+  hessian_values_.setZero(static_cast<int>(hessian_rows_.size()));
+}
+
+VectorX<double> Transcription::initial_guess(const VectorX<double>& configuration) const {
+  check_size(configuration.size(), model().nq, "initial guess configuration");
+  VectorX<double> x = VectorX<double>::Zero(num_variables());
+  for (int k = 0; k < variables().num_knots(); ++k)
+    x.segment(variables().configuration(k).offset, model().nq) = configuration;
+  return x;
+}
+
+std::vector<Transcription::BlockRows> Transcription::constraint_blocks() const {
+  std::vector<BlockRows> blocks;
+  for (const PlacedConstraint& placed : constraints_)
+    blocks.push_back({placed.block->name(), placed.first_row, placed.block->num_rows()});
+  return blocks;
+}
+
+void Transcription::set_point(const VectorX<double>& x) {
+  check_size(x.size(), num_variables(), "decision variables");
+  x_ = x;
+  objective_ready_ = gradient_ready_ = constraints_ready_ = jacobian_ready_ = false;
+}
+
+double Transcription::objective() {
+  if (!objective_ready_) {
+    objective_ = 0;
+    for (const PlacedCost& placed : costs_) objective_ += placed.block->evaluate(x_, nullptr);
+    objective_ready_ = true;
+  }
+  return objective_;
+}
+
+const VectorX<double>& Transcription::objective_gradient() {
+  if (!gradient_ready_) {
+    gradient_.setZero();
+    for (const PlacedCost& placed : costs_) placed.block->evaluate(x_, &gradient_);
+    gradient_ready_ = true;
+  }
+  return gradient_;
+}
+
+const VectorX<double>& Transcription::constraint_values() {
+  if (!constraints_ready_) {
+    for (PlacedConstraint& placed : constraints_)
+      placed.block->evaluate(
+          x_, constraint_values_.segment(placed.first_row, placed.block->num_rows()), nullptr);
+    constraints_ready_ = true;
+  }
+  return constraint_values_;
+}
+
+const VectorX<double>& Transcription::jacobian_values() {
+  if (!jacobian_ready_) {
+    for (PlacedConstraint& placed : constraints_) {
+      JacobianWriter writer(placed.jacobian, jacobian_values_.data() + placed.first_jacobian_value);
+      placed.block->evaluate(
+          x_, constraint_values_.segment(placed.first_row, placed.block->num_rows()), &writer);
+      detail::require(writer.finished(),
+                      "a constraint block wrote fewer Jacobian blocks than declared");
+    }
+    jacobian_ready_ = constraints_ready_ = true;
+  }
+  return jacobian_values_;
+}
+
+const VectorX<double>& Transcription::hessian_values(double objective_factor,
+                                                     const VectorX<double>& multipliers) {
+  check_size(multipliers.size(), num_constraints_, "constraint multipliers");
+  hessian_values_.setZero();
+  for (PlacedConstraint& placed : constraints_) {
+    if (placed.hessian.empty()) continue;
+    const VectorX<double> block_multipliers =
+        multipliers.segment(placed.first_row, placed.block->num_rows());
+    // A block without weight adds nothing: skip its second derivatives.
+    if (block_multipliers.isZero(0)) continue;
+    HessianWriter writer(placed.hessian, placed.hessian_value_index, hessian_values_.data());
+    placed.block->add_hessian(x_, block_multipliers, writer);
+    detail::require(writer.finished(),
+                    "a constraint block wrote fewer Hessian blocks than declared");
+  }
+  if (objective_factor != 0)
+    for (const PlacedCost& placed : costs_) {
+      HessianWriter writer(placed.hessian, placed.hessian_value_index, hessian_values_.data());
+      placed.block->add_hessian(x_, objective_factor, writer);
+      detail::require(writer.finished(), "a cost block wrote fewer Hessian blocks than declared");
+    }
+  return hessian_values_;
+}
+
+double Transcription::constraint_violation(const VectorX<double>& x) {
+  set_point(x);
+  return std::max(
+      largest_bound_violation(constraint_values(), constraint_lower_, constraint_upper_),
+      largest_bound_violation(x, variable_lower_, variable_upper_));
+}
+
+}  // namespace torq

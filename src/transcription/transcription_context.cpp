@@ -1,0 +1,23 @@
+#include "torq/transcription/transcription_context.hpp"
+
+namespace torq {
+
+TranscriptionContext::TranscriptionContext(const Model<double>& model_in,
+                                           std::vector<Contact> contacts_in, int num_knots,
+                                           double h)
+    : model(model_in),
+      contacts(std::move(contacts_in)),
+      contact_dimension(torq::contact_dimension(contacts)),
+      variables(model.nq, model.nv, model.num_actuated(), contact_dimension, num_knots),
+      time_step(h),
+      data(model),
+      second_order(model),
+      frame_jacobian(Matrix6X<double>::Zero(6, model.nv)) {
+  int offset = 0;
+  for (const Contact& contact : contacts) {
+    contact_offsets.push_back(offset);
+    offset += contact.dimension();
+  }
+}
+
+}  // namespace torq

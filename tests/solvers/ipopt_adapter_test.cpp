@@ -1,0 +1,190 @@
+// The Ipopt adapter: options (typed, passed through, rejected with a message), the linear
+// solvers this build has, statuses for limits and evaluation errors, the per-iteration log,
+// and Ipopt's own derivative checker on small transcriptions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "solvers/solver_test_problems.hpp"
+#include "torq/common/error.hpp"
+#include "torq/solvers/ipopt/ipopt_solver.hpp"
+
+namespace torq {
+namespace {
+
+/// A swing-up transcription and its initial guess, for the tests that only need a solve.
+struct SwingUp {
+  Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription transcription{pendulum, test::swing_up_problem(DynamicsFormulation::Inverse)};
+  VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
+};
+
+/// Expects solve_with_ipopt to throw an InputError whose message contains every `part`.
+void expect_rejected(const IpoptOptions& options, std::initializer_list<std::string> parts) {
+  SwingUp swing_up;
+  try {
+    solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
+    ADD_FAILURE() << "options accepted";
+  } catch (const InputError& error) {
+    for (const std::string& part : parts)
+      EXPECT_NE(std::string(error.what()).find(part), std::string::npos) << error.what();
+  }
+}
+
+TEST(IpoptAdapter, ThisBuildHasMumps) {
+  const std::vector<std::string>& available = available_linear_solvers();
+  EXPECT_NE(std::find(available.begin(), available.end(), "mumps"), available.end());
+}
+
+TEST(IpoptAdapter, AnUnavailableLinearSolverIsAClearError) {
+  const std::vector<std::string>& available = available_linear_solvers();
+  for (const char* name : {"ma97", "ma27", "ma57", "ma77", "ma86", "pardiso", "wsmp"}) {
+    if (std::find(available.begin(), available.end(), name) != available.end()) continue;
+    IpoptOptions options;
+    options.linear_solver = name;
+    expect_rejected(options, {"linear_solver", name, "not available", "mumps"});
+  }
+  IpoptOptions options;
+  options.linear_solver = "no_such_solver";
+  expect_rejected(options, {"linear_solver", "no_such_solver"});
+}
+
+TEST(IpoptAdapter, UnknownOptionsAndWrongValuesAreInputErrorsNamingTheOption) {
+  IpoptOptions unknown;
+  unknown.string_options["no_such_option"] = "yes";
+  expect_rejected(unknown, {"no_such_option"});
+  IpoptOptions wrong_type;
+  wrong_type.numeric_options["max_iter"] = 3.5;  // an integer option
+  expect_rejected(wrong_type, {"max_iter"});
+  IpoptOptions out_of_range;
+  out_of_range.tolerance = -1;
+  expect_rejected(out_of_range, {"tol"});
+  IpoptOptions wrong_value;
+  wrong_value.string_options["nlp_scaling_method"] = "sideways";
+  expect_rejected(wrong_value, {"nlp_scaling_method", "sideways"});
+}
+
+TEST(IpoptAdapter, PassedThroughOptionsReachIpopt) {
+  SwingUp swing_up;
+  IpoptOptions options;
+  options.integer_options["max_iter"] = 3;  // overrides max_iterations
+  const SolveResult result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
+  EXPECT_EQ(result.status, SolveStatus::IterationLimit);
+  EXPECT_EQ(result.iterations, 3);
+}
+
+TEST(IpoptAdapter, IterationAndTimeLimitsAreStatuses) {
+  SwingUp swing_up;
+  IpoptOptions options;
+  options.max_iterations = 2;
+  SolveResult result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
+  EXPECT_EQ(result.status, SolveStatus::IterationLimit);
+  EXPECT_EQ(solve_status_name(result.status), "iteration_limit");
+  EXPECT_EQ(result.iterations, 2);
+  EXPECT_GT(result.constraint_violation, 0);
+
+  options = {};
+  options.max_cpu_time_s = 1e-9;
+  result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
+  EXPECT_EQ(result.status, SolveStatus::TimeLimit);
+  EXPECT_EQ(solve_status_name(result.status), "time_limit");
+}
+
+TEST(IpoptAdapter, LogHasEveryIterationWithObjectiveInfeasibilityAndTime) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  TrajectoryProblem problem = test::swing_up_problem(DynamicsFormulation::Forward);
+  problem.minimize_effort = true;  // a nonzero objective to log
+  Transcription transcription(pendulum, problem);
+  IpoptOptions options;
+  options.mu_strategy = MuStrategy::Adaptive;
+  options.mu_oracle = MuOracle::Probing;
+  const SolveResult result = solve_with_ipopt(
+      transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options);
+  ASSERT_TRUE(result.solved()) << result.message;
+  ASSERT_EQ(static_cast<int>(result.log.size()), result.iterations + 1);  // iteration 0 too
+  for (std::size_t i = 0; i < result.log.size(); ++i) {
+    EXPECT_EQ(result.log[i].iteration, static_cast<int>(i));
+    EXPECT_TRUE(std::isfinite(result.log[i].objective));
+    if (i > 0) {
+      EXPECT_GE(result.log[i].time_s, result.log[i - 1].time_s);
+    }
+  }
+  EXPECT_GT(result.log.front().infeasibility, 1.0);  // hanging, far from the upright end
+  EXPECT_LT(result.log.back().infeasibility, 1e-7);
+  EXPECT_NEAR(result.log.back().objective, result.objective, 1e-9 * (1 + result.objective));
+  EXPECT_GT(result.objective, 0);
+  EXPECT_GE(result.solve_time_s, result.log.back().time_s);
+}
+
+TEST(IpoptAdapter, NonFiniteFunctionValuesAreAnEvaluationError) {
+  SwingUp swing_up;
+  VectorX<double> guess = swing_up.guess;
+  guess.setConstant(std::nan(""));
+  const SolveResult result = solve_with_ipopt(swing_up.transcription, guess);
+  EXPECT_EQ(result.status, SolveStatus::EvaluationError) << solve_status_name(result.status);
+}
+
+/// Ipopt's derivative checker (first and second order) at a generic point.
+class IpoptDerivativeChecker : public ::testing::TestWithParam<DynamicsFormulation> {};
+
+TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAPendulumWithContactsAndTargets) {
+  const Model<double> pendulum = test::pendulum_model(2);
+  const VectorX<double> nominal = VectorX<double>::Constant(2, 0.4);
+  TrajectoryProblem problem;
+  problem.dynamics = GetParam();
+  problem.num_knots = 4;
+  problem.time_step = 0.05;
+  problem.minimize_effort = true;
+  problem.contacts.push_back(test::point_contact_at(pendulum, nominal, "tip", {1, 2}));
+  ContactSchedule elbow;
+  elbow.frame = "link2";
+  elbow.type = ContactType::Surface;
+  elbow.stance_knots = {2, 3};
+  elbow.position = test::frame_position(pendulum, nominal, "link2");
+  elbow.rotation = test::frame_rotation(pendulum, nominal, "link2");
+  problem.contacts.push_back(elbow);
+  problem.position_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8)});
+  Transcription transcription(pendulum, problem);
+
+  IpoptOptions options;
+  options.derivative_test = DerivativeTest::SecondOrder;
+  options.max_iterations = 0;  // the check runs before the first iteration
+  options.numeric_options["point_perturbation_radius"] = 0.1;
+  const SolveResult result =
+      solve_with_ipopt(transcription, transcription.initial_guess(nominal), options);
+  ASSERT_TRUE(result.derivative_check_errors.has_value()) << result.derivative_check_report;
+  EXPECT_EQ(*result.derivative_check_errors, 0) << result.derivative_check_report;
+}
+
+TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAnymalInStance) {
+  const Robot anymal = load_robot("anymal_b");
+  const VectorX<double> standing = test::anymal_standing(anymal);
+  TrajectoryProblem problem;
+  problem.dynamics = GetParam();
+  problem.num_knots = 2;
+  problem.time_step = 0.05;
+  problem.minimize_effort = true;
+  for (const char* foot : test::kAnymalFeet)
+    problem.contacts.push_back(test::point_contact_at(anymal.model, standing, foot, {0, 1}));
+  Transcription transcription(anymal.model, problem);
+
+  IpoptOptions options;
+  options.derivative_test = DerivativeTest::SecondOrder;
+  options.max_iterations = 0;
+  options.numeric_options["point_perturbation_radius"] = 0.1;
+  const SolveResult result =
+      solve_with_ipopt(transcription, transcription.initial_guess(standing), options);
+  ASSERT_TRUE(result.derivative_check_errors.has_value()) << result.derivative_check_report;
+  EXPECT_EQ(*result.derivative_check_errors, 0) << result.derivative_check_report;
+}
+
+INSTANTIATE_TEST_SUITE_P(ForwardAndInverse, IpoptDerivativeChecker,
+                         ::testing::Values(DynamicsFormulation::Forward,
+                                           DynamicsFormulation::Inverse),
+                         [](const auto& info) {
+                           return std::string(dynamics_formulation_name(info.param));
+                         });
+
+}  // namespace
+}  // namespace torq
