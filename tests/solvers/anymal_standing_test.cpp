@@ -4,6 +4,7 @@
 // robot's weight.
 #include <gtest/gtest.h>
 
+#include "solvers/solver_test_problems.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/transcription/transcription.hpp"
 #include "transcription/test_problems.hpp"
@@ -66,9 +67,7 @@ TEST_P(AnymalStanding, ContactForcesAreInTheirPyramidsAndCarryTheWeight) {
 INSTANTIATE_TEST_SUITE_P(ForwardAndInverse, AnymalStanding,
                          ::testing::Values(DynamicsFormulation::Forward,
                                            DynamicsFormulation::Inverse),
-                         [](const auto& info) {
-                           return std::string(dynamics_formulation_name(info.param));
-                         });
+                         test::formulation_name);
 
 }  // namespace
 }  // namespace torq

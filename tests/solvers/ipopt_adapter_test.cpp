@@ -182,9 +182,7 @@ TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAnymalInStance) {
 INSTANTIATE_TEST_SUITE_P(ForwardAndInverse, IpoptDerivativeChecker,
                          ::testing::Values(DynamicsFormulation::Forward,
                                            DynamicsFormulation::Inverse),
-                         [](const auto& info) {
-                           return std::string(dynamics_formulation_name(info.param));
-                         });
+                         test::formulation_name);
 
 }  // namespace
 }  // namespace torq

@@ -39,9 +39,7 @@ TEST_P(PendulumHold, NeedsExactlyTheGravityTorque) {
 INSTANTIATE_TEST_SUITE_P(ForwardAndInverse, PendulumHold,
                          ::testing::Values(DynamicsFormulation::Forward,
                                            DynamicsFormulation::Inverse),
-                         [](const auto& info) {
-                           return std::string(dynamics_formulation_name(info.param));
-                         });
+                         test::formulation_name);
 
 }  // namespace
 }  // namespace torq

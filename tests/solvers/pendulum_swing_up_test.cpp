@@ -93,9 +93,7 @@ TEST_P(CrossFormulation, SolutionSatisfiesTheOtherFormulationsDefects) {
 INSTANTIATE_TEST_SUITE_P(ForwardAndInverse, CrossFormulation,
                          ::testing::Values(DynamicsFormulation::Forward,
                                            DynamicsFormulation::Inverse),
-                         [](const auto& info) {
-                           return std::string(dynamics_formulation_name(info.param));
-                         });
+                         test::formulation_name);
 
 }  // namespace
 }  // namespace torq

@@ -1,6 +1,10 @@
 #pragma once
 // Problems solved by the solver tests: a pendulum held still and a pendulum swing-up, each
 // small enough to solve in well under a second.
+#include <gtest/gtest.h>
+
+#include <string>
+
 #include "torq/transcription/transcription.hpp"
 #include "transcription/test_problems.hpp"
 
@@ -39,5 +43,10 @@ inline TrajectoryProblem swing_up_problem(DynamicsFormulation dynamics, int num_
 /// The swing-up pendulum's torque limit, below the m g L = 4.9 N m it would take to lift
 /// it straight up, so that it has to swing.
 constexpr double kSwingUpTorqueLimit = 3.0;  // N m
+
+/// Test-name suffix of a test parameterized by the formulation ("forward", "inverse").
+inline std::string formulation_name(const ::testing::TestParamInfo<DynamicsFormulation>& info) {
+  return std::string(dynamics_formulation_name(info.param));
+}
 
 }  // namespace torq::test
