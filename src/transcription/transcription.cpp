@@ -5,6 +5,7 @@
 #include <map>
 
 #include "torq/common/error.hpp"
+#include "torq/transcription/contact_wrench_cone_constraint.hpp"
 #include "torq/transcription/effort_cost.hpp"
 #include "torq/transcription/forward_dynamics_defect.hpp"
 #include "torq/transcription/frame_orientation_constraint.hpp"
@@ -114,13 +115,25 @@ void Transcription::validate(const TrajectoryProblem& problem) const {
       throw InputError("trajectory problem: " + field +
                        ".friction_coefficient: expected a nonnegative number");
   }
-  for (std::size_t t = 0; t < problem.position_targets.size(); ++t) {
-    const FramePositionTarget& target = problem.position_targets[t];
-    const std::string field = "position_targets[" + std::to_string(t) + "]";
+  for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
+    const ContactSchedule& schedule = problem.contacts[c];
+    if (schedule.type != ContactType::Surface) continue;
+    const std::string field = "contacts[" + std::to_string(c) + "]";
+    for (double half_length : {schedule.sole_half_length_x, schedule.sole_half_length_y})
+      if (!(half_length > 0) || !std::isfinite(half_length))
+        throw InputError("trajectory problem: " + field +
+                         ".sole_half_length: expected a positive number of metres");
+  }
+  for (std::size_t t = 0; t < problem.frame_targets.size(); ++t) {
+    const FrameTarget& target = problem.frame_targets[t];
+    const std::string field = "frame_targets[" + std::to_string(t) + "]";
     if (!model.has_frame(target.frame))
       throw InputError("trajectory problem: " + field + ".frame: unknown frame '" + target.frame +
                        "' in model '" + model.name + "'");
     check_knot(target.knot, M, field + ".knot");
+    if (!target.position && !target.rotation)
+      throw InputError("trajectory problem: " + field +
+                       ": expected a position, a rotation or both");
   }
 }
 
@@ -178,9 +191,15 @@ void Transcription::add_constraints(const TrajectoryProblem& problem) {
     else
       add(std::make_unique<InverseDynamicsDefect>(context, k));
   }
-  for (const FramePositionTarget& target : problem.position_targets)
-    add(std::make_unique<FramePositionConstraint>(
-        context, target.knot, model.frame_index(target.frame), target.position, "target"));
+  for (const FrameTarget& target : problem.frame_targets) {
+    const int frame = model.frame_index(target.frame);
+    if (target.position)
+      add(std::make_unique<FramePositionConstraint>(context, target.knot, frame,
+                                                    *target.position, "target"));
+    if (target.rotation)
+      add(std::make_unique<FrameOrientationConstraint>(context, target.knot, frame,
+                                                       *target.rotation, "target"));
+  }
   // Contacts in stance keep their placement.
   for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
     const ContactSchedule& schedule = problem.contacts[c];
@@ -193,15 +212,23 @@ void Transcription::add_constraints(const TrajectoryProblem& problem) {
                                                          "contact"));
     }
   }
-  // Friction pyramids of the point contacts in stance (a knot with a force: k < M - 1).
+  // Friction pyramids of the point contacts and wrench cones of the surface contacts in
+  // stance (at a knot with a force: k < M - 1).
   for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
     const ContactSchedule& schedule = problem.contacts[c];
-    if (schedule.type != ContactType::Point) continue;
-    for (int k : schedule.stance_knots)
-      if (k + 1 < M)
-        add(std::make_unique<FrictionPyramidConstraint>(
-            variables().contact_force(k).sub(context.contact_offsets[c], 3),
-            schedule.friction_coefficient, schedule.frame, k));
+    const int dimension = context.contacts[c].dimension();
+    for (int k : schedule.stance_knots) {
+      if (k + 1 >= M) continue;
+      const VariableBlock force =
+          variables().contact_force(k).sub(context.contact_offsets[c], dimension);
+      if (schedule.type == ContactType::Point)
+        add(std::make_unique<FrictionPyramidConstraint>(force, schedule.friction_coefficient,
+                                                        schedule.frame, k));
+      else
+        add(std::make_unique<ContactWrenchConeConstraint>(
+            force, schedule.friction_coefficient, schedule.sole_half_length_x,
+            schedule.sole_half_length_y, schedule.frame, k));
+    }
   }
   constraint_lower_.setZero(num_constraints_);
   constraint_upper_.setZero(num_constraints_);

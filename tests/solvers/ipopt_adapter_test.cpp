@@ -144,7 +144,7 @@ TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAPendulumWithContactsAndTargets) {
   elbow.position = test::frame_position(pendulum, nominal, "link2");
   elbow.rotation = test::frame_rotation(pendulum, nominal, "link2");
   problem.contacts.push_back(elbow);
-  problem.position_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8)});
+  problem.frame_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8), {}});
   Transcription transcription(pendulum, problem);
 
   IpoptOptions options;

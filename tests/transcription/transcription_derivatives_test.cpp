@@ -2,7 +2,7 @@
 // Hessian, against central finite differences: of the constraint values (Jacobian) and of
 // the analytical Jacobian weighted by the block's multipliers (Hessian). On a two-link
 // pendulum and on ANYmal, with both dynamics formulations, point and surface contacts,
-// position targets and the effort cost, at a random point.
+// position, orientation and pose targets, the wrench cone and the effort cost, at a random point.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -54,8 +54,12 @@ Instance make_instance(const DerivativeCase& c) {
     shank.position = test::frame_position(*instance.model, nominal, "LH_SHANK");
     shank.rotation = test::frame_rotation(*instance.model, nominal, "LH_SHANK");
     problem.contacts.push_back(shank);
-    problem.position_targets.push_back(
-        {"LF_FOOT", 1, problem.contacts[0].position + Vector3<double>(0, 0, 0.05)});
+    problem.frame_targets.push_back(
+        {"LF_FOOT", 1, problem.contacts[0].position + Vector3<double>(0, 0, 0.05), {}});
+    // A pose target on the base: position and orientation together.
+    problem.frame_targets.push_back(
+        {"base", 1, Vector3<double>(0, 0, 0.5),
+         Matrix3<double>(Eigen::AngleAxisd(0.2, Vector3<double>::UnitZ()))});
   } else {
     instance.model = std::make_unique<Model<double>>(test::pendulum_model(2));
     nominal = VectorX<double>::Constant(2, 0.4);
@@ -68,7 +72,9 @@ Instance make_instance(const DerivativeCase& c) {
     elbow.position = test::frame_position(*instance.model, nominal, "link2");
     elbow.rotation = test::frame_rotation(*instance.model, nominal, "link2");
     problem.contacts.push_back(elbow);
-    problem.position_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8)});
+    problem.frame_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8), {}});
+    problem.frame_targets.push_back(
+        {"link1", 2, {}, Matrix3<double>(Eigen::AngleAxisd(0.3, Vector3<double>::UnitY()))});
   }
   instance.transcription = std::make_unique<Transcription>(*instance.model, problem);
 

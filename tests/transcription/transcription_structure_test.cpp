@@ -85,7 +85,7 @@ TEST(TranscriptionLayout, BoundsEncodeLimitsBoundaryConditionsAndTheContactSched
 TEST(TranscriptionLayout, BlocksAreStackedBySetAndOnlyTheDefectsDependOnTheFormulation) {
   const Model<double> model = test::pendulum_model(2);
   TrajectoryProblem problem = pendulum_problem(model);
-  problem.position_targets.push_back({"tip", 3, Vector3<double>(0, 0, 1)});
+  problem.frame_targets.push_back({"tip", 3, Vector3<double>(0, 0, 1), {}});
   problem.dynamics = DynamicsFormulation::Forward;
   Transcription forward(model, problem);
   problem.dynamics = DynamicsFormulation::Inverse;
@@ -175,13 +175,20 @@ TEST(TranscriptionLayout, InconsistentProblemsAreInputErrorsNamingTheField) {
   expect_input_error(with([](TrajectoryProblem& p) { p.contacts[0].stance_knots = {4}; }),
                      "contacts[0].stance_knots");
   expect_input_error(with([](TrajectoryProblem& p) {
-                       p.position_targets.push_back({"tip", -1, {}});
+                       p.frame_targets.push_back({"tip", -1, Vector3<double>::Zero(), {}});
                      }),
-                     "position_targets[0].knot");
+                     "frame_targets[0].knot");
   expect_input_error(with([](TrajectoryProblem& p) {
-                       p.position_targets.push_back({"hand", 1, {}});
+                       p.frame_targets.push_back({"hand", 1, Vector3<double>::Zero(), {}});
                      }),
-                     "position_targets[0].frame");
+                     "frame_targets[0].frame");
+  expect_input_error(with([](TrajectoryProblem& p) { p.frame_targets.push_back({"tip", 1, {}, {}}); }),
+                     "frame_targets[0]: expected a position, a rotation or both");
+  expect_input_error(with([](TrajectoryProblem& p) {
+                       p.contacts[0].type = ContactType::Surface;
+                       p.contacts[0].sole_half_length_y = 0;
+                     }),
+                     "contacts[0].sole_half_length");
   expect_input_error(
       with([](TrajectoryProblem& p) { p.initial_configuration = VectorX<double>::Zero(3); }),
       "initial_configuration: expected 2 entries, got 3");

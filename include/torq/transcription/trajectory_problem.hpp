@@ -1,8 +1,8 @@
 #pragma once
 // What a transcription is asked to solve (FORMULATION.md, "Transcription" and
 // "Constraints"): the dynamics formulation, the knots, bounds, boundary conditions,
-// end-effector position targets, the contact schedule and the optional effort cost. Knots
-// are numbered from 0 (knot 0 is FORMULATION.md's k = 1).
+// end-effector position / orientation / pose targets, the contact schedule and the optional
+// effort cost. Knots are numbered from 0 (knot 0 is FORMULATION.md's k = 1).
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,9 +14,10 @@ namespace torq {
 
 /// A contact frame and the knots at which it is in stance. Outside stance its force is zero;
 /// in stance the frame stays at the given placement (point: position; surface: position and
-/// orientation) and a point contact's force lies in the friction pyramid of the ground
-/// (normal: world z). Surface contacts get a nonnegative normal force only: their contact
-/// wrench cone is not part of the transcription yet.
+/// orientation). A point contact's force lies in the friction pyramid of the ground (normal:
+/// world z); a surface contact's wrench lies in the contact wrench cone of its rectangular
+/// sole (Caron, Pham and Nakamura, ICRA 2015), in the contact frame, whose z axis is the
+/// sole's normal.
 struct ContactSchedule {
   std::string frame;
   ContactType type = ContactType::Point;
@@ -24,13 +25,18 @@ struct ContactSchedule {
   Vector3<double> position = Vector3<double>::Zero();      // world position in stance
   Matrix3<double> rotation = Matrix3<double>::Identity();  // world orientation (surface)
   double friction_coefficient = 0.7;
+  /// Half-lengths of the sole along the contact frame's x and y axes (surface contacts),
+  /// metres; the sole is centred on the frame's origin.
+  double sole_half_length_x = 0.1, sole_half_length_y = 0.05;
 };
 
-/// The world position of a frame's origin at one knot.
-struct FramePositionTarget {
+/// A placement of a frame at one knot: its origin's world position, its world orientation,
+/// or both (a pose). At least one is set.
+struct FrameTarget {
   std::string frame;
   int knot = 0;
-  Vector3<double> position = Vector3<double>::Zero();
+  std::optional<Vector3<double>> position;
+  std::optional<Matrix3<double>> rotation;
 };
 
 /// Bounds that replace the model's limits (URDF); unset entries keep the model's.
@@ -50,7 +56,7 @@ struct TrajectoryProblem {
   std::optional<VectorX<double>> final_configuration;
   BoundOverrides bounds;
   std::vector<ContactSchedule> contacts;  // their order is the order of lambda
-  std::vector<FramePositionTarget> position_targets;
+  std::vector<FrameTarget> frame_targets;
   /// Adds the cost sum_k (tau_k^T tau_k + lambda_k^T lambda_k) / (M - 1) (paper sec. V-C).
   bool minimize_effort = false;
 };
