@@ -110,7 +110,16 @@ void Transcription::validate(const TrajectoryProblem& problem) const {
   for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
     const ContactSchedule& schedule = problem.contacts[c];
     const std::string field = "contacts[" + std::to_string(c) + "]";
-    for (int knot : schedule.stance_knots) check_knot(knot, M, field + ".stance_knots");
+    std::vector<bool> taken(M, false);
+    for (std::size_t s = 0; s < schedule.stances.size(); ++s)
+      for (int knot : schedule.stances[s].knots) {
+        const std::string stance_field = field + ".stances[" + std::to_string(s) + "].knots";
+        check_knot(knot, M, stance_field);
+        if (taken[knot])
+          throw InputError("trajectory problem: " + stance_field + ": knot " +
+                           std::to_string(knot) + " is already in stance");
+        taken[knot] = true;
+      }
     if (!(schedule.friction_coefficient >= 0))
       throw InputError("trajectory problem: " + field +
                        ".friction_coefficient: expected a nonnegative number");
@@ -204,21 +213,22 @@ void Transcription::add_constraints(const TrajectoryProblem& problem) {
   for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
     const ContactSchedule& schedule = problem.contacts[c];
     const int frame = context.contacts[c].frame;
-    for (int k : schedule.stance_knots) {
-      add(std::make_unique<FramePositionConstraint>(context, k, frame, schedule.position,
-                                                    "contact"));
-      if (schedule.type == ContactType::Surface)
-        add(std::make_unique<FrameOrientationConstraint>(context, k, frame, schedule.rotation,
-                                                         "contact"));
-    }
+    for (const ContactStance& stance : schedule.stances)
+      for (int k : stance.knots) {
+        add(std::make_unique<FramePositionConstraint>(context, k, frame, stance.position,
+                                                      "contact"));
+        if (schedule.type == ContactType::Surface)
+          add(std::make_unique<FrameOrientationConstraint>(context, k, frame, stance.rotation,
+                                                           "contact"));
+      }
   }
   // Friction pyramids of the point contacts and wrench cones of the surface contacts in
   // stance (at a knot with a force: k < M - 1).
   for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
     const ContactSchedule& schedule = problem.contacts[c];
     const int dimension = context.contacts[c].dimension();
-    for (int k : schedule.stance_knots) {
-      if (k + 1 >= M) continue;
+    for (int k = 0; k + 1 < M; ++k) {
+      if (!schedule.stance_at(k)) continue;
       const VariableBlock force =
           variables().contact_force(k).sub(context.contact_offsets[c], dimension);
       if (schedule.type == ContactType::Point)

@@ -1,6 +1,5 @@
 #include "torq/transcription/variable_bounds.hpp"
 
-#include <algorithm>
 #include <limits>
 
 namespace torq {
@@ -45,9 +44,7 @@ VariableBounds variable_bounds(const TrajectoryProblem& problem,
     for (int k = 0; k < M - 1; ++k) {
       const VariableBlock force =
           variables.contact_force(k).sub(context.contact_offsets[c], dimension);
-      const bool stance = std::find(schedule.stance_knots.begin(), schedule.stance_knots.end(),
-                                    k) != schedule.stance_knots.end();
-      if (!stance) {
+      if (!schedule.stance_at(k)) {
         set(force, VectorX<double>::Zero(dimension), VectorX<double>::Zero(dimension));
         continue;
       }

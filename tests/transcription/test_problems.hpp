@@ -72,8 +72,7 @@ inline ContactSchedule point_contact_at(const Model<double>& model, const Vector
   ContactSchedule contact;
   contact.frame = frame;
   contact.type = ContactType::Point;
-  contact.stance_knots = std::move(knots);
-  contact.position = frame_position(model, q, frame);
+  contact.stances = {{std::move(knots), frame_position(model, q, frame), Matrix3<double>::Identity()}};
   return contact;
 }
 

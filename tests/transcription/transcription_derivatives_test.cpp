@@ -50,12 +50,11 @@ Instance make_instance(const DerivativeCase& c) {
     ContactSchedule shank;
     shank.frame = "LH_SHANK";
     shank.type = ContactType::Surface;
-    shank.stance_knots = {1};
-    shank.position = test::frame_position(*instance.model, nominal, "LH_SHANK");
-    shank.rotation = test::frame_rotation(*instance.model, nominal, "LH_SHANK");
+    shank.stances = {{{1}, test::frame_position(*instance.model, nominal, "LH_SHANK"),
+                       test::frame_rotation(*instance.model, nominal, "LH_SHANK")}};
     problem.contacts.push_back(shank);
     problem.frame_targets.push_back(
-        {"LF_FOOT", 1, problem.contacts[0].position + Vector3<double>(0, 0, 0.05), {}});
+        {"LF_FOOT", 1, problem.contacts[0].stances[0].position + Vector3<double>(0, 0, 0.05), {}});
     // A pose target on the base: position and orientation together.
     problem.frame_targets.push_back(
         {"base", 1, Vector3<double>(0, 0, 0.5),
@@ -68,9 +67,8 @@ Instance make_instance(const DerivativeCase& c) {
     ContactSchedule elbow;
     elbow.frame = "link2";
     elbow.type = ContactType::Surface;
-    elbow.stance_knots = {2, 3};
-    elbow.position = test::frame_position(*instance.model, nominal, "link2");
-    elbow.rotation = test::frame_rotation(*instance.model, nominal, "link2");
+    elbow.stances = {{{2, 3}, test::frame_position(*instance.model, nominal, "link2"),
+                       test::frame_rotation(*instance.model, nominal, "link2")}};
     problem.contacts.push_back(elbow);
     problem.frame_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8), {}});
     problem.frame_targets.push_back(

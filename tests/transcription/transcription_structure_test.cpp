@@ -130,14 +130,14 @@ TEST(TranscriptionLayout, BlocksOverFixedVariablesOnlyAreCheckedAndLeftOut) {
   const Model<double> model = test::pendulum_model(2);
   const VectorX<double> start = pair(0.3, 0.3);
   TrajectoryProblem problem = pendulum_problem(model);
-  problem.contacts[0].stance_knots = {0, 1};  // at the start configuration
+  problem.contacts[0].stances[0].knots = {0, 1};  // at the start configuration
   problem.initial_configuration = start;
   Transcription transcription(model, problem);
   for (const auto& block : transcription.constraint_blocks())
     EXPECT_EQ(block.name.find("contact position of frame 'tip' at knot 0"), std::string::npos);
   EXPECT_EQ(transcription.constraint_blocks().size(), 3u + 1u + 2u);  // defects, contact, friction
 
-  problem.contacts[0].position.x() += 0.01;  // no longer where the start puts the tip
+  problem.contacts[0].stances[0].position.x() += 0.01;  // no longer where the start puts the tip
   try {
     Transcription inconsistent(model, problem);
     ADD_FAILURE() << "no error for a violated constant block";
@@ -172,8 +172,12 @@ TEST(TranscriptionLayout, InconsistentProblemsAreInputErrorsNamingTheField) {
   expect_input_error(with([](TrajectoryProblem& p) { p.time_step = 0; }), "time_step");
   expect_input_error(with([](TrajectoryProblem& p) { p.contacts[0].frame = "nose"; }),
                      "contacts[0].frame: unknown frame 'nose'");
-  expect_input_error(with([](TrajectoryProblem& p) { p.contacts[0].stance_knots = {4}; }),
-                     "contacts[0].stance_knots");
+  expect_input_error(with([](TrajectoryProblem& p) { p.contacts[0].stances[0].knots = {4}; }),
+                     "contacts[0].stances[0].knots");
+  expect_input_error(with([](TrajectoryProblem& p) {
+                       p.contacts[0].stances.push_back(p.contacts[0].stances[0]);
+                     }),
+                     "contacts[0].stances[1].knots: knot");
   expect_input_error(with([](TrajectoryProblem& p) {
                        p.frame_targets.push_back({"tip", -1, Vector3<double>::Zero(), {}});
                      }),

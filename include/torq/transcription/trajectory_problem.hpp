@@ -12,22 +12,35 @@
 
 namespace torq {
 
-/// A contact frame and the knots at which it is in stance. Outside stance its force is zero;
-/// in stance the frame stays at the given placement (point: position; surface: position and
-/// orientation). A point contact's force lies in the friction pyramid of the ground (normal:
-/// world z); a surface contact's wrench lies in the contact wrench cone of its rectangular
-/// sole (Caron, Pham and Nakamura, ICRA 2015), in the contact frame, whose z axis is the
-/// sole's normal.
+/// One stance of a contact: the knots at which the contact frame rests at a placement
+/// (point: position; surface: position and orientation).
+struct ContactStance {
+  std::vector<int> knots;
+  Vector3<double> position = Vector3<double>::Zero();      // world position
+  Matrix3<double> rotation = Matrix3<double>::Identity();  // world orientation (surface)
+};
+
+/// A contact frame and its stances. Outside stance its force is zero; in stance the frame
+/// stays at the stance's placement. A point contact's force lies in the friction pyramid of
+/// the ground (normal: world z); a surface contact's wrench lies in the contact wrench cone
+/// of its rectangular sole (Caron, Pham and Nakamura, ICRA 2015), in the contact frame,
+/// whose z axis is the sole's normal.
 struct ContactSchedule {
   std::string frame;
   ContactType type = ContactType::Point;
-  std::vector<int> stance_knots;
-  Vector3<double> position = Vector3<double>::Zero();      // world position in stance
-  Matrix3<double> rotation = Matrix3<double>::Identity();  // world orientation (surface)
+  std::vector<ContactStance> stances;  // disjoint knot sets
   double friction_coefficient = 0.7;
   /// Half-lengths of the sole along the contact frame's x and y axes (surface contacts),
   /// metres; the sole is centred on the frame's origin.
   double sole_half_length_x = 0.1, sole_half_length_y = 0.05;
+
+  /// The stance that holds `knot`, or null in flight.
+  const ContactStance* stance_at(int knot) const {
+    for (const ContactStance& stance : stances)
+      for (int k : stance.knots)
+        if (k == knot) return &stance;
+    return nullptr;
+  }
 };
 
 /// A placement of a frame at one knot: its origin's world position, its world orientation,
