@@ -1,12 +1,14 @@
 // Per-call times of the derivatives on the three bundled robots (issue 3, item 8):
 //   rnea_derivatives   inverse_dynamics_derivatives: dID/dq, dID/dv and M
 //   aba_derivatives    forward_dynamics_derivatives: dFD/dq, dFD/dv, M^-1
+//   id_gradient        inverse_dynamics_gradient: d(mu^T ID)/d(q, v, a), O(n)
 //   id_hessian         Hessian of mu^T ID over (q, v, a, lambda)
 //   fd_hessian         Hessian of mu^T FD over (q, v, tau, lambda)
 //   frame_hessian      Hessian of mu^T p(q), the foot / end-effector position
 // No contacts (Pinocchio's computeRNEADerivatives / computeABADerivatives have none).
 #include "robot_fixture.hpp"
 #include "torq/algorithms/forward_dynamics_derivatives.hpp"
+#include "torq/algorithms/inverse_dynamics_gradient.hpp"
 #include "torq/algorithms/second_order_derivatives.hpp"
 
 namespace {
@@ -27,6 +29,17 @@ void bench_aba_derivatives(benchmark::State& st, const RobotSpec& spec) {
   run(st, spec, [](const Fixture& fx, Data<double>& data, const State& s) {
     torq::forward_dynamics_derivatives(fx.model, data, s.q, s.v, s.tau, {}, kNoContactForces);
     benchmark::DoNotOptimize(data.ddq_dq.data());
+    benchmark::ClobberMemory();
+  });
+}
+
+void bench_id_gradient(benchmark::State& st, const RobotSpec& spec) {
+  VectorX<double> gradient;
+  run(st, spec, [&gradient](const Fixture& fx, Data<double>& data, const State& s) {
+    gradient.resize(fx.model.nq + 2 * fx.model.nv);
+    torq::inverse_dynamics_gradient(fx.model, data, s.q, s.v, s.a, {}, kNoContactForces, s.v,
+                                    gradient);
+    benchmark::DoNotOptimize(gradient.data());
     benchmark::ClobberMemory();
   });
 }
@@ -69,6 +82,7 @@ void bench_frame_hessian(benchmark::State& st, const RobotSpec& spec) {
 const bool registered = [] {
   register_for_every_robot("rnea_derivatives", bench_rnea_derivatives);
   register_for_every_robot("aba_derivatives", bench_aba_derivatives);
+  register_for_every_robot("id_gradient", bench_id_gradient);
   register_for_every_robot("id_hessian", bench_id_hessian);
   register_for_every_robot("fd_hessian", bench_fd_hessian);
   register_for_every_robot("frame_hessian", bench_frame_hessian);

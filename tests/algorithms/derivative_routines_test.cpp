@@ -13,6 +13,7 @@
 #include "support/robots.hpp"
 #include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/forward_dynamics_derivatives.hpp"
+#include "torq/algorithms/inverse_dynamics_gradient.hpp"
 #include "torq/algorithms/second_order_derivatives.hpp"
 
 namespace torq {
@@ -183,6 +184,19 @@ DerivativeCheck make_check(DerivativeRoutine routine, CheckPoint& s) {
                 const VectorX<double> q = z.head(s.nq()), v = z.tail(s.nv());
                 return join_columns({configuration_rate_derivative(s.model, q, v),
                                      configuration_rate_matrix(s.model, q)});
+              }};
+    case DerivativeRoutine::InverseDynamicsGradient:
+      return {"d mu^T ID / d(q, v, a, lambda)", z_id,
+              [&s](const VectorX<double>& z) -> VectorX<double> {
+                const VectorX<double>& tau = inverse_dynamics(
+                    s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z), s.contacts, s.lambda_of(z));
+                return VectorX<double>::Constant(1, s.mu.dot(tau));
+              },
+              [&s](const VectorX<double>& z) -> MatrixX<double> {
+                VectorX<double> gradient(z.size());
+                inverse_dynamics_gradient(s.model, s.data, s.q_of(z), s.v_of(z), s.x_of(z),
+                                          s.contacts, s.lambda_of(z), s.mu, gradient);
+                return gradient.transpose();
               }};
     case DerivativeRoutine::InverseDynamicsHessian:
       return {"d2 mu^T ID", z_id,

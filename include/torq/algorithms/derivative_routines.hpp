@@ -11,14 +11,15 @@
 namespace torq {
 
 enum class DerivativeRoutine {
-  InverseDynamics,         // inverse_dynamics_derivatives + contact_jacobian_transpose
-  ForwardDynamics,         // forward_dynamics_derivatives + forward_dynamics_contact_derivative
-  FramePosition,           // frame_position_derivative
-  FrameOrientationError,   // frame_orientation_error_derivative
-  ConfigurationRate,       // configuration_rate_derivative, configuration_rate_matrix
-  InverseDynamicsHessian,  // SecondOrderDerivatives::inverse_dynamics_hessian
-  ForwardDynamicsHessian,  // SecondOrderDerivatives::forward_dynamics_hessian
-  FramePositionHessian,    // SecondOrderDerivatives::frame_position_hessian
+  InverseDynamics,          // inverse_dynamics_derivatives + contact_jacobian_transpose
+  ForwardDynamics,          // forward_dynamics_derivatives + forward_dynamics_contact_derivative
+  FramePosition,            // frame_position_derivative
+  FrameOrientationError,    // frame_orientation_error_derivative
+  ConfigurationRate,        // configuration_rate_derivative, configuration_rate_matrix
+  InverseDynamicsGradient,  // inverse_dynamics_gradient (of mu^T ID)
+  InverseDynamicsHessian,   // SecondOrderDerivatives::inverse_dynamics_hessian
+  ForwardDynamicsHessian,   // SecondOrderDerivatives::forward_dynamics_hessian
+  FramePositionHessian,     // SecondOrderDerivatives::frame_position_hessian
   FrameOrientationErrorHessian,  // SecondOrderDerivatives::frame_orientation_error_hessian
   ConfigurationRateHessian,      // SecondOrderDerivatives::configuration_rate_hessian
   Count,
@@ -31,6 +32,7 @@ inline constexpr std::array<DerivativeRoutine, static_cast<int>(DerivativeRoutin
         DerivativeRoutine::FramePosition,
         DerivativeRoutine::FrameOrientationError,
         DerivativeRoutine::ConfigurationRate,
+        DerivativeRoutine::InverseDynamicsGradient,
         DerivativeRoutine::InverseDynamicsHessian,
         DerivativeRoutine::ForwardDynamicsHessian,
         DerivativeRoutine::FramePositionHessian,
@@ -50,6 +52,8 @@ constexpr std::string_view derivative_routine_name(DerivativeRoutine routine) {
       return "frame_orientation_error";
     case DerivativeRoutine::ConfigurationRate:
       return "configuration_rate";
+    case DerivativeRoutine::InverseDynamicsGradient:
+      return "inverse_dynamics_gradient";
     case DerivativeRoutine::InverseDynamicsHessian:
       return "inverse_dynamics_hessian";
     case DerivativeRoutine::ForwardDynamicsHessian:

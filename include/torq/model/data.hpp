@@ -69,8 +69,13 @@ struct Data {
   Matrix6X<S> column_work[8];  // per-dof work vectors
   MatrixX<S> dtau_dq, dtau_dv;
 
+  // Gradient of mu^T ID (inverse_dynamics_gradient.hpp): per body the world twist
+  // Psi_k = J_k mu and the subtree sums of I_k Psi_k, B_k^T Psi_k and C_k^T Psi_k.
+  std::vector<Motion<S>> weight_twist;
+  std::vector<Force<S>> weighted_inertia, weighted_coupling, weighted_contact;
+
   // Forward-dynamics derivatives (forward_dynamics_derivatives.hpp).
-  MatrixX<S> mass_matrix_ltl;  // M = L^T L, tree-sparse (mass_matrix_factorization.hpp)
+  MatrixX<S> mass_matrix_ltl;           // M = L^T L, tree-sparse (mass_matrix_factorization.hpp)
   MatrixX<S> ddq_dq, ddq_dv, ddq_dtau;  // ddq_dtau = M^-1
 };
 
@@ -108,6 +113,10 @@ Data<S>::Data(const Model<S>& model)
       oC(model.num_bodies(), Matrix6<S>::Zero()),
       dtau_dq(MatrixX<S>::Zero(model.nv, model.nv)),
       dtau_dv(MatrixX<S>::Zero(model.nv, model.nv)),
+      weight_twist(model.num_bodies()),
+      weighted_inertia(model.num_bodies()),
+      weighted_coupling(model.num_bodies()),
+      weighted_contact(model.num_bodies()),
       mass_matrix_ltl(MatrixX<S>::Zero(model.nv, model.nv)),
       ddq_dq(MatrixX<S>::Zero(model.nv, model.nv)),
       ddq_dv(MatrixX<S>::Zero(model.nv, model.nv)),
@@ -123,7 +132,9 @@ Data<S>::Data(const Model<S>& model)
       dof_body[first + k] = i;
       // Within a joint each coordinate supports the next; the first hangs off the last
       // coordinate of the parent joint.
-      dof_parent[first + k] = k > 0 ? first + k - 1 : (p > 0 ? model.idx_v[p] + joint_nv(model.joint_types[p]) - 1 : -1);
+      dof_parent[first + k] =
+          k > 0 ? first + k - 1
+                : (p > 0 ? model.idx_v[p] + joint_nv(model.joint_types[p]) - 1 : -1);
     }
   }
   for (auto& work : column_work) work = Matrix6X<S>::Zero(6, model.nv);
