@@ -4,6 +4,7 @@
 
 #include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/forward_dynamics_derivatives.hpp"
+#include "torq/algorithms/inverse_dynamics_gradient.hpp"
 #include "torq/autodiff/dual.hpp"
 
 namespace torq {
@@ -27,6 +28,23 @@ void mirror_linear_arguments(int n_seeded, MatrixX<double>& H) {
   H.bottomRightCorner(n_linear, n_linear).setZero();
 }
 
+/// Sets x_dual to x with unit derivative along direction k for entry `first + k` (k < count),
+/// none elsewhere; x_dual keeps its storage when the size does not change.
+void seed_directions_into(const VectorX<double>& x, int first, int count, VectorX<D>& x_dual) {
+  x_dual.resize(x.size());
+  for (int i = 0; i < x.size(); ++i) {
+    x_dual[i] = D(x[i]);
+    const int k = i - first;
+    if (k >= 0 && k < count) x_dual[i].grad[k] = 1.0;
+  }
+}
+
+/// x_dual = x with no derivative, in place.
+void constant_into(const VectorX<double>& x, VectorX<D>& x_dual) {
+  x_dual.resize(x.size());
+  for (int i = 0; i < x.size(); ++i) x_dual[i] = D(x[i]);
+}
+
 }  // namespace
 
 struct SecondOrderDerivatives::Impl {
@@ -36,17 +54,22 @@ struct SecondOrderDerivatives::Impl {
   Data<double> data;
   Model<D> dual_model;
   Data<D> dual_data;
+  // Dual copies of the arguments and the dual gradient, kept between calls so that a call
+  // allocates nothing once the sizes are set.
+  VectorX<D> q, v, a, lambda, mu, gradient;
 
-  /// Runs `pass(qd, vd, count, first)` for each chunk of directions over (q, v) (or over q
-  /// alone when v is empty).
+  /// Runs `pass(count, first)` for each chunk of directions over (q, v) (or over q alone
+  /// when v_value is empty), with this->q and this->v seeded for that chunk.
   template <typename Pass>
-  void for_each_chunk(const VectorX<double>& q, const VectorX<double>& v, const Pass& pass) {
-    const int n = static_cast<int>(q.size() + v.size());
+  void for_each_chunk(const VectorX<double>& q_value, const VectorX<double>& v_value,
+                      const Pass& pass) {
+    const int nq = static_cast<int>(q_value.size());
+    const int n = nq + static_cast<int>(v_value.size());
     for (int first = 0; first < n; first += kChunk) {
       const int count = std::min(kChunk, n - first);
-      const VectorX<D> qd = seed_directions<kChunk>(q, first, count);
-      const VectorX<D> vd = seed_directions<kChunk>(v, first - static_cast<int>(q.size()), count);
-      pass(qd, vd, count, first);
+      seed_directions_into(q_value, first, count, q);
+      seed_directions_into(v_value, first - nq, count, v);
+      pass(count, first);
     }
   }
 };
@@ -58,22 +81,26 @@ SecondOrderDerivatives::~SecondOrderDerivatives() = default;
 const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
     const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& a,
     ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu) {
-  const Model<double>& model = impl_->model;
+  // Forward mode over the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp): each
+  // chunk of directions over (q, v) gives those columns of the Hessian, rows over (q, v, a,
+  // lambda). The gradient is linear in a and lambda, so its (a, lambda) block is zero and
+  // the (q, v)-(a, lambda) blocks follow by symmetry.
+  Impl& im = *impl_;
+  const Model<double>& model = im.model;
   check_size(mu.size(), model.nv, "mu (inverse dynamics weights)");
+  check_size(a.size(), model.nv, "a");
   const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
-  hessian_.setZero(nq + 2 * nv + nl, nq + 2 * nv + nl);
-  const VectorX<D> ad = a.cast<D>(), ld = lambda.cast<D>(), mud = mu.cast<D>();
-  MatrixX<D> JT(nv, nl);
-  impl_->for_each_chunk(
-      q, v, [&](const VectorX<D>& qd, const VectorX<D>& vd, int count, int first) {
-        Data<D>& data = impl_->dual_data;
-        inverse_dynamics_derivatives(impl_->dual_model, data, qd, vd, ad, contacts, ld);
-        contact_jacobian_transpose(impl_->dual_model, data, contacts, JT);
-        scatter(data.dtau_dq.transpose() * mud, count, 0, first, hessian_);
-        scatter(data.dtau_dv.transpose() * mud, count, nq, first, hessian_);
-        scatter(data.mass_matrix.transpose() * mud, count, nq + nv, first, hessian_);
-        scatter(-(JT.transpose() * mud), count, nq + 2 * nv, first, hessian_);
-      });
+  const int nz = nq + 2 * nv + nl;
+  hessian_.resize(nz, nz);
+  constant_into(a, im.a);
+  constant_into(lambda, im.lambda);
+  constant_into(mu, im.mu);
+  im.gradient.resize(nz);
+  im.for_each_chunk(q, v, [&](int count, int first) {
+    inverse_dynamics_gradient(im.dual_model, im.dual_data, im.q, im.v, im.a, contacts, im.lambda,
+                              im.mu, im.gradient);
+    scatter(im.gradient, count, 0, first, hessian_);
+  });
   mirror_linear_arguments(nq + nv, hessian_);
   return hessian_;
 }
@@ -127,12 +154,11 @@ const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(const Vect
   const Vector3<D> mud = mu.cast<D>();
   Matrix6X<D> J6(6, dual_model.nv);
   Matrix3X<D> dp_dq(3, dual_model.nq);
-  impl_->for_each_chunk(
-      q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
-        compute_joint_jacobians(dual_model, impl_->dual_data, qd);
-        frame_position_derivative(dual_model, impl_->dual_data, qd, frame, J6, dp_dq);
-        scatter(dp_dq.transpose() * mud, count, 0, first, hessian_);
-      });
+  impl_->for_each_chunk(q, VectorX<double>(), [&](int count, int first) {
+    compute_joint_jacobians(dual_model, impl_->dual_data, impl_->q);
+    frame_position_derivative(dual_model, impl_->dual_data, impl_->q, frame, J6, dp_dq);
+    scatter(dp_dq.transpose() * mud, count, 0, first, hessian_);
+  });
   return hessian_;
 }
 
@@ -145,13 +171,12 @@ const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(
   const Matrix3<D> reference = reference_rotation.cast<D>();
   Matrix6X<D> J6(6, dual_model.nv);
   Matrix3X<D> de_dq(3, dual_model.nq);
-  impl_->for_each_chunk(q, VectorX<double>(),
-                        [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
-                          compute_joint_jacobians(dual_model, impl_->dual_data, qd);
-                          frame_orientation_error_derivative(dual_model, impl_->dual_data, qd,
-                                                             frame, reference, J6, de_dq);
-                          scatter(de_dq.transpose() * mud, count, 0, first, hessian_);
-                        });
+  impl_->for_each_chunk(q, VectorX<double>(), [&](int count, int first) {
+    compute_joint_jacobians(dual_model, impl_->dual_data, impl_->q);
+    frame_orientation_error_derivative(dual_model, impl_->dual_data, impl_->q, frame, reference, J6,
+                                       de_dq);
+    scatter(de_dq.transpose() * mud, count, 0, first, hessian_);
+  });
   return hessian_;
 }
 
@@ -162,13 +187,12 @@ const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(
   const int nq = dual_model.nq, nv = dual_model.nv;
   hessian_.setZero(nq + nv, nq + nv);
   const VectorX<D> vd = v.cast<D>(), mud = mu.cast<D>();
-  impl_->for_each_chunk(
-      q, VectorX<double>(), [&](const VectorX<D>& qd, const VectorX<D>&, int count, int first) {
-        scatter(configuration_rate_derivative(dual_model, qd, vd).transpose() * mud, count, 0,
-                first, hessian_);
-        scatter(configuration_rate_matrix(dual_model, qd).transpose() * mud, count, nq, first,
-                hessian_);
-      });
+  impl_->for_each_chunk(q, VectorX<double>(), [&](int count, int first) {
+    scatter(configuration_rate_derivative(dual_model, impl_->q, vd).transpose() * mud, count, 0,
+            first, hessian_);
+    scatter(configuration_rate_matrix(dual_model, impl_->q).transpose() * mud, count, nq, first,
+            hessian_);
+  });
   mirror_linear_arguments(nq, hessian_);
   return hessian_;
 }

@@ -11,8 +11,10 @@
 #include "torq/algorithms/energy.hpp"
 #include "torq/algorithms/forward_dynamics.hpp"
 #include "torq/algorithms/inverse_dynamics.hpp"
+#include "torq/algorithms/inverse_dynamics_gradient.hpp"
 #include "torq/algorithms/jacobian.hpp"
 #include "torq/algorithms/mass_matrix.hpp"
+#include "torq/algorithms/second_order_derivatives.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -55,6 +57,29 @@ TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
     center_of_mass(model, data, s.q);
     kinetic_energy(model, data, s.q, s.v);
     potential_energy(model, data, s.q);
+    EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
+  }
+}
+
+// The Hessian of mu^T ID is evaluated at every knot of every solver iteration: after a first
+// call has sized its work space it allocates nothing, nor does the gradient it is built on.
+TEST(Allocation, InverseDynamicsGradientAndHessianDoNotAllocatePerCall) {
+  for (const auto& robot : test::bundled_robots()) {
+    const Model<double>& model = robot.model;
+    Data<double> data(model);
+    SecondOrderDerivatives second_order(model);
+    std::mt19937 rng(62);
+    const auto s = test::random_state(model, rng);
+    const std::vector<Contact> contacts = {
+        {static_cast<int>(model.frames.size()) - 1, ContactType::Point},
+        {static_cast<int>(model.frames.size()) - 2, ContactType::Surface}};
+    const VectorX<double> lambda = VectorX<double>::Ones(9);
+    VectorX<double> gradient(model.nq + 2 * model.nv + 9);
+    second_order.inverse_dynamics_hessian(s.q, s.v, s.a, contacts, lambda, s.v);
+
+    const long before = g_allocations.load();
+    inverse_dynamics_gradient(model, data, s.q, s.v, s.a, contacts, lambda, s.v, gradient);
+    second_order.inverse_dynamics_hessian(s.q, s.v, s.a, contacts, lambda, s.v);
     EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
   }
 }

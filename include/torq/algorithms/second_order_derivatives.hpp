@@ -4,7 +4,9 @@
 // dynamics, frame position and orientation error, the floating-base map G(q) v).
 //
 // Method: forward-mode automatic differentiation (Dual numbers, a chunk of directions per
-// pass) over torq's analytical first-order routines. Only q and v are seeded: inverse
+// pass) over analytical first-order routines. For inverse dynamics the differentiated
+// routine is the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp), not the nv x nv
+// Jacobians, so a pass costs O(n) instead of O(n^2). Only q and v are seeded: inverse
 // dynamics is linear in a and lambda with no cross term between them (ID = M a + h - J^T
 // lambda), so the remaining blocks follow by symmetry or are zero. The forward-dynamics
 // Hessian follows from the inverse-dynamics one by the implicit-function rule (see the
@@ -18,7 +20,8 @@ namespace torq {
 
 class SecondOrderDerivatives {
  public:
-  /// Builds the dual-number copies of the model and its work space, once.
+  /// Builds the dual-number copies of the model and its work space, once. The
+  /// inverse-dynamics Hessian allocates nothing per call once the sizes are set.
   explicit SecondOrderDerivatives(const Model<double>& model);
   ~SecondOrderDerivatives();
   SecondOrderDerivatives(const SecondOrderDerivatives&) = delete;
