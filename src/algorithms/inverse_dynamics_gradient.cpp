@@ -7,5 +7,7 @@ template void inverse_dynamics_gradient<double>(
     const Model<double>&, Data<double>&, const ConstVectorRef<double>&,
     const ConstVectorRef<double>&, const ConstVectorRef<double>&, ContactList,
     const ConstVectorRef<double>&, const ConstVectorRef<double>&, Eigen::Ref<VectorX<double>>);
+template void inverse_dynamics_velocity_hessian<double>(const Model<double>&, Data<double>&,
+                                                        Eigen::Ref<MatrixX<double>>);
 
 }  // namespace torq

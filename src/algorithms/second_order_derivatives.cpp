@@ -57,6 +57,7 @@ struct SecondOrderDerivatives::Impl {
   // Dual copies of the arguments and the dual gradient, kept between calls so that a call
   // allocates nothing once the sizes are set.
   VectorX<D> q, v, a, lambda, mu, gradient;
+  VectorX<double> gradient_value;
 
   /// Runs `pass(count, first)` for each chunk of directions over (q, v) (or over q alone
   /// when v_value is empty), with this->q and this->v seeded for that chunk.
@@ -82,9 +83,12 @@ const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
     const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& a,
     ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu) {
   // Forward mode over the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp): each
-  // chunk of directions over (q, v) gives those columns of the Hessian, rows over (q, v, a,
-  // lambda). The gradient is linear in a and lambda, so its (a, lambda) block is zero and
-  // the (q, v)-(a, lambda) blocks follow by symmetry.
+  // chunk of directions over q gives those columns of the Hessian, rows over (q, v, a,
+  // lambda). The gradient is linear in v, a and lambda, so no direction over them is
+  // needed: the (q, v) block is the transpose of the (v, q) one, the (v, v) block is a
+  // function of q alone (inverse_dynamics_velocity_hessian, analytical), the (a, lambda)
+  // rows do not depend on v and their own block is zero, and the (q, v)-(a, lambda) blocks
+  // follow by symmetry.
   Impl& im = *impl_;
   const Model<double>& model = im.model;
   check_size(mu.size(), model.nv, "mu (inverse dynamics weights)");
@@ -92,15 +96,23 @@ const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
   const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
   const int nz = nq + 2 * nv + nl;
   hessian_.resize(nz, nz);
+  constant_into(v, im.v);
   constant_into(a, im.a);
   constant_into(lambda, im.lambda);
   constant_into(mu, im.mu);
   im.gradient.resize(nz);
-  im.for_each_chunk(q, v, [&](int count, int first) {
+  for (int first = 0; first < nq; first += kChunk) {
+    const int count = std::min(kChunk, nq - first);
+    seed_directions_into(q, first, count, im.q);
     inverse_dynamics_gradient(im.dual_model, im.dual_data, im.q, im.v, im.a, contacts, im.lambda,
                               im.mu, im.gradient);
     scatter(im.gradient, count, 0, first, hessian_);
-  });
+  }
+  hessian_.block(0, nq, nq, nv) = hessian_.block(nq, 0, nv, nq).transpose();
+  hessian_.block(nq + nv, nq, nv + nl, nv).setZero();
+  im.gradient_value.resize(nz);
+  inverse_dynamics_gradient(model, im.data, q, v, a, contacts, lambda, mu, im.gradient_value);
+  inverse_dynamics_velocity_hessian(model, im.data, hessian_.block(nq, nq, nv, nv));
   mirror_linear_arguments(nq + nv, hessian_);
   return hessian_;
 }

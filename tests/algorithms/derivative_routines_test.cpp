@@ -198,6 +198,22 @@ DerivativeCheck make_check(DerivativeRoutine routine, CheckPoint& s) {
                                           s.contacts, s.lambda_of(z), s.mu, gradient);
                 return gradient.transpose();
               }};
+    case DerivativeRoutine::InverseDynamicsVelocityHessian:
+      return {"d2 mu^T ID / dv2", x.v,
+              [&s, &x](const VectorX<double>& v) -> VectorX<double> {
+                VectorX<double> gradient(s.nq() + 2 * s.nv() + s.nl());
+                inverse_dynamics_gradient(s.model, s.data, x.q, v, x.a, s.contacts, s.lambda, s.mu,
+                                          gradient);
+                return gradient.segment(s.nq(), s.nv());
+              },
+              [&s, &x](const VectorX<double>& v) {
+                VectorX<double> gradient(s.nq() + 2 * s.nv() + s.nl());
+                inverse_dynamics_gradient(s.model, s.data, x.q, v, x.a, s.contacts, s.lambda, s.mu,
+                                          gradient);
+                MatrixX<double> H_vv(s.nv(), s.nv());
+                inverse_dynamics_velocity_hessian(s.model, s.data, H_vv);
+                return H_vv;
+              }};
     case DerivativeRoutine::InverseDynamicsHessian:
       return {"d2 mu^T ID", z_id,
               [&s](const VectorX<double>& z) { return s.inverse_dynamics_gradient(z); },

@@ -17,11 +17,12 @@ enum class DerivativeRoutine {
   FrameOrientationError,    // frame_orientation_error_derivative
   ConfigurationRate,        // configuration_rate_derivative, configuration_rate_matrix
   InverseDynamicsGradient,  // inverse_dynamics_gradient (of mu^T ID)
-  InverseDynamicsHessian,   // SecondOrderDerivatives::inverse_dynamics_hessian
-  ForwardDynamicsHessian,   // SecondOrderDerivatives::forward_dynamics_hessian
-  FramePositionHessian,     // SecondOrderDerivatives::frame_position_hessian
-  FrameOrientationErrorHessian,  // SecondOrderDerivatives::frame_orientation_error_hessian
-  ConfigurationRateHessian,      // SecondOrderDerivatives::configuration_rate_hessian
+  InverseDynamicsVelocityHessian,  // inverse_dynamics_velocity_hessian (of mu^T ID)
+  InverseDynamicsHessian,          // SecondOrderDerivatives::inverse_dynamics_hessian
+  ForwardDynamicsHessian,          // SecondOrderDerivatives::forward_dynamics_hessian
+  FramePositionHessian,            // SecondOrderDerivatives::frame_position_hessian
+  FrameOrientationErrorHessian,    // SecondOrderDerivatives::frame_orientation_error_hessian
+  ConfigurationRateHessian,        // SecondOrderDerivatives::configuration_rate_hessian
   Count,
 };
 
@@ -33,6 +34,7 @@ inline constexpr std::array<DerivativeRoutine, static_cast<int>(DerivativeRoutin
         DerivativeRoutine::FrameOrientationError,
         DerivativeRoutine::ConfigurationRate,
         DerivativeRoutine::InverseDynamicsGradient,
+        DerivativeRoutine::InverseDynamicsVelocityHessian,
         DerivativeRoutine::InverseDynamicsHessian,
         DerivativeRoutine::ForwardDynamicsHessian,
         DerivativeRoutine::FramePositionHessian,
@@ -54,6 +56,8 @@ constexpr std::string_view derivative_routine_name(DerivativeRoutine routine) {
       return "configuration_rate";
     case DerivativeRoutine::InverseDynamicsGradient:
       return "inverse_dynamics_gradient";
+    case DerivativeRoutine::InverseDynamicsVelocityHessian:
+      return "inverse_dynamics_velocity_hessian";
     case DerivativeRoutine::InverseDynamicsHessian:
       return "inverse_dynamics_hessian";
     case DerivativeRoutine::ForwardDynamicsHessian:

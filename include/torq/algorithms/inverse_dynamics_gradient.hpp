@@ -25,7 +25,7 @@
 //   under the twist Psi.
 // - The base orientation entries are mapped from base-frame rotation increments to MRP by
 //   the chain rule, dphi/dpsi = E(psi)^-T dphi/dtheta.
-#include "torq/algorithms/inverse_dynamics.hpp"
+#include "torq/algorithms/inverse_dynamics_derivatives.hpp"
 
 namespace torq {
 
@@ -173,9 +173,91 @@ void inverse_dynamics_gradient(const Model<S>& model, Data<S>& data, const Const
   }
 }
 
+/// Writes d2(mu^T ID)/dv2 (nv x nv) into H_vv. Call inverse_dynamics_gradient first, with
+/// the same data: this reads its per-body quantities (and uses data.oB and data.column_work
+/// as work space).
+///
+/// The v-gradient above is linear in v, dphi/dv_j = Y_b . S_j + X_b . c_j with Y_b =
+/// sum_k B_k^T Psi_k, so its derivative is a constant of q: with v_k changing by S_i over the
+/// subtree of b_i, dY_b/dv_i = sum over k in subtree(b) and subtree(b_i) of L_k S_i, where
+/// L_k x = x x* (I_k Psi_k) + [Psi_k x]^T I_k x + I_k (Psi_k x x) (B^T Psi with v replaced by
+/// x). Summed over a subtree, L_b = [. x* X_b] + P_b + P_b^T with P_b = sum_k [Psi_k x]^T I_k,
+/// and only the deeper of b_i, b_j matters. c_j changes by -2 S_j x S_i for a coordinate i
+/// above j (one-dof joint), as in inverse_dynamics_derivatives.hpp.
+template <typename S>
+void inverse_dynamics_velocity_hessian(const Model<S>& model, Data<S>& data,
+                                       Eigen::Ref<MatrixX<std::type_identity_t<S>>> H_vv) {
+  using detail::DofKind;
+  const int nb = model.num_bodies();
+  const int nv = model.nv;
+  check_size(H_vv.rows(), nv, "velocity Hessian rows");
+  check_size(H_vv.cols(), nv, "velocity Hessian columns");
+  for (int k = 1; k < nb; ++k)
+    data.oB[k].noalias() = detail::motion_cross_matrix(data.weight_twist[k]).transpose() *
+                           model.inertias[k].transformed_by(data.oMi[k]).matrix();
+  for (int k = nb - 1; k >= 1; --k) {
+    const int p = model.parents[k];
+    if (p > 0) data.oB[p] += data.oB[k];
+  }
+  for (int k = 1; k < nb; ++k) {
+    const Matrix6<S> P = data.oB[k];
+    data.oB[k] = detail::force_cross_matrix_of_motion(data.weighted_inertia[k]) + P + P.transpose();
+  }
+  auto& Sw = data.column_work[0];   // S_j, world
+  auto& LS = data.column_work[1];   // L_b S_j
+  auto& LTS = data.column_work[2];  // L_b^T S_j
+  auto& Q = data.column_work[3];    // S_j x* X_b
+  for (int k = 1; k < nb; ++k) {
+    const SE3<S>& oMi = data.oMi[k];
+    const int iv = model.idx_v[k];
+    if (model.joint_types[k] == JointType::FloatingBaseMRP) {
+      auto J = Sw.template middleCols<6>(iv);
+      J.setZero();
+      J.template topLeftCorner<3, 3>().setIdentity();
+      for (int r = 0; r < 3; ++r) {
+        const Vector3<S> axis = oMi.rotation.col(r);
+        J.col(3 + r) << oMi.translation.cross(axis), axis;
+      }
+    } else {
+      Sw.col(iv) =
+          oMi.act(one_dof_motion_subspace(model.joint_types[k], model.joint_axes[k])).vector();
+    }
+    for (int j = iv; j < iv + joint_nv(model.joint_types[k]); ++j) {
+      LS.col(j).noalias() = data.oB[k] * Sw.col(j);
+      LTS.col(j).noalias() = data.oB[k].transpose() * Sw.col(j);
+      Q.col(j) = Motion<S>::FromVector(Sw.col(j)).cross(data.weighted_inertia[k]).vector();
+    }
+  }
+  // H_vv(i, j) = d(dphi/dv_j)/dv_i.
+  for (int j = 0; j < nv; ++j) {
+    const int bj = data.dof_body[j];
+    const DofKind kind_j = detail::dof_kind(model, data, j);
+    for (int i = 0; i < nv; ++i) {
+      const int bi = data.dof_body[i];
+      const bool i_below = bi >= bj && bi <= data.subtree_end[bj];  // in the subtree of bj
+      const bool i_above = bj > bi && bj <= data.subtree_end[bi];   // a strict ancestor
+      if (!i_below && !i_above) {
+        H_vv(i, j) = S(0);
+        continue;
+      }
+      S h = i_below ? Sw.col(j).dot(LS.col(i)) : LTS.col(j).dot(Sw.col(i));
+      if (kind_j == DofKind::OneDof && i_above) {
+        h += S(2) * Q.col(j).dot(Sw.col(i));
+      } else if (kind_j == DofKind::BaseRotation && bi == bj) {
+        // c_j = -S_j x [v_B; 0] - S_j x v_base.
+        const bool translation = detail::dof_kind(model, data, i) == DofKind::BaseTranslation;
+        h += (translation ? S(2) : S(1)) * Q.col(j).dot(Sw.col(i));
+      }
+      H_vv(i, j) = h;
+    }
+  }
+}
+
 extern template void inverse_dynamics_gradient<double>(
     const Model<double>&, Data<double>&, const ConstVectorRef<double>&,
     const ConstVectorRef<double>&, const ConstVectorRef<double>&, ContactList,
     const ConstVectorRef<double>&, const ConstVectorRef<double>&, Eigen::Ref<VectorX<double>>);
+extern template void inverse_dynamics_velocity_hessian<double>(const Model<double>&, Data<double>&,
+                                                               Eigen::Ref<MatrixX<double>>);
 
 }  // namespace torq

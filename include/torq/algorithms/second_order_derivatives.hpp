@@ -6,11 +6,11 @@
 // Method: forward-mode automatic differentiation (Dual numbers, a chunk of directions per
 // pass) over analytical first-order routines. For inverse dynamics the differentiated
 // routine is the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp), not the nv x nv
-// Jacobians, so a pass costs O(n) instead of O(n^2). Only q and v are seeded: inverse
-// dynamics is linear in a and lambda with no cross term between them (ID = M a + h - J^T
-// lambda), so the remaining blocks follow by symmetry or are zero. The forward-dynamics
-// Hessian follows from the inverse-dynamics one by the implicit-function rule (see the
-// implementation), which avoids differentiating a factorization of M.
+// Jacobians, so a pass costs O(n) instead of O(n^2), and only q is seeded: that gradient is
+// linear in v, a and lambda, so the blocks over them follow by symmetry, are zero, or (the
+// v-v block) are computed analytically. The forward-dynamics Hessian follows from the
+// inverse-dynamics one by the implicit-function rule (see the implementation), which avoids
+// differentiating a factorization of M.
 #include <memory>
 
 #include "torq/algorithms/contact.hpp"
