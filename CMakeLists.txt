@@ -77,7 +77,7 @@ add_subdirectory(bench)
 # library does not depend on Ipopt.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 get_target_property(TORQ_CORE_SOURCES torq SOURCES)
-list(FILTER TORQ_CORE_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/solvers/")
+list(FILTER TORQ_CORE_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/(solvers|tasks)/")
 set_property(TARGET torq PROPERTY SOURCES ${TORQ_CORE_SOURCES})
 file(GLOB_RECURSE TORQ_IPOPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/solvers/*.cpp)
 add_library(torq_ipopt ${TORQ_IPOPT_SOURCES})
@@ -86,3 +86,17 @@ if(TARGET torq_solvers_tests)
   target_link_libraries(torq_solvers_tests PRIVATE torq_ipopt)
 endif()
 # --- end of transcription and the Ipopt adapter --------------------------------------------
+
+# --- task files (YAML) --------------------------------------------------------------------
+# src/tasks reads task files with yaml-cpp into a problem and solver options: the layer
+# above the solver adapters, used by the command line, the tests and the benchmarks.
+find_package(yaml-cpp REQUIRED)
+file(GLOB_RECURSE TORQ_TASKS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/tasks/*.cpp)
+add_library(torq_tasks ${TORQ_TASKS_SOURCES})
+target_link_libraries(torq_tasks PUBLIC torq_ipopt PRIVATE yaml-cpp)
+target_link_libraries(torq_cli PRIVATE torq_tasks)
+foreach(tests torq_tasks_tests torq_apps_tests)
+  if(TARGET ${tests})
+    target_link_libraries(${tests} PRIVATE torq_tasks)
+  endif()
+endforeach()

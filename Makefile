@@ -5,7 +5,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxml2-dev \
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev \
-  libqhull-dev coinor-libipopt-dev
+  libqhull-dev coinor-libipopt-dev libyaml-cpp-dev
 
 .PHONY: deps build test demo bench models clean
 

@@ -1,11 +1,13 @@
 // The torq command line: dispatch to the commands, help, and the exit codes
-//   0 success, 1 bad input (a file, a value), 2 bad command line, 3 internal error (a bug).
+//   0 success, 1 bad input (a file, a value), 2 bad command line, 3 internal error (a bug),
+//   4 a solve that ended without a solution.
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "command_line.hpp"
 #include "model_command.hpp"
+#include "solve_command.hpp"
 #include "torq/common/error.hpp"
 
 namespace {
@@ -23,9 +25,11 @@ void print_help(std::ostream& out) {
          "torq: trajectory optimisation for robots (inverse vs forward dynamics).\n\n"
          "commands:\n";
   torq::cli::print_model_command_summary(out);
-  out << "\nRun 'torq model --help' for the model commands and their options.\n\n"
+  torq::cli::print_solve_command_summary(out);
+  out << "\nRun 'torq model --help' or 'torq solve --help' for the commands and their "
+         "options.\n\n"
          "exit codes: 0 success, 1 bad input (a file or a value), 2 bad command line,\n"
-         "            3 internal error (please report it)\n";
+         "            3 internal error (please report it), 4 solve ended unsolved\n";
 }
 
 int run(std::vector<std::string> arguments) {
@@ -42,6 +46,7 @@ int run(std::vector<std::string> arguments) {
     return 0;
   }
   if (command == "model") return torq::cli::run_model_command(std::move(arguments));
+  if (command == "solve") return torq::cli::run_solve_command(std::move(arguments));
   if (torq::cli::looks_like_option(command)) throw UsageError("unknown option '" + command + "'");
   throw UsageError("unknown command '" + command + "'");
 }

@@ -19,6 +19,7 @@ namespace torq {
 struct Transcription::PlacedConstraint {
   std::unique_ptr<ConstraintBlock> block;
   int first_row = 0;
+  bool dynamics_defect = false;
   std::vector<JacobianBlock> jacobian;
   int first_jacobian_value = 0;
   std::vector<HessianBlock> hessian;
@@ -62,6 +63,51 @@ double largest_bound_violation(const VectorX<double>& values, const VectorX<doub
                                const VectorX<double>& upper) {
   if (values.size() == 0) return 0.0;
   return std::max({0.0, (lower - values).maxCoeff(), (values - upper).maxCoeff()});
+}
+
+/// A frame's position or orientation held at one knot (a target, or a contact in stance).
+struct FramePlacementRequest {
+  int knot = 0;
+  int frame = 0;
+  std::optional<Vector3<double>> position;
+  std::optional<Matrix3<double>> rotation;
+  std::string purpose;
+
+  bool same_quantity(const FramePlacementRequest& other) const {
+    return frame == other.frame && position.has_value() == other.position.has_value();
+  }
+  double distance(const FramePlacementRequest& other) const {
+    return position ? (*position - *other.position).norm() : (*rotation - *other.rotation).norm();
+  }
+};
+
+/// v_M = 0 makes both formulations' last configuration defect q_M = q_{M-1}, so a
+/// placement held at the last knot and at the one before is one constraint, not two: kept
+/// twice, it would make the constraint Jacobian rank-deficient, which costs the interior-
+/// point method huge regularizations. The copy at the last knot is dropped; a different
+/// placement there cannot be met and is an input error.
+std::vector<FramePlacementRequest> without_implied_placements(
+    const std::vector<FramePlacementRequest>& requests, int num_knots,
+    const Model<double>& model) {
+  constexpr double kSamePlacement = 1e-9;
+  std::vector<FramePlacementRequest> kept;
+  for (const FramePlacementRequest& request : requests) {
+    bool implied = false;
+    if (request.knot == num_knots - 1)
+      for (const FramePlacementRequest& before : requests)
+        if (before.knot == num_knots - 2 && before.same_quantity(request)) {
+          if (before.distance(request) > kSamePlacement)
+            throw InputError(
+                "trajectory problem: the " + request.purpose + " " +
+                (request.position ? "position" : "orientation") + " of frame '" +
+                model.frames[request.frame].name + "' at the last knot differs from the " +
+                before.purpose + " at the knot before it, but v = 0 at the last knot holds " +
+                "the last two configurations equal");
+          implied = true;
+        }
+    if (!implied) kept.push_back(request);
+  }
+  return kept;
 }
 
 void check_knot(int knot, int num_knots, const std::string& field) {
@@ -195,32 +241,37 @@ void Transcription::add_constraints(const TrajectoryProblem& problem) {
   const int M = problem.num_knots;
   // The dynamics defects, the only part that depends on the formulation.
   for (int k = 0; k + 1 < M; ++k) {
+    const std::size_t before = constraints_.size();
     if (dynamics_ == DynamicsFormulation::Forward)
       add(std::make_unique<ForwardDynamicsDefect>(context, k));
     else
       add(std::make_unique<InverseDynamicsDefect>(context, k));
+    if (constraints_.size() > before) constraints_.back().dynamics_defect = true;
   }
+  // Placements of frames: targets, and contacts in stance, which keep their placement.
+  std::vector<FramePlacementRequest> requests;
   for (const FrameTarget& target : problem.frame_targets) {
     const int frame = model.frame_index(target.frame);
-    if (target.position)
-      add(std::make_unique<FramePositionConstraint>(context, target.knot, frame,
-                                                    *target.position, "target"));
-    if (target.rotation)
-      add(std::make_unique<FrameOrientationConstraint>(context, target.knot, frame,
-                                                       *target.rotation, "target"));
+    if (target.position) requests.push_back({target.knot, frame, *target.position, {}, "target"});
+    if (target.rotation) requests.push_back({target.knot, frame, {}, *target.rotation, "target"});
   }
-  // Contacts in stance keep their placement.
   for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
     const ContactSchedule& schedule = problem.contacts[c];
     const int frame = context.contacts[c].frame;
     for (const ContactStance& stance : schedule.stances)
       for (int k : stance.knots) {
-        add(std::make_unique<FramePositionConstraint>(context, k, frame, stance.position,
-                                                      "contact"));
+        requests.push_back({k, frame, stance.position, {}, "contact"});
         if (schedule.type == ContactType::Surface)
-          add(std::make_unique<FrameOrientationConstraint>(context, k, frame, stance.rotation,
-                                                           "contact"));
+          requests.push_back({k, frame, {}, stance.rotation, "contact"});
       }
+  }
+  for (const FramePlacementRequest& request : without_implied_placements(requests, M, model)) {
+    if (request.position)
+      add(std::make_unique<FramePositionConstraint>(context, request.knot, request.frame,
+                                                    *request.position, request.purpose));
+    else
+      add(std::make_unique<FrameOrientationConstraint>(context, request.knot, request.frame,
+                                                       *request.rotation, request.purpose));
   }
   // Friction pyramids of the point contacts and wrench cones of the surface contacts in
   // stance (at a knot with a force: k < M - 1).
@@ -378,6 +429,17 @@ double Transcription::constraint_violation(const VectorX<double>& x) {
   return std::max(
       largest_bound_violation(constraint_values(), constraint_lower_, constraint_upper_),
       largest_bound_violation(x, variable_lower_, variable_upper_));
+}
+
+double Transcription::largest_dynamics_defect(const VectorX<double>& x) {
+  set_point(x);
+  const VectorX<double>& values = constraint_values();
+  double largest = 0;
+  for (const PlacedConstraint& placed : constraints_)
+    if (placed.dynamics_defect)
+      largest = std::max(
+          largest, values.segment(placed.first_row, placed.block->num_rows()).cwiseAbs().maxCoeff());
+  return largest;
 }
 
 }  // namespace torq

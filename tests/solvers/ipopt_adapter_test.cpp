@@ -133,7 +133,7 @@ TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAPendulumWithContactsAndTargets) {
   const VectorX<double> nominal = VectorX<double>::Constant(2, 0.4);
   TrajectoryProblem problem;
   problem.dynamics = GetParam();
-  problem.num_knots = 4;
+  problem.num_knots = 5;  // the target at knot 3 is not the last knot's
   problem.time_step = 0.05;
   problem.minimize_effort = true;
   problem.contacts.push_back(test::point_contact_at(pendulum, nominal, "tip", {1, 2}));
@@ -141,7 +141,7 @@ TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAPendulumWithContactsAndTargets) {
   elbow.frame = "link2";
   elbow.type = ContactType::Surface;
   elbow.stances = {{{2, 3}, test::frame_position(pendulum, nominal, "link2"),
-             test::frame_rotation(pendulum, nominal, "link2")}};
+                   test::frame_rotation(pendulum, nominal, "link2")}};
   problem.contacts.push_back(elbow);
   problem.frame_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8), {}});
   Transcription transcription(pendulum, problem);

@@ -41,11 +41,11 @@ Instance make_instance(const DerivativeCase& c) {
     const Robot anymal = load_robot("anymal_b");
     instance.model = std::make_unique<Model<double>>(anymal.model);
     nominal = test::anymal_standing(anymal);
-    problem.num_knots = 3;
+    problem.num_knots = 4;
     for (const char* foot : test::kAnymalFeet)
       problem.contacts.push_back(test::point_contact_at(
           *instance.model, nominal, foot,
-          std::string(foot) == "LF_FOOT" ? std::vector<int>{0, 2} : std::vector<int>{0, 1, 2}));
+          std::string(foot) == "LF_FOOT" ? std::vector<int>{0, 2} : std::vector<int>{0, 1, 2, 3}));
     // A surface contact on a shank, to reach the orientation constraint and 6-D wrenches.
     ContactSchedule shank;
     shank.frame = "LH_SHANK";
@@ -62,7 +62,7 @@ Instance make_instance(const DerivativeCase& c) {
   } else {
     instance.model = std::make_unique<Model<double>>(test::pendulum_model(2));
     nominal = VectorX<double>::Constant(2, 0.4);
-    problem.num_knots = 4;
+    problem.num_knots = 5;  // the target at knot 3 is not the last knot's
     problem.contacts.push_back(test::point_contact_at(*instance.model, nominal, "tip", {1, 2}));
     ContactSchedule elbow;
     elbow.frame = "link2";

@@ -159,6 +159,31 @@ void expect_input_error(const F& build, const std::string& field) {
   }
 }
 
+int count_blocks(const Transcription& transcription, const std::string& name) {
+  int count = 0;
+  for (const Transcription::BlockRows& block : transcription.constraint_blocks())
+    count += block.name.find(name) != std::string::npos;
+  return count;
+}
+
+// v = 0 at the last knot makes q_M = q_{M-1}: a placement held at both is one constraint.
+TEST(TranscriptionLayout, APlacementAtTheLastTwoKnotsIsOneConstraint) {
+  const Model<double> model = test::pendulum_model(2);
+  TrajectoryProblem problem = pendulum_problem(model);  // 4 knots, tip in stance at 1 and 3
+  const Transcription at_one_and_three(model, problem);
+  problem.contacts[0].stances[0].knots = {1, 2, 3};
+  const Transcription at_one_to_three(model, problem);
+  EXPECT_EQ(count_blocks(at_one_and_three, "contact position of frame 'tip'"), 2);
+  EXPECT_EQ(count_blocks(at_one_to_three, "contact position of frame 'tip'"), 2);
+  EXPECT_EQ(count_blocks(at_one_to_three, "contact position of frame 'tip' at knot 3"), 0);
+
+  // A target at the last knot elsewhere than the contact before it cannot be met.
+  problem.contacts[0].stances[0].knots = {1, 2};
+  problem.frame_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8), {}});
+  expect_input_error([&] { Transcription transcription(model, problem); },
+                     "at the last knot differs from the contact at the knot before it");
+}
+
 TEST(TranscriptionLayout, InconsistentProblemsAreInputErrorsNamingTheField) {
   const Model<double> model = test::pendulum_model(2);
   auto with = [&](auto change) {

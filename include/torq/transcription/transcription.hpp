@@ -73,6 +73,9 @@ class Transcription {
 
   /// The largest violation of a constraint or variable bound at x (0 if x is feasible).
   double constraint_violation(const VectorX<double>& x);
+  /// The largest absolute value of a dynamics-defect row at x (this transcription's
+  /// formulation: configuration and velocity defects, or configuration and torque defects).
+  double largest_dynamics_defect(const VectorX<double>& x);
 
  private:
   struct PlacedConstraint;

@@ -157,7 +157,7 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
   SolveResult result;
   result.x = initial_guess;
   Ipopt::SmartPtr<detail::TranscriptionNlp> nlp =
-      new detail::TranscriptionNlp(transcription, initial_guess, result);
+      new detail::TranscriptionNlp(transcription, initial_guess, result, options.on_iteration);
   const auto start = std::chrono::steady_clock::now();
   const ApplicationReturnStatus status = application->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   result.solve_time_s =

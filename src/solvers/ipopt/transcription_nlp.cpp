@@ -15,11 +15,13 @@ VectorX<double> as_vector(const Ipopt::Number* x, Ipopt::Index n) {
 }  // namespace
 
 TranscriptionNlp::TranscriptionNlp(Transcription& transcription,
-                                   const VectorX<double>& initial_guess, SolveResult& result)
+                                   const VectorX<double>& initial_guess, SolveResult& result,
+                                   std::function<bool(const IterationRecord&)> on_iteration)
     : transcription_(transcription),
       initial_guess_(initial_guess),
       result_(result),
-      start_(std::chrono::steady_clock::now()) {}
+      start_(std::chrono::steady_clock::now()),
+      on_iteration_(std::move(on_iteration)) {}
 
 bool TranscriptionNlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                                     IndexStyleEnum& index_style) {
@@ -129,7 +131,7 @@ bool TranscriptionNlp::intermediate_callback(Ipopt::AlgorithmMode, Index iter, N
                                              Ipopt::IpoptCalculatedQuantities*) {
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
   result_.log.push_back({iter, obj_value, inf_pr, elapsed.count()});
-  return true;
+  return !on_iteration_ || on_iteration_(result_.log.back());
 }
 
 }  // namespace torq::detail

@@ -4,6 +4,7 @@
 // evaluation point once so that f, g and their derivatives share one dynamics pass.
 #include <IpTNLP.hpp>
 #include <chrono>
+#include <functional>
 
 #include "torq/solvers/solve_result.hpp"
 #include "torq/transcription/transcription.hpp"
@@ -17,7 +18,8 @@ class TranscriptionNlp : public Ipopt::TNLP {
 
   /// Writes the final point, objective, violation and per-iteration log into `result`.
   TranscriptionNlp(Transcription& transcription, const VectorX<double>& initial_guess,
-                   SolveResult& result);
+                   SolveResult& result,
+                   std::function<bool(const IterationRecord&)> on_iteration = {});
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override;
@@ -57,6 +59,7 @@ class TranscriptionNlp : public Ipopt::TNLP {
   VectorX<double> initial_guess_;
   SolveResult& result_;
   std::chrono::steady_clock::time_point start_;
+  std::function<bool(const IterationRecord&)> on_iteration_;
   bool last_evaluation_failed_ = false;
   std::string evaluation_error_;
 };

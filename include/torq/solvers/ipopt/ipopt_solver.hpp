@@ -2,6 +2,7 @@
 // Solving a transcription with Ipopt (Waechter and Biegler, Math. Programming 2006). The
 // adapter only delegates to the Transcription; it lives for one solve, and only its sources
 // include Ipopt's headers.
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -28,6 +29,9 @@ struct IpoptOptions {
   int print_level = 0;  // Ipopt's console output, 0..12
   /// Ipopt's derivative checker at the initial guess; its verdict goes to the result.
   DerivativeTest derivative_test = DerivativeTest::None;
+  /// Called after every iteration with its record (for live progress); returning false
+  /// stops the solve with the status user_stop.
+  std::function<bool(const IterationRecord&)> on_iteration;
   /// Any other Ipopt option, by name and type.
   std::map<std::string, std::string> string_options;
   std::map<std::string, int> integer_options;

@@ -1,0 +1,108 @@
+#include "solution_file.hpp"
+
+#include <iomanip>
+#include <sstream>
+
+#include "json_io.hpp"
+
+namespace torq::cli {
+namespace {
+
+Json rows(const std::vector<VectorX<double>>& vectors) {
+  Json array = Json::array();
+  for (const VectorX<double>& v : vectors) array.push_back(to_json(v));
+  return array;
+}
+
+}  // namespace
+
+std::string solution_json(const Task& task, Transcription& transcription,
+                          HessianApproximation hessian, const SolveResult& result) {
+  const Model<double>& model = transcription.model();
+  const Trajectory trajectory = transcription.variables().unpack(result.x);
+  Json json;
+  json["task"] = task.name;
+  Json locked = Json::object();
+  for (const auto& [joint, value] : model.locked_joints) locked[joint] = value;
+  json["robot"] = {{"model", task.robot_model},
+                   {"floating_base", model.floating_base},
+                   {"locked_joints", locked}};
+  json["joint_names"] = model.actuated_joint_names();
+  Json contacts = Json::array();
+  for (std::size_t c = 0; c < transcription.contacts().size(); ++c) {
+    const Contact& contact = transcription.contacts()[c];
+    const bool point = contact.type == ContactType::Point;
+    contacts.push_back({{"frame", model.frames[contact.frame].name},
+                        {"type", point ? "point" : "surface"},
+                        {"dim", contact.dimension()}});
+  }
+  json["contacts"] = contacts;
+  json["dynamics"] =
+      transcription.dynamics() == DynamicsFormulation::Forward ? "forward" : "inverse";
+  json["hessian"] = hessian == HessianApproximation::Exact ? "exact" : "limited-memory";
+  const double h = task.problem.time_step;
+  json["time_step"] = h;
+  Json times = Json::array();
+  for (int k = 0; k < transcription.variables().num_knots(); ++k) times.push_back(k * h);
+  json["times"] = times;
+  json["q"] = rows(trajectory.q);
+  json["v"] = rows(trajectory.v);
+  json["tau"] = rows(trajectory.tau);
+  json["lambda"] = rows(trajectory.lambda);
+  json["status"] = std::string(solve_status_name(result.status));
+  json["message"] = result.message;
+  json["iterations"] = result.iterations;
+  json["solve_time_s"] = result.solve_time_s;
+  json["objective"] = number_or_null(result.objective);
+  json["constraint_violation"] = number_or_null(result.constraint_violation);
+  json["max_dynamics_defect"] = number_or_null(transcription.largest_dynamics_defect(result.x));
+  Json log = Json::array();
+  for (const IterationRecord& record : result.log)
+    log.push_back({{"iter", record.iteration},
+                   {"objective", number_or_null(record.objective)},
+                   {"infeasibility", number_or_null(record.infeasibility)},
+                   {"time_s", record.time_s}});
+  json["log"] = log;
+  return to_text(json);
+}
+
+std::string solver_log_csv(const SolveResult& result) {
+  std::ostringstream out;
+  out << "iteration,objective,infeasibility,time_s\n" << std::setprecision(17);
+  for (const IterationRecord& record : result.log)
+    out << record.iteration << ',' << record.objective << ',' << record.infeasibility << ','
+        << record.time_s << '\n';
+  return out.str();
+}
+
+VectorX<double> read_solution_as_guess(const std::string& path,
+                                       const Transcription& transcription) {
+  const Json json = read_json_file(path);
+  const JsonLocation root(path);
+  if (!json.is_object()) root.fail("expected a solution object (solution.json)");
+  const TrajectoryVariables& variables = transcription.variables();
+  const Model<double>& model = transcription.model();
+  const int M = variables.num_knots();
+  const int contact_dimension =
+      variables.contact_force(0).size;  // all contacts, stacked
+  Trajectory trajectory;
+  auto read_rows = [&](const char* key, int count, int size, std::vector<VectorX<double>>& out) {
+    const JsonLocation where = root.key(key);
+    if (!json.contains(key)) where.fail("missing (a solution file has q, v, tau and lambda)");
+    const Json& value = json.at(key);
+    if (!value.is_array() || static_cast<int>(value.size()) != count)
+      where.fail("expected " + std::to_string(count) + " rows (the task has " + std::to_string(M) +
+                 " knots), got " +
+                 (value.is_array() ? std::to_string(value.size()) + " rows"
+                                   : describe_json_value(value)));
+    for (std::size_t i = 0; i < value.size(); ++i)
+      out.push_back(read_finite_numbers(value[i], where.index(i), size));
+  };
+  read_rows("q", M, model.nq, trajectory.q);
+  read_rows("v", M, model.nv, trajectory.v);
+  read_rows("tau", M - 1, model.num_actuated(), trajectory.tau);
+  read_rows("lambda", M - 1, contact_dimension, trajectory.lambda);
+  return variables.pack(trajectory);
+}
+
+}  // namespace torq::cli

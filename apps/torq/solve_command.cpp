@@ -1,0 +1,263 @@
+#include "solve_command.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "command_line.hpp"
+#include "json_io.hpp"
+#include "solution_file.hpp"
+#include "torq/common/error.hpp"
+#include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/tasks/task.hpp"
+
+namespace torq::cli {
+namespace {
+
+constexpr const char* kCommand = "torq solve";
+// Exit code of a solve that ended without a solution (FORMULATION.md statuses).
+constexpr int kNotSolved = 4;
+
+void print_solve_help(std::ostream& out) {
+  out << R"(usage: torq solve TASK.yaml [--dynamics forward|inverse]
+                  [--hessian exact|limited-memory] [solver options] [--out DIR]
+
+Transcribes the task (README.md, "Task files") into a nonlinear program and solves it with
+Ipopt, printing one line per iteration. Writes DIR/solution.json (FORMULATION.md) and
+DIR/solver_log.csv, then prints a summary. Options given here override the task's
+`solver:` section.
+
+  --dynamics forward|inverse   dynamics defects from forward dynamics (velocity defects) or
+                               inverse dynamics (torque defects); default: the task's, else
+                               inverse
+  --hessian exact|limited-memory
+                               exact Hessian of the Lagrangian (default) or Ipopt's L-BFGS
+  --tolerance TOL              Ipopt's tol (default 1e-8)
+  --max-iterations N           Ipopt's max_iter (default 3000)
+  --max-time SECONDS           Ipopt's max_cpu_time
+  --mu-strategy monotone|adaptive
+  --mu-oracle quality-function|probing|loqo   (with --mu-strategy adaptive)
+  --linear-solver NAME         one this Ipopt offers (here: mumps; HSL solvers when a
+                               libhsl is installed)
+  --print-level N              Ipopt's own console output, 0..12 (default 0)
+  --ipopt-option NAME=VALUE    any other Ipopt option; repeatable (VALUE typed as an
+                               integer, a number or a word)
+  --initial-guess FILE         start from the trajectory in a solution.json of the same
+                               task instead of the nominal configuration
+  --out DIR                    where to write the files (default: the current directory;
+                               created if missing)
+  --quiet                      no per-iteration lines
+
+exit codes: 0 solved; 4 not solved (iteration or time limit, infeasible, ...: the status
+is printed and written, with the last iterate); 1 bad input; 2 bad command line.
+)";
+}
+
+struct SolveSettings {
+  std::optional<std::string> task_path;
+  std::optional<DynamicsFormulation> dynamics;
+  std::optional<HessianApproximation> hessian;
+  std::optional<double> tolerance, max_time;
+  std::optional<int> max_iterations, print_level;
+  std::optional<MuStrategy> mu_strategy;
+  std::optional<MuOracle> mu_oracle;
+  std::optional<std::string> linear_solver, initial_guess;
+  std::vector<std::pair<std::string, std::string>> ipopt_options;
+  std::string out = ".";
+  bool quiet = false;
+};
+
+double positive_number(ArgumentReader& args, const Option& option) {
+  const std::string text = args.value_of(option);
+  const std::optional<double> value = parse_finite_number(text);
+  if (!value || *value <= 0) args.fail(option.name + ": expected a positive number, got '" + text + "'");
+  return *value;
+}
+
+int nonnegative_integer(ArgumentReader& args, const Option& option, int largest) {
+  const std::string text = args.value_of(option);
+  const std::optional<double> value = parse_finite_number(text);
+  if (!value || *value < 0 || *value > largest || *value != static_cast<int>(*value))
+    args.fail(option.name + ": expected an integer in 0.." + std::to_string(largest) +
+              ", got '" + text + "'");
+  return static_cast<int>(*value);
+}
+
+SolveSettings parse_arguments(std::vector<std::string> arguments) {
+  ArgumentReader args(std::move(arguments), kCommand);
+  SolveSettings settings;
+  while (!args.done()) {
+    const std::string argument = args.next();
+    if (!looks_like_option(argument)) {
+      if (settings.task_path) args.fail("more than one task file: '" + argument + "'");
+      settings.task_path = argument;
+      continue;
+    }
+    const Option option = split_option(argument);
+    const std::string& name = option.name;
+    if (name == "--dynamics") {
+      const std::string value = args.value_of(option);
+      if (value != "forward" && value != "inverse")
+        args.fail("--dynamics: expected forward or inverse, got '" + value + "'");
+      settings.dynamics =
+          value == "forward" ? DynamicsFormulation::Forward : DynamicsFormulation::Inverse;
+    } else if (name == "--hessian") {
+      const std::string value = args.value_of(option);
+      if (value != "exact" && value != "limited-memory")
+        args.fail("--hessian: expected exact or limited-memory, got '" + value + "'");
+      settings.hessian =
+          value == "exact" ? HessianApproximation::Exact : HessianApproximation::LimitedMemory;
+    } else if (name == "--tolerance") {
+      settings.tolerance = positive_number(args, option);
+    } else if (name == "--max-time") {
+      settings.max_time = positive_number(args, option);
+    } else if (name == "--max-iterations") {
+      settings.max_iterations = nonnegative_integer(args, option, 100000000);
+    } else if (name == "--print-level") {
+      settings.print_level = nonnegative_integer(args, option, 12);
+    } else if (name == "--mu-strategy") {
+      const std::string value = args.value_of(option);
+      if (value != "monotone" && value != "adaptive")
+        args.fail("--mu-strategy: expected monotone or adaptive, got '" + value + "'");
+      settings.mu_strategy = value == "monotone" ? MuStrategy::Monotone : MuStrategy::Adaptive;
+    } else if (name == "--mu-oracle") {
+      const std::string value = args.value_of(option);
+      if (value == "quality-function") settings.mu_oracle = MuOracle::QualityFunction;
+      else if (value == "probing") settings.mu_oracle = MuOracle::Probing;
+      else if (value == "loqo") settings.mu_oracle = MuOracle::Loqo;
+      else
+        args.fail("--mu-oracle: expected quality-function, probing or loqo, got '" + value + "'");
+    } else if (name == "--linear-solver") {
+      settings.linear_solver = args.value_of(option);
+    } else if (name == "--ipopt-option") {
+      const std::string value = args.value_of(option);
+      const auto equals = value.find('=');
+      if (equals == std::string::npos || equals == 0 || equals + 1 == value.size())
+        args.fail("--ipopt-option: expected NAME=VALUE, got '" + value + "'");
+      settings.ipopt_options.emplace_back(value.substr(0, equals), value.substr(equals + 1));
+    } else if (name == "--initial-guess") {
+      settings.initial_guess = args.value_of(option);
+    } else if (name == "--out") {
+      settings.out = args.value_of(option);
+    } else if (name == "--quiet") {
+      args.expect_no_value(option);
+      settings.quiet = true;
+    } else {
+      args.fail("unknown option '" + name + "'");
+    }
+  }
+  if (!settings.task_path) args.fail("missing the task file");
+  return settings;
+}
+
+/// An option typed by its text, as in a task file's solver.options.
+void add_ipopt_option(IpoptOptions& options, const std::string& name, const std::string& text) {
+  const std::optional<double> number = parse_finite_number(text);
+  if (number && text.find_first_of(".eE") == std::string::npos &&
+      *number == static_cast<int>(*number))
+    options.integer_options[name] = static_cast<int>(*number);
+  else if (number)
+    options.numeric_options[name] = *number;
+  else
+    options.string_options[name] = text;
+}
+
+void apply(const SolveSettings& settings, Task& task) {
+  if (settings.dynamics) task.problem.dynamics = *settings.dynamics;
+  IpoptOptions& options = task.solver;
+  if (settings.hessian) options.hessian = *settings.hessian;
+  if (settings.tolerance) options.tolerance = *settings.tolerance;
+  if (settings.max_time) options.max_cpu_time_s = *settings.max_time;
+  if (settings.max_iterations) options.max_iterations = *settings.max_iterations;
+  if (settings.print_level) options.print_level = *settings.print_level;
+  if (settings.mu_strategy) options.mu_strategy = *settings.mu_strategy;
+  if (settings.mu_oracle) options.mu_oracle = *settings.mu_oracle;
+  if (settings.linear_solver) options.linear_solver = *settings.linear_solver;
+  for (const auto& [name, value] : settings.ipopt_options) add_ipopt_option(options, name, value);
+}
+
+std::string format_number(double value, int precision = 3) {
+  std::ostringstream out;
+  out << std::scientific << std::setprecision(precision) << value;
+  return out.str();
+}
+
+/// Creates DIR before the solve starts, so that a bad --out fails at once rather than after
+/// minutes of solving.
+std::filesystem::path prepare_output_directory(const std::string& out) {
+  namespace fs = std::filesystem;
+  const fs::path directory(out);
+  std::error_code error;
+  fs::create_directories(directory, error);
+  if (error || !fs::is_directory(directory))
+    throw InputError(out + ": --out: cannot create the output directory" +
+                     (error ? ": " + error.message() : ""));
+  return directory;
+}
+
+}  // namespace
+
+void print_solve_command_summary(std::ostream& out) {
+  out << "  solve TASK.yaml         transcribe a task and solve it with Ipopt (solution.json)\n";
+}
+
+int run_solve_command(std::vector<std::string> arguments) {
+  for (const std::string& argument : arguments)
+    if (is_help_flag(argument)) {
+      print_solve_help(std::cout);
+      return 0;
+    }
+  const SolveSettings settings = parse_arguments(std::move(arguments));
+  Task task = load_task(*settings.task_path);
+  apply(settings, task);
+  Transcription transcription(task.model(), task.problem);
+  const VectorX<double> guess =
+      settings.initial_guess ? read_solution_as_guess(*settings.initial_guess, transcription)
+                             : transcription.initial_guess(task.nominal_configuration);
+  const std::filesystem::path directory = prepare_output_directory(settings.out);
+
+  const bool forward = task.problem.dynamics == DynamicsFormulation::Forward;
+  const bool exact = task.solver.hessian == HessianApproximation::Exact;
+  std::cout << "task " << task.name << ": " << task.robot_model << ", "
+            << task.problem.num_knots << " knots (" << task.duration << " s at " << task.rate
+            << " Hz), " << (forward ? "forward" : "inverse") << " dynamics, "
+            << (exact ? "exact" : "limited-memory") << " Hessian\n"
+            << "  " << transcription.num_variables() << " variables, "
+            << transcription.num_constraints() << " constraints, "
+            << transcription.jacobian_rows().size() << " Jacobian and "
+            << transcription.hessian_rows().size() << " Hessian nonzeros\n";
+  if (!settings.quiet) {
+    std::cout << "  iter   objective      infeasibility  time (s)\n" << std::flush;
+    task.solver.on_iteration = [](const IterationRecord& record) {
+      std::cout << "  " << std::setw(4) << record.iteration << "   "
+                << std::setw(13) << format_number(record.objective, 5) << "  "
+                << std::setw(13) << format_number(record.infeasibility) << "  " << std::fixed
+                << std::setprecision(3) << record.time_s << std::defaultfloat << "\n"
+                << std::flush;
+      return true;
+    };
+  }
+  const SolveResult result = solve_with_ipopt(transcription, guess, task.solver);
+
+  const std::filesystem::path solution_path = directory / "solution.json";
+  const std::filesystem::path log_path = directory / "solver_log.csv";
+  write_file_atomically(solution_path.string(),
+                        solution_json(task, transcription, task.solver.hessian, result));
+  write_file_atomically(log_path.string(), solver_log_csv(result));
+
+  const double per_iteration = result.solve_time_s / std::max(1, result.iterations);
+  std::cout << "status: " << solve_status_name(result.status) << " (" << result.message << ")\n"
+            << "  iterations " << result.iterations << ", solve time " << std::fixed
+            << std::setprecision(3) << result.solve_time_s << " s (" << per_iteration * 1e3
+            << " ms per iteration)" << std::defaultfloat << "\n"
+            << "  objective " << format_number(result.objective) << ", constraint violation "
+            << format_number(result.constraint_violation) << ", max dynamics defect "
+            << format_number(transcription.largest_dynamics_defect(result.x)) << "\n"
+            << "  wrote " << solution_path.string() << " and " << log_path.string() << "\n";
+  return result.solved() ? 0 : kNotSolved;
+}
+
+}  // namespace torq::cli
