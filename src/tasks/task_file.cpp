@@ -246,13 +246,6 @@ class TaskReader {
     return Eigen::Quaterniond(xyzw[3], xyzw[0], xyzw[1], xyzw[2]).normalized().toRotationMatrix();
   }
 
-  /// The world yaw of a rotation, as a rotation about z: a sole resting level on the ground
-  /// keeps only the heading of its nominal orientation.
-  static Matrix3<double> level(const Matrix3<double>& rotation) {
-    const double yaw = std::atan2(rotation(1, 0), rotation(0, 0));
-    return Eigen::AngleAxisd(yaw, Vector3<double>::UnitZ()).toRotationMatrix();
-  }
-
   void read_contacts(const YamlField& contacts) {
     if (!contacts.defined()) return;
     for (std::size_t c = 0; c < contacts.size(); ++c) {
@@ -278,10 +271,11 @@ class TaskReader {
       } else if (contact["sole"].defined()) {
         contact["sole"].fail("only a surface contact has a sole");
       }
-      // Default placement: the frame's nominal placement, on the ground plane, level.
-      const Placement nominal = frame_placement_at(task_.nominal_configuration, frame);
-      Placement placement{Vector3<double>(nominal.position.x(), nominal.position.y(), 0.0),
-                          level(nominal.rotation)};
+      // Default placement: the frame's placement in the nominal configuration (FORMULATION.md:
+      // the feet held at the nominal stance), which the nominal's on_ground puts on z = 0.
+      // Kept exactly, not levelled or projected, so that a task starting from the nominal
+      // configuration starts in contact.
+      const Placement placement = frame_placement_at(task_.nominal_configuration, frame);
       const YamlField stances = required(contact, "stance");
       stances.expect_sequence();
       std::vector<int> stance_of_knot(num_knots(), -1);
