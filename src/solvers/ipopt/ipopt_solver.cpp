@@ -26,8 +26,10 @@ class OptionSetter {
   void set(const std::string& name, const std::string& value) {
     if (!options_.SetStringValue(name, value)) reject(name, "'" + value + "'");
   }
+  /// An integer is also a valid value of a Number option ("tol=1", "bound_push: 1").
   void set(const std::string& name, int value) {
-    if (!options_.SetIntegerValue(name, value)) reject(name, std::to_string(value));
+    if (!options_.SetIntegerValue(name, value) && !options_.SetNumericValue(name, value))
+      reject(name, std::to_string(value));
   }
   void set(const std::string& name, double value) {
     if (!options_.SetNumericValue(name, value)) reject(name, std::to_string(value));
@@ -142,7 +144,10 @@ std::optional<int> derivative_check_errors(const std::string& report) {
 SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>& initial_guess,
                              const IpoptOptions& options) {
   check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
-  check_linear_solver(options.linear_solver);
+  // A pass-through linear_solver overrides the option; check the one Ipopt will use.
+  const auto linear_solver = options.string_options.find("linear_solver");
+  check_linear_solver(linear_solver != options.string_options.end() ? linear_solver->second
+                                                                    : options.linear_solver);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> application =
       new Ipopt::IpoptApplication(/*create_console_out=*/options.print_level > 0);
   set_options(*application->Options(), options);
