@@ -1,0 +1,453 @@
+// `torq solve` run as a user would: tiny tasks (a one-link pendulum from a URDF file, the
+// iiwa over 0.1 s) solved by the real binary, solution.json and solver_log.csv read back and
+// checked against FORMULATION.md, and the exit codes of every way a solve can end.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "apps/cli_runner.hpp"
+#include "transcription/test_problems.hpp"
+
+namespace torq {
+namespace {
+
+using nlohmann::json;
+using test::Contains;
+using test::run_torq;
+
+constexpr int kSolved = 0;
+constexpr int kInputError = 1;
+constexpr int kUsageError = 2;
+constexpr int kNotSolved = 4;
+
+// The pendulum swings 0.3 rad in 0.2 s at 50 Hz: 11 knots, a few iterations.
+constexpr const char* kEasyTask = R"(robot: {model: pendulum.urdf}
+duration: 0.2
+rate: 50
+initial_configuration: [0]
+final_configuration: [0.3]
+cost: effort
+)";
+
+// The torque-limited swing-up (tests/solvers): 41 knots, tens of iterations.
+constexpr const char* kSwingUpTask = R"(robot: {model: pendulum.urdf}
+duration: 2.0
+rate: 20
+initial_configuration: [0]
+final_configuration: [3.141592653589793]
+bounds: {torque_limit: 3}
+cost: effort
+)";
+
+// 0.5 rad in 0.1 s with 0.01 N m: no trajectory satisfies the dynamics.
+constexpr const char* kInfeasibleTask = R"(robot: {model: pendulum.urdf}
+duration: 0.1
+rate: 50
+initial_configuration: [0]
+final_configuration: [0.5]
+bounds: {torque_limit: 0.01}
+)";
+
+// The iiwa moves its first joint by 0.05 rad in 0.1 s against gravity: 6 knots. The task
+// asks for forward dynamics, so that --dynamics inverse visibly overrides it.
+constexpr const char* kIiwaTask = R"(robot: {model: iiwa14}
+duration: 0.1
+rate: 50
+nominal: {configuration: [0, 0.5, 0, -1.0, 0, 0.5, 0]}
+initial_configuration: nominal
+final_configuration: [0.05, 0.5, 0, -1.0, 0, 0.5, 0]
+cost: effort
+solver: {dynamics: forward}
+)";
+
+class SolveCommand : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_.write("pendulum.urdf", test::pendulum_urdf(1)); }
+
+  /// Writes `yaml` as `name` beside the pendulum's URDF and returns its path.
+  std::string task(const std::string& yaml, const std::string& name = "task.yaml") const {
+    return dir_.write(name, yaml);
+  }
+  std::string out(const std::string& name = "out") const { return dir_.file(name); }
+
+  /// Runs `torq solve TASK --out OUT --quiet EXTRA...`.
+  test::CliResult solve(const std::string& task_path, const std::string& out_dir,
+                        const std::vector<std::string>& extra = {}) const {
+    std::vector<std::string> arguments{"solve", task_path, "--out", out_dir, "--quiet"};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    return run_torq(arguments);
+  }
+
+  test::ScratchDirectory dir_;
+};
+
+json read_json(const std::string& path) {
+  const std::string text = test::read_file(path);
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    ADD_FAILURE() << path << " is not JSON: " << e.what() << "\n" << text;
+    return json::object();
+  }
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::set<std::string> entries_of(const std::string& directory) {
+  std::set<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(directory))
+    names.insert(entry.path().filename().string());
+  return names;
+}
+
+const std::set<std::string> kOutputFiles = {"solution.json", "solver_log.csv"};
+
+/// Checks that `rows` is an array of `count` arrays of `size` numbers.
+void expect_rows(const json& rows, std::size_t count, std::size_t size, const std::string& name) {
+  ASSERT_TRUE(rows.is_array()) << name;
+  ASSERT_EQ(rows.size(), count) << name;
+  for (const json& row : rows) {
+    ASSERT_TRUE(row.is_array()) << name;
+    ASSERT_EQ(row.size(), size) << name;
+    for (const json& value : row) ASSERT_TRUE(value.is_number()) << name << ": " << row;
+  }
+}
+
+/// The log's entries against the rows of solver_log.csv: the same iterations, in order.
+void expect_log_matches_csv(const json& log, const std::string& csv) {
+  const std::vector<std::string> lines = lines_of(csv);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[0], "iteration,objective,infeasibility,time_s");
+  ASSERT_EQ(lines.size(), log.size() + 1) << csv;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    std::istringstream row(lines[i + 1]);
+    std::string iteration, objective, infeasibility, time;
+    std::getline(row, iteration, ',');
+    std::getline(row, objective, ',');
+    std::getline(row, infeasibility, ',');
+    std::getline(row, time, ',');
+    EXPECT_EQ(std::stoi(iteration), log[i]["iter"].get<int>()) << lines[i + 1];
+    EXPECT_NEAR(std::stod(objective), log[i]["objective"].get<double>(),
+                1e-12 * (1 + std::abs(log[i]["objective"].get<double>())));
+    EXPECT_NEAR(std::stod(infeasibility), log[i]["infeasibility"].get<double>(),
+                1e-12 * (1 + log[i]["infeasibility"].get<double>()));
+    EXPECT_NEAR(std::stod(time), log[i]["time_s"].get<double>(), 1e-9);
+  }
+}
+
+TEST_F(SolveCommand, TinyTaskSolvesAndWritesTheSolutionFile) {
+  const std::string task_path = task(kEasyTask);
+  const test::CliResult result = solve(task_path, out());
+  ASSERT_TRUE(result.exited) << result;
+  ASSERT_EQ(result.exit_code, kSolved) << result;
+  EXPECT_TRUE(Contains(result.out, "status: solved"));
+  EXPECT_EQ(entries_of(out()), kOutputFiles) << "a stray file in --out";
+
+  const json solution = read_json(out() + "/solution.json");
+  for (const char* key : {"robot", "joint_names", "contacts", "dynamics", "hessian", "time_step",
+                          "times", "q", "v", "tau", "lambda", "status", "iterations",
+                          "solve_time_s", "objective", "constraint_violation", "log"})
+    ASSERT_TRUE(solution.contains(key)) << key;
+  EXPECT_EQ(solution["robot"]["model"], dir_.file("pendulum.urdf"));
+  EXPECT_EQ(solution["robot"]["floating_base"], false);
+  EXPECT_EQ(solution["robot"]["locked_joints"], json::object());
+  EXPECT_EQ(solution["joint_names"], json({"joint1"}));
+  EXPECT_EQ(solution["contacts"], json::array());
+  EXPECT_EQ(solution["dynamics"], "inverse");
+  EXPECT_EQ(solution["hessian"], "exact");
+  EXPECT_DOUBLE_EQ(solution["time_step"].get<double>(), 0.02);
+
+  const std::size_t M = 11;
+  ASSERT_EQ(solution["times"].size(), M);
+  for (std::size_t k = 0; k < M; ++k)
+    EXPECT_NEAR(solution["times"][k].get<double>(), 0.02 * k, 1e-12) << k;
+  expect_rows(solution["q"], M, 1, "q");
+  expect_rows(solution["v"], M, 1, "v");
+  expect_rows(solution["tau"], M - 1, 1, "tau");
+  expect_rows(solution["lambda"], M - 1, 0, "lambda");
+
+  EXPECT_EQ(solution["status"], "solved");
+  EXPECT_GT(solution["iterations"].get<int>(), 0);
+  EXPECT_GE(solution["solve_time_s"].get<double>(), 0.0);
+  EXPECT_GT(solution["objective"].get<double>(), 0.0) << "the effort of a swing";
+  EXPECT_LT(solution["constraint_violation"].get<double>(), 1e-6);
+
+  // The trajectory is the task's: fixed ends, at rest, and semi-implicit Euler
+  // q_{k+1} = q_k + h v_{k+1} between the knots.
+  const auto q = [&](std::size_t k) { return solution["q"][k][0].get<double>(); };
+  const auto v = [&](std::size_t k) { return solution["v"][k][0].get<double>(); };
+  EXPECT_NEAR(q(0), 0.0, 1e-8);
+  EXPECT_NEAR(q(M - 1), 0.3, 1e-8);
+  EXPECT_NEAR(v(0), 0.0, 1e-8);
+  EXPECT_NEAR(v(M - 1), 0.0, 1e-8);
+  for (std::size_t k = 0; k + 1 < M; ++k) EXPECT_NEAR(q(k + 1), q(k) + 0.02 * v(k + 1), 1e-7) << k;
+
+  // The log: one entry per iteration from 0, each with its four fields.
+  const json& log = solution["log"];
+  ASSERT_TRUE(log.is_array());
+  ASSERT_EQ(log.size(), solution["iterations"].get<std::size_t>() + 1);
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    EXPECT_EQ(log[i]["iter"], static_cast<int>(i));
+    EXPECT_TRUE(log[i]["objective"].is_number());
+    EXPECT_TRUE(log[i]["infeasibility"].is_number());
+    EXPECT_GE(log[i]["time_s"].get<double>(), i ? log[i - 1]["time_s"].get<double>() : 0.0);
+  }
+  EXPECT_NEAR(log.back()["objective"].get<double>(), solution["objective"].get<double>(),
+              1e-6 * solution["objective"].get<double>());
+  expect_log_matches_csv(log, test::read_file(out() + "/solver_log.csv"));
+}
+
+TEST_F(SolveCommand, ProgressLinesUnlessQuiet) {
+  const std::string task_path = task(kEasyTask);
+  const test::CliResult verbose = run_torq({"solve", task_path, "--out", out()});
+  ASSERT_EQ(verbose.exit_code, kSolved) << verbose;
+  const test::CliResult quiet = solve(task_path, out("quiet"));
+  ASSERT_EQ(quiet.exit_code, kSolved) << quiet;
+  EXPECT_TRUE(Contains(verbose.out, "iter   objective"));
+  EXPECT_FALSE(Contains(quiet.out, "iter   objective"));
+  EXPECT_GT(lines_of(verbose.out).size(), lines_of(quiet.out).size() + 3);
+}
+
+TEST_F(SolveCommand, BothDynamicsFormulationsSolveTheSameProblem) {
+  const std::string task_path = task(kIiwaTask);
+  const test::CliResult forward = solve(task_path, out("forward"), {"--dynamics", "forward"});
+  const test::CliResult inverse = solve(task_path, out("inverse"), {"--dynamics=inverse"});
+  ASSERT_EQ(forward.exit_code, kSolved) << forward;
+  ASSERT_EQ(inverse.exit_code, kSolved) << inverse;
+  const json f = read_json(out("forward") + "/solution.json");
+  const json i = read_json(out("inverse") + "/solution.json");
+  EXPECT_EQ(f["dynamics"], "forward");
+  EXPECT_EQ(i["dynamics"], "inverse");
+  EXPECT_TRUE(Contains(inverse.out, "inverse dynamics"));
+  EXPECT_EQ(f["robot"]["model"], "iiwa14");
+  EXPECT_EQ(f["joint_names"].size(), 7u);
+  expect_rows(f["q"], 6, 7, "q");
+  expect_rows(f["tau"], 5, 7, "tau");
+  // FORMULATION.md: both describe the same discrete dynamics, so the optimal effort agrees.
+  EXPECT_EQ(f["status"], "solved");
+  EXPECT_EQ(i["status"], "solved");
+  EXPECT_NEAR(f["objective"].get<double>(), i["objective"].get<double>(),
+              1e-4 * i["objective"].get<double>());
+  // Holding the arm up against gravity takes torque.
+  EXPECT_GT(i["objective"].get<double>(), 1.0);
+}
+
+TEST_F(SolveCommand, LimitedMemoryHessian) {
+  const test::CliResult result = solve(task(kEasyTask), out(), {"--hessian", "limited-memory"});
+  ASSERT_EQ(result.exit_code, kSolved) << result;
+  EXPECT_TRUE(Contains(result.out, "limited-memory Hessian"));
+  const json solution = read_json(out() + "/solution.json");
+  EXPECT_EQ(solution["hessian"], "limited-memory");
+  EXPECT_EQ(solution["status"], "solved");
+}
+
+TEST_F(SolveCommand, IterationLimitExitsNotSolvedAndStillWritesBothFiles) {
+  const test::CliResult result = solve(task(kSwingUpTask), out(), {"--max-iterations", "1"});
+  ASSERT_TRUE(result.exited) << result;
+  EXPECT_EQ(result.exit_code, kNotSolved) << result;
+  EXPECT_TRUE(Contains(result.out, "status: iteration_limit"));
+  ASSERT_EQ(entries_of(out()), kOutputFiles);
+  const json solution = read_json(out() + "/solution.json");
+  EXPECT_EQ(solution["status"], "iteration_limit");
+  EXPECT_EQ(solution["iterations"], 1);
+  EXPECT_GT(solution["constraint_violation"].get<double>(), 1e-3) << "not yet feasible";
+  expect_rows(solution["q"], 41, 1, "q");
+  ASSERT_EQ(solution["log"].size(), 2u);
+  expect_log_matches_csv(solution["log"], test::read_file(out() + "/solver_log.csv"));
+}
+
+TEST_F(SolveCommand, InitialGuessFromASolutionResolvesInFewIterations) {
+  const std::string task_path = task(kSwingUpTask);
+  const test::CliResult first = solve(task_path, out("first"));
+  ASSERT_EQ(first.exit_code, kSolved) << first;
+  const json cold = read_json(out("first") + "/solution.json");
+  const test::CliResult second =
+      solve(task_path, out("second"), {"--initial-guess", out("first") + "/solution.json"});
+  ASSERT_EQ(second.exit_code, kSolved) << second;
+  const json warm = read_json(out("second") + "/solution.json");
+  EXPECT_GT(cold["iterations"].get<int>(), 20);
+  EXPECT_LT(warm["iterations"].get<int>(), cold["iterations"].get<int>() / 2)
+      << "cold " << cold["iterations"] << ", warm " << warm["iterations"];
+  // The warm start begins at the solution: feasible at iteration 0.
+  EXPECT_LT(warm["log"][0]["infeasibility"].get<double>(), 1e-6);
+  EXPECT_GT(cold["log"][0]["infeasibility"].get<double>(), 1.0);
+  EXPECT_NEAR(warm["objective"].get<double>(), cold["objective"].get<double>(),
+              1e-5 * cold["objective"].get<double>());
+}
+
+TEST_F(SolveCommand, InitialGuessOfTheWrongSizeIsBadInput) {
+  const test::CliResult first = solve(task(kEasyTask), out("first"));
+  ASSERT_EQ(first.exit_code, kSolved) << first;
+  const std::string guess = out("first") + "/solution.json";
+  // 11 knots of the pendulum for a task of 16 knots.
+  std::string yaml = kEasyTask;
+  yaml.replace(yaml.find("duration: 0.2"), 13, "duration: 0.3");
+  const std::string longer = task(yaml, "longer.yaml");
+  const test::CliResult knots = solve(longer, out("second"), {"--initial-guess", guess});
+  ASSERT_TRUE(knots.exited) << knots;
+  EXPECT_EQ(knots.exit_code, kInputError) << knots;
+  EXPECT_TRUE(Contains(knots.err, "solution.json: q: expected 16 rows"));
+  // The pendulum's single joint for the iiwa's seven, with as many knots.
+  std::string iiwa = kIiwaTask;
+  iiwa.replace(iiwa.find("duration: 0.1"), 13, "duration: 0.2");
+  const test::CliResult width =
+      solve(task(iiwa, "iiwa.yaml"), out("second"), {"--initial-guess", guess});
+  EXPECT_EQ(width.exit_code, kInputError) << width;
+  EXPECT_TRUE(Contains(width.err, "solution.json: q[0]: expected 7 numbers"));
+  const test::CliResult missing =
+      solve(longer, out("second"), {"--initial-guess", dir_.file("nowhere.json")});
+  EXPECT_EQ(missing.exit_code, kInputError) << missing;
+  EXPECT_TRUE(Contains(missing.err, "nowhere.json"));
+  EXPECT_FALSE(std::filesystem::exists(out("second") + "/solution.json"));
+}
+
+TEST_F(SolveCommand, BadCommandLinesAreUsageErrors) {
+  const std::string task_path = task(kEasyTask);
+  struct Case {
+    std::vector<std::string> arguments;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"solve", task_path, "--colour"}, "unknown option '--colour'"},
+      {{"solve"}, "missing the task file"},
+      {{"solve", "--quiet"}, "missing the task file"},
+      {{"solve", task_path, task_path}, "more than one task file"},
+      {{"solve", task_path, "--dynamics", "sideways"}, "--dynamics: expected forward or inverse"},
+      {{"solve", task_path, "--dynamics"}, "option --dynamics needs a value"},
+      {{"solve", task_path, "--hessian", "bfgs"}, "--hessian: expected exact or limited-memory"},
+      {{"solve", task_path, "--ipopt-option", "max_iter"}, "--ipopt-option: expected NAME=VALUE"},
+      {{"solve", task_path, "--ipopt-option", "=5"}, "expected NAME=VALUE"},
+      {{"solve", task_path, "--max-iterations", "-1"}, "--max-iterations: expected an integer"},
+      {{"solve", task_path, "--max-iterations", "2.5"}, "--max-iterations: expected an integer"},
+      {{"solve", task_path, "--tolerance", "0"}, "--tolerance: expected a positive number"},
+      {{"solve", task_path, "--mu-strategy", "fast"}, "--mu-strategy: expected monotone"},
+      {{"solve", task_path, "--quiet=yes"}, "takes no value"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.message);
+    const test::CliResult result = run_torq(c.arguments);
+    ASSERT_TRUE(result.exited) << result;
+    EXPECT_EQ(result.exit_code, kUsageError) << result;
+    EXPECT_TRUE(Contains(result.err, c.message));
+    EXPECT_TRUE(Contains(result.err, "torq solve --help"));
+  }
+  EXPECT_EQ(dir_.entries(), (std::set<std::string>{"pendulum.urdf", "task.yaml"}))
+      << "a usage error wrote something";
+}
+
+TEST_F(SolveCommand, HelpExitsZero) {
+  const test::CliResult result = run_torq({"solve", "--help"});
+  EXPECT_EQ(result.exit_code, 0) << result;
+  EXPECT_TRUE(Contains(result.out, "usage: torq solve TASK.yaml"));
+}
+
+TEST_F(SolveCommand, BadIpoptOptionsAreBadInputAndWriteNothing) {
+  const std::string task_path = task(kEasyTask);
+  struct Case {
+    std::vector<std::string> arguments;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"--ipopt-option", "no_such_option=3"}, "Ipopt option no_such_option: cannot set it to 3"},
+      {{"--ipopt-option", "max_iter=many"}, "Ipopt option max_iter: cannot set it to 'many'"},
+      {{"--ipopt-option", "max_iter=-5"}, "Ipopt option max_iter"},
+      {{"--linear-solver", "no_such_solver"},
+       "Ipopt option linear_solver: 'no_such_solver' is not available"},
+      // The same through the pass-through: the linear solver Ipopt would use is checked.
+      {{"--ipopt-option", "linear_solver=no_such_solver"},
+       "Ipopt option linear_solver: 'no_such_solver' is not available"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.message);
+    const test::CliResult result = solve(task_path, out(), c.arguments);
+    ASSERT_TRUE(result.exited) << result;
+    EXPECT_EQ(result.exit_code, kInputError) << result;
+    EXPECT_TRUE(Contains(result.err, "torq: error: " + c.message));
+    EXPECT_FALSE(std::filesystem::exists(out() + "/solution.json")) << "wrote a solution";
+  }
+  // From the task file's solver.options, too.
+  const test::CliResult from_file =
+      solve(task(std::string(kEasyTask) + "solver: {options: {no_such_option: yes}}\n"), out());
+  EXPECT_EQ(from_file.exit_code, kInputError) << from_file;
+  EXPECT_TRUE(Contains(from_file.err, "Ipopt option no_such_option"));
+}
+
+TEST_F(SolveCommand, IntegerValuesAreAcceptedForNumericIpoptOptions) {
+  // "1" reads as an integer; tol and bound_push are Ipopt Numbers.
+  const test::CliResult result = solve(task(kEasyTask), out(),
+                                       {"--ipopt-option", "bound_push=1", "--ipopt-option", "tol=1",
+                                        "--ipopt-option", "acceptable_iter=3"});
+  ASSERT_EQ(result.exit_code, kSolved) << result;
+  const test::CliResult from_file =
+      solve(task(std::string(kEasyTask) + "solver:\n  options: {acceptable_tol: 1, mu_init: 1}\n"),
+            out());
+  EXPECT_EQ(from_file.exit_code, kSolved) << from_file;
+}
+
+TEST_F(SolveCommand, OptionsOverrideTheTask) {
+  // The task stops after 1 iteration; the command line lifts the limit.
+  const std::string limited =
+      task(std::string(kEasyTask) + "solver: {max_iterations: 1}\n", "limited.yaml");
+  EXPECT_EQ(solve(limited, out("a")).exit_code, kNotSolved);
+  const test::CliResult lifted = solve(limited, out("b"), {"--max-iterations", "100"});
+  EXPECT_EQ(lifted.exit_code, kSolved) << lifted;
+  const test::CliResult passed = solve(task(kEasyTask), out("c"), {"--ipopt-option", "max_iter=1"});
+  EXPECT_EQ(passed.exit_code, kNotSolved) << passed;
+}
+
+TEST_F(SolveCommand, BadTaskExitsOneAndLeavesTheOutputUntouched) {
+  std::filesystem::create_directory(out());
+  dir_.write("out/solution.json", "{\"old\": true}\n");
+  const std::set<std::string> before = entries_of(out());
+  const std::string bad = task(std::string(kEasyTask) + "durations: 2\n", "bad.yaml");
+  const test::CliResult result = solve(bad, out());
+  ASSERT_TRUE(result.exited) << result;
+  EXPECT_EQ(result.exit_code, kInputError) << result;
+  EXPECT_TRUE(Contains(result.err, "torq: error: " + bad + ":7: durations: unknown key"));
+  EXPECT_EQ(result.out, "");
+  EXPECT_EQ(entries_of(out()), before);
+  EXPECT_EQ(test::read_file(out() + "/solution.json"), "{\"old\": true}\n");
+
+  const test::CliResult missing = solve(dir_.file("nowhere.yaml"), out());
+  EXPECT_EQ(missing.exit_code, kInputError) << missing;
+  EXPECT_TRUE(Contains(missing.err, "nowhere.yaml: cannot read the task file"));
+  const test::CliResult no_robot = solve(
+      task("robot: {model: robots/missing.urdf}\nduration: 0.1\nrate: 50\n", "r.yaml"), out());
+  EXPECT_EQ(no_robot.exit_code, kInputError) << no_robot;
+  EXPECT_TRUE(Contains(no_robot.err, "r.yaml:1: robot.model"));
+  EXPECT_TRUE(Contains(no_robot.err, "missing.urdf"));
+  EXPECT_EQ(entries_of(out()), before);
+  EXPECT_EQ(test::read_file(out() + "/solution.json"), "{\"old\": true}\n");
+}
+
+TEST_F(SolveCommand, ASolveThatFailsWritesItsStatus) {
+  std::filesystem::create_directory(out());
+  dir_.write("out/solution.json", "{\"old\": true}\n");
+  const test::CliResult result = solve(task(kInfeasibleTask), out());
+  ASSERT_TRUE(result.exited) << result;
+  EXPECT_EQ(result.exit_code, kNotSolved) << result;
+  EXPECT_TRUE(Contains(result.out, "status: infeasible"));
+  ASSERT_EQ(entries_of(out()), kOutputFiles);
+  const json solution = read_json(out() + "/solution.json");
+  EXPECT_EQ(solution["status"], "infeasible");
+  EXPECT_GT(solution["constraint_violation"].get<double>(), 1e-2);
+  expect_rows(solution["q"], 6, 1, "q");
+  expect_rows(solution["tau"], 5, 1, "tau");
+  // The last iterate keeps to the torque limit the task sets.
+  for (const json& tau : solution["tau"]) EXPECT_LE(std::abs(tau[0].get<double>()), 0.01 + 1e-6);
+  expect_log_matches_csv(solution["log"], test::read_file(out() + "/solver_log.csv"));
+}
+
+}  // namespace
+}  // namespace torq
