@@ -345,6 +345,20 @@ VectorX<double> Transcription::initial_guess(const VectorX<double>& configuratio
   return x;
 }
 
+VectorX<double> Transcription::typical_variable_magnitudes() const {
+  const Model<double>& m = model();
+  VectorX<double> magnitudes = VectorX<double>::Ones(num_variables());
+  const VectorX<double> effort = m.effort_limit.tail(m.num_actuated());
+  const double weight = std::max(1.0, m.total_mass() * 9.81);
+  for (int k = 0; k + 1 < variables().num_knots(); ++k) {
+    const VariableBlock tau = variables().torque(k), lambda = variables().contact_force(k);
+    for (int i = 0; i < tau.size; ++i)
+      magnitudes[tau.offset + i] = std::isfinite(effort[i]) ? std::max(1.0, effort[i]) : 1.0;
+    magnitudes.segment(lambda.offset, lambda.size).setConstant(weight);
+  }
+  return magnitudes;
+}
+
 std::vector<Transcription::BlockRows> Transcription::constraint_blocks() const {
   std::vector<BlockRows> blocks;
   for (const PlacedConstraint& placed : constraints_)

@@ -40,6 +40,11 @@ class Transcription {
   const VectorX<double>& constraint_lower_bounds() const { return constraint_lower_; }
   const VectorX<double>& constraint_upper_bounds() const { return constraint_upper_; }
 
+  /// A typical magnitude of each decision variable, for scaling the NLP: 1 for
+  /// configurations and velocities, the effort limit for torques (1 if unlimited), the
+  /// robot's weight for contact forces and wrenches.
+  VectorX<double> typical_variable_magnitudes() const;
+
   /// FORMULATION.md's initial guess: `configuration` at every knot, zero v, tau and lambda.
   VectorX<double> initial_guess(const VectorX<double>& configuration) const;
 

@@ -71,6 +71,7 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
   setter.set("print_level", options.print_level);
   setter.set("tol", options.tolerance);
   setter.set("max_iter", options.max_iterations);
+  if (options.physical_scaling) setter.set("nlp_scaling_method", std::string("user-scaling"));
   setter.set("max_cpu_time", options.max_cpu_time_s);
   setter.set(
       "hessian_approximation",

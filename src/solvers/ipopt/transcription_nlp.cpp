@@ -43,6 +43,29 @@ bool TranscriptionNlp::get_bounds_info(Index n, Number* x_l, Number* x_u, Index 
   return true;
 }
 
+bool TranscriptionNlp::get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index n,
+                                              Number* x_scaling, bool& use_g_scaling, Index m,
+                                              Number* g_scaling) {
+  // x~ = x / magnitude; each row of g then scaled so that its largest derivative with
+  // respect to x~ is at most 100 at the initial guess (Ipopt's gradient-based rule).
+  constexpr double kLargestDerivative = 100;
+  const VectorX<double> magnitudes = transcription_.typical_variable_magnitudes();
+  obj_scaling = 1;
+  use_x_scaling = true;
+  for (Index i = 0; i < n; ++i) x_scaling[i] = 1 / magnitudes[i];
+  transcription_.set_point(initial_guess_);
+  const VectorX<double>& jacobian = transcription_.jacobian_values();
+  VectorX<double> largest = VectorX<double>::Zero(m);
+  for (Eigen::Index e = 0; e < jacobian.size(); ++e) {
+    const int row = transcription_.jacobian_rows()[e], column = transcription_.jacobian_columns()[e];
+    largest[row] = std::max(largest[row], std::abs(jacobian[e]) * magnitudes[column]);
+  }
+  use_g_scaling = true;
+  for (Index i = 0; i < m; ++i)
+    g_scaling[i] = largest[i] > kLargestDerivative ? kLargestDerivative / largest[i] : 1.0;
+  return true;
+}
+
 bool TranscriptionNlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*,
                                           Number*, Index, bool init_lambda, Number*) {
   // Only a primal starting point: Ipopt's warm start options (init_z, init_lambda) are off.

@@ -27,6 +27,10 @@ struct IpoptOptions {
   std::optional<MuOracle> mu_oracle;  // for the adaptive strategy; unset: Ipopt's default
   std::string linear_solver = "mumps";
   int print_level = 0;  // Ipopt's console output, 0..12
+  /// Scales the NLP by physical magnitudes (torques by their limits, forces by the robot's
+  /// weight; each constraint row then by its largest Jacobian entry, as Ipopt's
+  /// gradient-based scaling does) instead of Ipopt's own gradient-based constraint scaling.
+  bool physical_scaling = false;
   /// Ipopt's derivative checker at the initial guess; its verdict goes to the result.
   DerivativeTest derivative_test = DerivativeTest::None;
   /// Called after every iteration with its record (for live progress); returning false
