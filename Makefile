@@ -5,7 +5,8 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxml2-dev \
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev \
-  libqhull-dev coinor-libipopt-dev libyaml-cpp-dev
+  libqhull-dev coinor-libipopt-dev libyaml-cpp-dev \
+  libopenblas0-serial
 
 .PHONY: deps build test demo bench models clean
 
@@ -31,14 +32,23 @@ test: deps
 	$(MAKE) build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
+# The main job: the ANYmal jump (FORMULATION.md) solved with forward and with inverse
+# dynamics defects, everything else equal, then the two side by side.
+DEMO_DIR ?= $(BUILD_DIR)/demo
 demo: deps
 	$(MAKE) build
-	@for robot in iiwa14 anymal_b talos; do \
-	  echo "== torq model info $$robot"; $(BUILD_DIR)/bin/torq model info $$robot || exit 1; echo; done
+	@status=0; for dynamics in inverse forward; do \
+	  echo "== torq solve tasks/anymal_jump.yaml --dynamics $$dynamics"; \
+	  $(BUILD_DIR)/bin/torq solve tasks/anymal_jump.yaml --dynamics $$dynamics \
+	    --out $(DEMO_DIR)/anymal_jump-$$dynamics || status=1; echo; done; \
+	echo "== the two formulations side by side"; \
+	$(BUILD_DIR)/bin/torq compare $(DEMO_DIR)/anymal_jump-inverse/solution.json \
+	  $(DEMO_DIR)/anymal_jump-forward/solution.json && exit $$status
 
 bench: deps
 	$(MAKE) build
 	$(BUILD_DIR)/bin/torq_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	@if [ -x $(BUILD_DIR)/bin/torq_solve_bench ]; then $(BUILD_DIR)/bin/torq_solve_bench; fi
 
 # Regenerates the bundled model files in models/ from the reference files in ../shared/robots.
 models: deps

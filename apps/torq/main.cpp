@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "compare_command.hpp"
 #include "model_command.hpp"
 #include "solve_command.hpp"
 #include "torq/common/error.hpp"
@@ -26,6 +27,7 @@ void print_help(std::ostream& out) {
          "commands:\n";
   torq::cli::print_model_command_summary(out);
   torq::cli::print_solve_command_summary(out);
+  torq::cli::print_compare_command_summary(out);
   out << "\nRun 'torq model --help' or 'torq solve --help' for the commands and their "
          "options.\n\n"
          "exit codes: 0 success, 1 bad input (a file or a value), 2 bad command line,\n"
@@ -47,6 +49,7 @@ int run(std::vector<std::string> arguments) {
   }
   if (command == "model") return torq::cli::run_model_command(std::move(arguments));
   if (command == "solve") return torq::cli::run_solve_command(std::move(arguments));
+  if (command == "compare") return torq::cli::run_compare_command(std::move(arguments));
   if (torq::cli::looks_like_option(command)) throw UsageError("unknown option '" + command + "'");
   throw UsageError("unknown command '" + command + "'");
 }

@@ -40,6 +40,9 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
   --max-time SECONDS           Ipopt's max_cpu_time
   --mu-strategy monotone|adaptive
   --mu-oracle quality-function|probing|loqo   (with --mu-strategy adaptive)
+  --scaling physical|gradient  scale the NLP by physical magnitudes (torques by their
+                               limits, forces by the weight, then rows by their largest
+                               derivative) or by Ipopt's gradient-based rule alone
   --linear-solver NAME         one this Ipopt offers (here: mumps; HSL solvers when a
                                libhsl is installed)
   --print-level N              Ipopt's own console output, 0..12 (default 0)
@@ -64,6 +67,7 @@ struct SolveSettings {
   std::optional<int> max_iterations, print_level;
   std::optional<MuStrategy> mu_strategy;
   std::optional<MuOracle> mu_oracle;
+  std::optional<bool> physical_scaling;
   std::optional<std::string> linear_solver, initial_guess;
   std::vector<std::pair<std::string, std::string>> ipopt_options;
   std::string out = ".";
@@ -130,6 +134,11 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
       else if (value == "loqo") settings.mu_oracle = MuOracle::Loqo;
       else
         args.fail("--mu-oracle: expected quality-function, probing or loqo, got '" + value + "'");
+    } else if (name == "--scaling") {
+      const std::string value = args.value_of(option);
+      if (value != "physical" && value != "gradient")
+        args.fail("--scaling: expected physical or gradient, got '" + value + "'");
+      settings.physical_scaling = value == "physical";
     } else if (name == "--linear-solver") {
       settings.linear_solver = args.value_of(option);
     } else if (name == "--ipopt-option") {
@@ -175,6 +184,7 @@ void apply(const SolveSettings& settings, Task& task) {
   if (settings.print_level) options.print_level = *settings.print_level;
   if (settings.mu_strategy) options.mu_strategy = *settings.mu_strategy;
   if (settings.mu_oracle) options.mu_oracle = *settings.mu_oracle;
+  if (settings.physical_scaling) options.physical_scaling = *settings.physical_scaling;
   if (settings.linear_solver) options.linear_solver = *settings.linear_solver;
   for (const auto& [name, value] : settings.ipopt_options) add_ipopt_option(options, name, value);
 }

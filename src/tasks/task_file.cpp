@@ -437,7 +437,8 @@ class TaskReader {
 
   void read_solver(const YamlField& solver) {
     solver.expect_map({"dynamics", "hessian", "tolerance", "max_iterations", "max_time",
-                       "mu_strategy", "mu_oracle", "linear_solver", "print_level", "options"});
+                       "mu_strategy", "mu_oracle", "linear_solver", "print_level", "scaling",
+                       "options"});
     IpoptOptions& options = task_.solver;
     if (solver["dynamics"].defined()) {
       const std::string dynamics = solver["dynamics"].text();
@@ -478,6 +479,12 @@ class TaskReader {
                                  oracle + "'");
     }
     if (solver["linear_solver"].defined()) options.linear_solver = solver["linear_solver"].text();
+    if (solver["scaling"].defined()) {
+      const std::string scaling = solver["scaling"].text();
+      if (scaling != "physical" && scaling != "gradient")
+        solver["scaling"].fail("expected 'physical' or 'gradient', got '" + scaling + "'");
+      options.physical_scaling = scaling == "physical";
+    }
     if (solver["print_level"].defined()) {
       options.print_level = solver["print_level"].integer();
       if (options.print_level < 0 || options.print_level > 12)

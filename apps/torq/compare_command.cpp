@@ -1,0 +1,123 @@
+#include "compare_command.hpp"
+
+#include <algorithm>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "command_line.hpp"
+#include "json_io.hpp"
+
+namespace torq::cli {
+namespace {
+
+constexpr const char* kCommand = "torq compare";
+
+void print_compare_help(std::ostream& out) {
+  out << R"(usage: torq compare SOLUTION.json [SOLUTION.json...]
+
+Prints solution files of `torq solve` side by side, one column each: task, dynamics,
+Hessian, status, iterations, solve time, time per iteration, constraint violation, the
+largest dynamics defect and the objective.
+)";
+}
+
+/// One solution file's row values, read with messages naming the file and the field.
+struct Column {
+  std::vector<std::string> cells;
+};
+
+std::string text_of(const Json& json, const JsonLocation& root, const char* key) {
+  if (!json.contains(key)) root.key(key).fail("missing (expected a solution file of torq solve)");
+  return read_string(json.at(key), root.key(key));
+}
+
+double number_of(const Json& json, const JsonLocation& root, const char* key) {
+  if (!json.contains(key)) root.key(key).fail("missing (expected a solution file of torq solve)");
+  const Json& value = json.at(key);
+  if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();  // not finite
+  if (!value.is_number()) root.key(key).fail("expected a number, got " + describe_json_value(value));
+  return value.get<double>();
+}
+
+std::string fixed(double value, int digits) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << value;
+  return out.str();
+}
+
+std::string scientific(double value) {
+  std::ostringstream out;
+  out << std::scientific << std::setprecision(2) << value;
+  return out.str();
+}
+
+Column read_column(const std::string& path) {
+  const Json json = read_json_file(path);
+  const JsonLocation root(path);
+  if (!json.is_object()) root.fail("expected a solution object");
+  const double iterations = number_of(json, root, "iterations");
+  const double time = number_of(json, root, "solve_time_s");
+  Column column;
+  column.cells = {json.contains("task") ? text_of(json, root, "task") : path,
+                  text_of(json, root, "dynamics"),
+                  text_of(json, root, "hessian"),
+                  text_of(json, root, "status"),
+                  fixed(iterations, 0),
+                  fixed(time, 3),
+                  fixed(1e3 * time / std::max(1.0, iterations), 1),
+                  scientific(number_of(json, root, "constraint_violation")),
+                  json.contains("max_dynamics_defect")
+                      ? scientific(number_of(json, root, "max_dynamics_defect"))
+                      : "-",
+                  scientific(number_of(json, root, "objective"))};
+  return column;
+}
+
+}  // namespace
+
+void print_compare_command_summary(std::ostream& out) {
+  out << "  compare SOLUTION.json...  solution files side by side\n";
+}
+
+int run_compare_command(std::vector<std::string> arguments) {
+  std::vector<std::string> paths;
+  ArgumentReader args(std::move(arguments), kCommand);
+  while (!args.done()) {
+    const std::string argument = args.next();
+    if (is_help_flag(argument)) {
+      print_compare_help(std::cout);
+      return 0;
+    }
+    if (looks_like_option(argument)) args.fail("unknown option '" + argument + "'");
+    paths.push_back(argument);
+  }
+  if (paths.empty()) args.fail("missing the solution files");
+  std::vector<Column> columns;
+  for (const std::string& path : paths) columns.push_back(read_column(path));
+
+  const std::vector<std::string> labels = {"task",          "dynamics",
+                                           "hessian",       "status",
+                                           "iterations",    "solve time (s)",
+                                           "per iteration (ms)", "constraint violation",
+                                           "max dynamics defect", "objective"};
+  std::size_t label_width = 0;
+  for (const std::string& label : labels) label_width = std::max(label_width, label.size());
+  std::vector<std::size_t> widths;
+  for (const Column& column : columns) {
+    std::size_t width = 0;
+    for (const std::string& cell : column.cells) width = std::max(width, cell.size());
+    widths.push_back(width);
+  }
+  for (std::size_t row = 0; row < labels.size(); ++row) {
+    std::cout << std::left << std::setw(static_cast<int>(label_width)) << labels[row];
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      std::cout << "   " << std::right << std::setw(static_cast<int>(widths[c]))
+                << columns[c].cells[row];
+    std::cout << "\n";
+  }
+  return 0;
+}
+
+}  // namespace torq::cli
