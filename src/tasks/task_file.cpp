@@ -122,6 +122,14 @@ class TaskReader {
     task_.problem.time_step = 1.0 / rate;
   }
 
+  /// The index of the frame a field names.
+  int read_frame(const YamlField& field) const {
+    const std::string name = field.text();
+    const int frame = model().find_frame(name);
+    if (frame < 0) field.fail("unknown frame '" + name + "' in robot '" + model().name + "'");
+    return frame;
+  }
+
   /// Remembers the contact frames (for placing the nominal configuration on the ground)
   /// before the contacts themselves can be read.
   void read_contacts_frames(const YamlField& contacts) {
@@ -130,11 +138,7 @@ class TaskReader {
     for (std::size_t c = 0; c < contacts.size(); ++c) {
       const YamlField contact = contacts.at(c);
       contact.expect_map({"frame", "type", "friction", "sole", "stance"});
-      const YamlField frame = required(contact, "frame");
-      const std::string name = frame.text();
-      if (!model().has_frame(name))
-        frame.fail("unknown frame '" + name + "' in robot '" + model().name + "'");
-      contact_frames_.push_back(model().frame_index(name));
+      contact_frames_.push_back(read_frame(required(contact, "frame")));
     }
   }
 
@@ -347,9 +351,7 @@ class TaskReader {
       const YamlField target = targets.at(t);
       target.expect_map({"frame", "at", "position", "circle", "rotation"});
       const YamlField frame = required(target, "frame");
-      const std::string name = frame.text();
-      if (!model().has_frame(name))
-        frame.fail("unknown frame '" + name + "' in robot '" + model().name + "'");
+      const std::string name = model().frames[read_frame(frame)].name;
       const std::vector<int> knots = read_knots(required(target, "at"));
       if (target["position"].defined() && target["circle"].defined())
         target.fail("expected either 'position' or 'circle', not both");

@@ -13,11 +13,11 @@
 //     m_max = +mu (X + Y) f_z - |Y f_x + mu m_x| - |X f_y + mu m_y|
 // as 16 linear rows A w <= 0 (each absolute value splits into its two signs). f_z >= 0 is
 // a variable bound.
-#include "torq/transcription/constraint_block.hpp"
+#include "torq/transcription/linear_cone_constraint.hpp"
 
 namespace torq {
 
-class ContactWrenchConeConstraint final : public ConstraintBlock {
+class ContactWrenchConeConstraint final : public LinearConeConstraint {
  public:
   static constexpr int kRows = 16;
 
@@ -29,19 +29,6 @@ class ContactWrenchConeConstraint final : public ConstraintBlock {
   /// The rows A of the cone A w <= 0.
   static Eigen::Matrix<double, kRows, 6> cone_rows(double friction_coefficient,
                                                    double half_length_x, double half_length_y);
-
-  std::string name() const override;
-  int num_rows() const override { return kRows; }
-  void bounds(Eigen::Ref<VectorX<double>> lower, Eigen::Ref<VectorX<double>> upper) const override;
-  std::vector<JacobianBlock> jacobian_structure() const override;
-  void evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<double>> values,
-                JacobianWriter* jacobian) override;
-
- private:
-  VariableBlock wrench_;
-  Eigen::Matrix<double, kRows, 6> rows_;
-  std::string frame_;
-  int knot_;
 };
 
 }  // namespace torq
