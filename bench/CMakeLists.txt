@@ -1,6 +1,22 @@
 find_package(benchmark QUIET)
+# Google Benchmark micro-benchmarks: every *_bench.cpp but the full-solve benchmark.
 file(GLOB TORQ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+list(FILTER TORQ_BENCH_SOURCES EXCLUDE REGEX "/solve_bench\\.cpp$")
 if(benchmark_FOUND AND TORQ_BENCH_SOURCES)
   add_executable(torq_bench ${TORQ_BENCH_SOURCES})
   target_link_libraries(torq_bench PRIVATE torq benchmark::benchmark benchmark::benchmark_main)
 endif()
+
+# Full solves of the reference tasks (a plain program: one solve takes seconds to minutes).
+# It prints the flags it was built with: the configuration's and the directory's options.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" TORQ_BUILD_TYPE_UPPER)
+get_directory_property(TORQ_BENCH_COMPILE_OPTIONS COMPILE_OPTIONS)
+list(JOIN TORQ_BENCH_COMPILE_OPTIONS " " TORQ_BENCH_COMPILE_OPTIONS)
+set(TORQ_BENCH_BUILD_FLAGS ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${TORQ_BUILD_TYPE_UPPER}}
+    ${TORQ_BENCH_COMPILE_OPTIONS})
+list(JOIN TORQ_BENCH_BUILD_FLAGS " " TORQ_BENCH_BUILD_FLAGS)
+set(TORQ_BENCH_BUILD_FLAGS "${CMAKE_BUILD_TYPE}: ${TORQ_BENCH_BUILD_FLAGS}")
+add_executable(torq_solve_bench ${CMAKE_CURRENT_SOURCE_DIR}/solve_bench.cpp)
+target_link_libraries(torq_solve_bench PRIVATE torq_tasks)
+target_compile_definitions(torq_solve_bench PRIVATE TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                    TORQ_BUILD_FLAGS="${TORQ_BENCH_BUILD_FLAGS}")
