@@ -45,10 +45,12 @@ demo: deps
 	$(BUILD_DIR)/bin/torq compare $(DEMO_DIR)/anymal_jump-inverse/solution.json \
 	  $(DEMO_DIR)/anymal_jump-forward/solution.json && exit $$status
 
+# Full solves of the reference tasks: 12 configurations, each repeated (over an hour in all).
+SOLVE_REPETITIONS ?= 3
 bench: deps
 	$(MAKE) build
 	$(BUILD_DIR)/bin/torq_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-	@if [ -x $(BUILD_DIR)/bin/torq_solve_bench ]; then $(BUILD_DIR)/bin/torq_solve_bench; fi
+	$(BUILD_DIR)/bin/torq_solve_bench --repetitions $(SOLVE_REPETITIONS)
 
 # Regenerates the bundled model files in models/ from the reference files in ../shared/robots.
 models: deps
