@@ -37,7 +37,8 @@ double number_of(const Json& json, const JsonLocation& root, const char* key) {
   if (!json.contains(key)) root.key(key).fail("missing (expected a solution file of torq solve)");
   const Json& value = json.at(key);
   if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();  // not finite
-  if (!value.is_number()) root.key(key).fail("expected a number, got " + describe_json_value(value));
+  if (!value.is_number())
+    root.key(key).fail("expected a number, got " + describe_json_value(value));
   return value.get<double>();
 }
 
@@ -97,11 +98,16 @@ int run_compare_command(std::vector<std::string> arguments) {
   std::vector<Column> columns;
   for (const std::string& path : paths) columns.push_back(read_column(path));
 
-  const std::vector<std::string> labels = {"task",          "dynamics",
-                                           "hessian",       "status",
-                                           "iterations",    "solve time (s)",
-                                           "per iteration (ms)", "constraint violation",
-                                           "max dynamics defect", "objective"};
+  const std::vector<std::string> labels = {"task",
+                                           "dynamics",
+                                           "hessian",
+                                           "status",
+                                           "iterations",
+                                           "solve time (s)",
+                                           "per iteration (ms)",
+                                           "constraint violation",
+                                           "max dynamics defect",
+                                           "objective"};
   std::size_t label_width = 0;
   for (const std::string& label : labels) label_width = std::max(label_width, label.size());
   std::vector<std::size_t> widths;

@@ -83,18 +83,17 @@ VectorX<double> read_solution_as_guess(const std::string& path,
   const TrajectoryVariables& variables = transcription.variables();
   const Model<double>& model = transcription.model();
   const int M = variables.num_knots();
-  const int contact_dimension =
-      variables.contact_force(0).size;  // all contacts, stacked
+  const int contact_dimension = variables.contact_force(0).size;  // all contacts, stacked
   Trajectory trajectory;
   auto read_rows = [&](const char* key, int count, int size, std::vector<VectorX<double>>& out) {
     const JsonLocation where = root.key(key);
     if (!json.contains(key)) where.fail("missing (a solution file has q, v, tau and lambda)");
     const Json& value = json.at(key);
     if (!value.is_array() || static_cast<int>(value.size()) != count)
-      where.fail("expected " + std::to_string(count) + " rows (the task has " + std::to_string(M) +
-                 " knots), got " +
-                 (value.is_array() ? std::to_string(value.size()) + " rows"
-                                   : describe_json_value(value)));
+      where.fail(
+          "expected " + std::to_string(count) + " rows (the task has " + std::to_string(M) +
+          " knots), got " +
+          (value.is_array() ? std::to_string(value.size()) + " rows" : describe_json_value(value)));
     for (std::size_t i = 0; i < value.size(); ++i)
       out.push_back(read_finite_numbers(value[i], where.index(i), size));
   };

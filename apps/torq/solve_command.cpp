@@ -77,7 +77,8 @@ struct SolveSettings {
 double positive_number(ArgumentReader& args, const Option& option) {
   const std::string text = args.value_of(option);
   const std::optional<double> value = parse_finite_number(text);
-  if (!value || *value <= 0) args.fail(option.name + ": expected a positive number, got '" + text + "'");
+  if (!value || *value <= 0)
+    args.fail(option.name + ": expected a positive number, got '" + text + "'");
   return *value;
 }
 
@@ -85,8 +86,8 @@ int nonnegative_integer(ArgumentReader& args, const Option& option, int largest)
   const std::string text = args.value_of(option);
   const std::optional<double> value = parse_finite_number(text);
   if (!value || *value < 0 || *value > largest || *value != static_cast<int>(*value))
-    args.fail(option.name + ": expected an integer in 0.." + std::to_string(largest) +
-              ", got '" + text + "'");
+    args.fail(option.name + ": expected an integer in 0.." + std::to_string(largest) + ", got '" +
+              text + "'");
   return static_cast<int>(*value);
 }
 
@@ -129,9 +130,12 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
       settings.mu_strategy = value == "monotone" ? MuStrategy::Monotone : MuStrategy::Adaptive;
     } else if (name == "--mu-oracle") {
       const std::string value = args.value_of(option);
-      if (value == "quality-function") settings.mu_oracle = MuOracle::QualityFunction;
-      else if (value == "probing") settings.mu_oracle = MuOracle::Probing;
-      else if (value == "loqo") settings.mu_oracle = MuOracle::Loqo;
+      if (value == "quality-function")
+        settings.mu_oracle = MuOracle::QualityFunction;
+      else if (value == "probing")
+        settings.mu_oracle = MuOracle::Probing;
+      else if (value == "loqo")
+        settings.mu_oracle = MuOracle::Loqo;
       else
         args.fail("--mu-oracle: expected quality-function, probing or loqo, got '" + value + "'");
     } else if (name == "--scaling") {
@@ -224,16 +228,16 @@ int run_solve_command(std::vector<std::string> arguments) {
   Task task = load_task(*settings.task_path);
   apply(settings, task);
   Transcription transcription(task.model(), task.problem);
-  const VectorX<double> guess =
-      settings.initial_guess ? read_solution_as_guess(*settings.initial_guess, transcription)
-                             : transcription.initial_guess(task.nominal_configuration);
+  const VectorX<double> guess = settings.initial_guess
+                                    ? read_solution_as_guess(*settings.initial_guess, transcription)
+                                    : transcription.initial_guess(task.nominal_configuration);
   const std::filesystem::path directory = prepare_output_directory(settings.out);
 
   const bool forward = task.problem.dynamics == DynamicsFormulation::Forward;
   const bool exact = task.solver.hessian == HessianApproximation::Exact;
-  std::cout << "task " << task.name << ": " << task.robot_model << ", "
-            << task.problem.num_knots << " knots (" << task.duration << " s at " << task.rate
-            << " Hz), " << (forward ? "forward" : "inverse") << " dynamics, "
+  std::cout << "task " << task.name << ": " << task.robot_model << ", " << task.problem.num_knots
+            << " knots (" << task.duration << " s at " << task.rate << " Hz), "
+            << (forward ? "forward" : "inverse") << " dynamics, "
             << (exact ? "exact" : "limited-memory") << " Hessian\n"
             << "  " << transcription.num_variables() << " variables, "
             << transcription.num_constraints() << " constraints, "
@@ -242,10 +246,10 @@ int run_solve_command(std::vector<std::string> arguments) {
   if (!settings.quiet) {
     std::cout << "  iter   objective      infeasibility  time (s)\n" << std::flush;
     task.solver.on_iteration = [](const IterationRecord& record) {
-      std::cout << "  " << std::setw(4) << record.iteration << "   "
-                << std::setw(13) << format_number(record.objective, 5) << "  "
-                << std::setw(13) << format_number(record.infeasibility) << "  " << std::fixed
-                << std::setprecision(3) << record.time_s << std::defaultfloat << "\n"
+      std::cout << "  " << std::setw(4) << record.iteration << "   " << std::setw(13)
+                << format_number(record.objective, 5) << "  " << std::setw(13)
+                << format_number(record.infeasibility) << "  " << std::fixed << std::setprecision(3)
+                << record.time_s << std::defaultfloat << "\n"
                 << std::flush;
       return true;
     };

@@ -188,7 +188,8 @@ class TaskReader {
     if (on_ground) {
       // FORMULATION.md: the base placed so that the feet touch the ground z = 0.
       double lowest = std::numeric_limits<double>::infinity();
-      for (int frame : contact_frames_) lowest = std::min(lowest, frame_placement_at(q, frame).position.z());
+      for (int frame : contact_frames_)
+        lowest = std::min(lowest, frame_placement_at(q, frame).position.z());
       q[2] -= lowest;
     }
     task_.nominal_configuration = q;
@@ -268,8 +269,9 @@ class TaskReader {
         const YamlField sole = required(contact, "sole");
         const VectorX<double> lengths = sole.vector(2);
         if (!(lengths.minCoeff() > 0))
-          sole.fail("expected the sole's two lengths (along the frame's x and y), in metres, "
-                    "both positive");
+          sole.fail(
+              "expected the sole's two lengths (along the frame's x and y), in metres, "
+              "both positive");
         schedule.sole_half_length_x = lengths[0] / 2;
         schedule.sole_half_length_y = lengths[1] / 2;
       } else if (contact["sole"].defined()) {
@@ -314,8 +316,8 @@ class TaskReader {
       const double t = k * h;
       if (t < t0 - kTimeTolerance || t > t1 + kTimeTolerance) continue;
       if (stance_of_knot[k] >= 0)
-        field.fail("overlaps stance " + std::to_string(stance_of_knot[k]) + " at t = " +
-                   format(t) + " s");
+        field.fail("overlaps stance " + std::to_string(stance_of_knot[k]) + " at t = " + format(t) +
+                   " s");
       stance_of_knot[k] = static_cast<int>(index);
       stance.knots.push_back(k);
     }
@@ -414,8 +416,8 @@ class TaskReader {
   }
 
   void read_bounds(const YamlField& bounds) {
-    bounds.expect_map({"lower_configuration", "upper_configuration", "velocity_limit",
-                       "torque_limit"});
+    bounds.expect_map(
+        {"lower_configuration", "upper_configuration", "velocity_limit", "torque_limit"});
     BoundOverrides& overrides = task_.problem.bounds;
     auto vector_or_scalar = [](const YamlField& field, long size) -> VectorX<double> {
       if (field.is_scalar()) {
@@ -453,8 +455,8 @@ class TaskReader {
       const std::string hessian = solver["hessian"].text();
       if (hessian != "exact" && hessian != "limited-memory")
         solver["hessian"].fail("expected 'exact' or 'limited-memory', got '" + hessian + "'");
-      options.hessian = hessian == "exact" ? HessianApproximation::Exact
-                                           : HessianApproximation::LimitedMemory;
+      options.hessian =
+          hessian == "exact" ? HessianApproximation::Exact : HessianApproximation::LimitedMemory;
     }
     if (solver["tolerance"].defined())
       options.tolerance = solver["tolerance"].number_in(1e-300, 1e300, "a positive tolerance");
@@ -473,9 +475,12 @@ class TaskReader {
     }
     if (solver["mu_oracle"].defined()) {
       const std::string oracle = solver["mu_oracle"].text();
-      if (oracle == "quality-function") options.mu_oracle = MuOracle::QualityFunction;
-      else if (oracle == "probing") options.mu_oracle = MuOracle::Probing;
-      else if (oracle == "loqo") options.mu_oracle = MuOracle::Loqo;
+      if (oracle == "quality-function")
+        options.mu_oracle = MuOracle::QualityFunction;
+      else if (oracle == "probing")
+        options.mu_oracle = MuOracle::Probing;
+      else if (oracle == "loqo")
+        options.mu_oracle = MuOracle::Loqo;
       else
         solver["mu_oracle"].fail("expected 'quality-function', 'probing' or 'loqo', got '" +
                                  oracle + "'");
@@ -494,7 +499,8 @@ class TaskReader {
     }
     if (solver["options"].defined()) {
       const YamlField pass_through = solver["options"];
-      if (!pass_through.is_map()) pass_through.fail("expected a map of Ipopt option names to values");
+      if (!pass_through.is_map())
+        pass_through.fail("expected a map of Ipopt option names to values");
       for (const std::string& name : pass_through.keys())
         add_ipopt_option(pass_through[name], name, options);
     }
@@ -529,10 +535,15 @@ Task parse_task(const std::string& yaml_text, const std::string& source,
     throw InputError(source + ":" + std::to_string(error.mark.line + 1) +
                      ": not valid YAML: " + error.msg);
   }
+  if (!document.IsDefined() || document.IsNull())
+    throw InputError(source + ": the task file is empty (expected robot, duration, rate, ...)");
   return TaskReader(source, base_directory).read(document);
 }
 
 Task load_task(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw InputError(path + ": is a directory, expected a task file (YAML)");
   std::ifstream file(path);
   if (!file) throw InputError(path + ": cannot read the task file");
   std::stringstream text;

@@ -91,7 +91,8 @@ class YamlField {
   double number() const {
     if (!node_.IsScalar()) fail("expected a number");
     double value = 0;
-    if (!YAML::convert<double>::decode(node_, value)) fail("expected a number, got '" + node_.Scalar() + "'");
+    if (!YAML::convert<double>::decode(node_, value))
+      fail("expected a number, got '" + node_.Scalar() + "'");
     return value;
   }
   /// A finite number in [lower, upper].
@@ -116,17 +117,17 @@ class YamlField {
   }
   /// A list of finite numbers; of `expected_size` entries unless it is negative.
   VectorX<double> vector(long expected_size = -1) const {
-    if (!node_.IsSequence()) fail(expected_size < 0 ? "expected a list of numbers"
-                                                    : "expected a list of " +
-                                                          std::to_string(expected_size) +
-                                                          " numbers");
+    if (!node_.IsSequence())
+      fail(expected_size < 0 ? "expected a list of numbers"
+                             : "expected a list of " + std::to_string(expected_size) + " numbers");
     if (expected_size >= 0 && static_cast<long>(node_.size()) != expected_size)
       fail("expected " + std::to_string(expected_size) + " numbers, got " +
            std::to_string(node_.size()));
     VectorX<double> result(static_cast<Eigen::Index>(node_.size()));
     for (std::size_t i = 0; i < node_.size(); ++i) {
       result[static_cast<Eigen::Index>(i)] = at(i).number();
-      if (!std::isfinite(result[static_cast<Eigen::Index>(i)])) at(i).fail("expected a finite number");
+      if (!std::isfinite(result[static_cast<Eigen::Index>(i)]))
+        at(i).fail("expected a finite number");
     }
     return result;
   }

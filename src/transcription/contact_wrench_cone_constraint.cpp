@@ -6,14 +6,13 @@ namespace torq {
 
 ContactWrenchConeConstraint::ContactWrenchConeConstraint(VariableBlock wrench,
                                                          double friction_coefficient,
-                                                         double half_length_x,
-                                                         double half_length_y, std::string frame,
-                                                         int knot)
+                                                         double half_length_x, double half_length_y,
+                                                         std::string frame, int knot)
     : LinearConeConstraint(wrench, cone_rows(friction_coefficient, half_length_x, half_length_y),
                            "contact wrench cone", std::move(frame), knot) {}
 
-Eigen::Matrix<double, ContactWrenchConeConstraint::kRows, 6>
-ContactWrenchConeConstraint::cone_rows(double mu, double X, double Y) {
+Eigen::Matrix<double, ContactWrenchConeConstraint::kRows, 6> ContactWrenchConeConstraint::cone_rows(
+    double mu, double X, double Y) {
   Eigen::Matrix<double, kRows, 6> A = Eigen::Matrix<double, kRows, 6>::Zero();
   // Columns: f_x, f_y, f_z, m_x, m_y, m_z. The friction rows are those of a point contact.
   A.topLeftCorner<4, 3>() = FrictionPyramidConstraint::pyramid_rows(mu);

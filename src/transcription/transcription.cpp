@@ -87,8 +87,7 @@ struct FramePlacementRequest {
 /// point method huge regularizations. The copy at the last knot is dropped; a different
 /// placement there cannot be met and is an input error.
 std::vector<FramePlacementRequest> without_implied_placements(
-    const std::vector<FramePlacementRequest>& requests, int num_knots,
-    const Model<double>& model) {
+    const std::vector<FramePlacementRequest>& requests, int num_knots, const Model<double>& model) {
   constexpr double kSamePlacement = 1e-9;
   std::vector<FramePlacementRequest> kept;
   for (const FramePlacementRequest& request : requests) {
@@ -97,12 +96,12 @@ std::vector<FramePlacementRequest> without_implied_placements(
       for (const FramePlacementRequest& before : requests)
         if (before.knot == num_knots - 2 && before.same_quantity(request)) {
           if (before.distance(request) > kSamePlacement)
-            throw InputError(
-                "trajectory problem: the " + request.purpose + " " +
-                (request.position ? "position" : "orientation") + " of frame '" +
-                model.frames[request.frame].name + "' at the last knot differs from the " +
-                before.purpose + " at the knot before it, but v = 0 at the last knot holds " +
-                "the last two configurations equal");
+            throw InputError("trajectory problem: the " + request.purpose + " " +
+                             (request.position ? "position" : "orientation") + " of frame '" +
+                             model.frames[request.frame].name +
+                             "' at the last knot differs from the " + before.purpose +
+                             " at the knot before it, but v = 0 at the last knot holds " +
+                             "the last two configurations equal");
           implied = true;
         }
     if (!implied) kept.push_back(request);
@@ -452,7 +451,8 @@ double Transcription::largest_dynamics_defect(const VectorX<double>& x) {
   for (const PlacedConstraint& placed : constraints_)
     if (placed.dynamics_defect)
       largest = std::max(
-          largest, values.segment(placed.first_row, placed.block->num_rows()).cwiseAbs().maxCoeff());
+          largest,
+          values.segment(placed.first_row, placed.block->num_rows()).cwiseAbs().maxCoeff());
   return largest;
 }
 

@@ -140,8 +140,9 @@ TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAPendulumWithContactsAndTargets) {
   ContactSchedule elbow;
   elbow.frame = "link2";
   elbow.type = ContactType::Surface;
-  elbow.stances = {{{2, 3}, test::frame_position(pendulum, nominal, "link2"),
-                   test::frame_rotation(pendulum, nominal, "link2")}};
+  elbow.stances = {{{2, 3},
+                    test::frame_position(pendulum, nominal, "link2"),
+                    test::frame_rotation(pendulum, nominal, "link2")}};
   problem.contacts.push_back(elbow);
   problem.frame_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8), {}});
   Transcription transcription(pendulum, problem);

@@ -736,7 +736,7 @@ TEST(BadTaskFile, InvalidYaml) {
   EXPECT_TRUE(StartsWith(tabs, "task.yaml:2: not valid YAML")) << tabs;
   expect_error("- robot\n- duration\n", 1, "", "expected a map of task fields");
   // An empty file has no line to name.
-  EXPECT_EQ(error_of(""), "task.yaml: expected a map of task fields (robot, duration, rate, ...)");
+  EXPECT_EQ(error_of(""), "task.yaml: the task file is empty (expected robot, duration, rate, ...)");
 }
 
 TEST(BadTaskFile, UnreadableFile) {
@@ -746,6 +746,13 @@ TEST(BadTaskFile, UnreadableFile) {
     ADD_FAILURE() << "loaded a missing file";
   } catch (const InputError& error) {
     EXPECT_EQ(std::string(error.what()), missing + ": cannot read the task file");
+  }
+  try {
+    load_task(TORQ_SOURCE_DIR "/tasks");
+    ADD_FAILURE() << "loaded a directory";
+  } catch (const InputError& error) {
+    EXPECT_TRUE(Contains(error.what(), "tasks: is a directory, expected a task file"))
+        << error.what();
   }
 }
 

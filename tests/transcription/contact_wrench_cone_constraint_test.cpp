@@ -4,11 +4,11 @@
 // touches the cone, not a loose bound; the centre-of-pressure and yaw rows are facets, the
 // friction rows lower-dimensional faces that the paper keeps), and a wrench just outside a
 // face violates it.
+#include "torq/transcription/contact_wrench_cone_constraint.hpp"
+
 #include <gtest/gtest.h>
 
 #include <vector>
-
-#include "torq/transcription/contact_wrench_cone_constraint.hpp"
 
 namespace torq {
 namespace {
@@ -21,9 +21,8 @@ std::vector<Wrench> cone_generators(double mu, double X, double Y) {
   std::vector<Wrench> generators;
   for (double x : {X, -X})
     for (double y : {Y, -Y})
-      for (const Vector3<double>& edge :
-           {Vector3<double>(mu, 0, 1), Vector3<double>(-mu, 0, 1), Vector3<double>(0, mu, 1),
-            Vector3<double>(0, -mu, 1)}) {
+      for (const Vector3<double>& edge : {Vector3<double>(mu, 0, 1), Vector3<double>(-mu, 0, 1),
+                                          Vector3<double>(0, mu, 1), Vector3<double>(0, -mu, 1)}) {
         Wrench w;
         w << edge, Vector3<double>(x, y, 0).cross(edge);
         generators.push_back(w);

@@ -50,8 +50,9 @@ Instance make_instance(const DerivativeCase& c) {
     ContactSchedule shank;
     shank.frame = "LH_SHANK";
     shank.type = ContactType::Surface;
-    shank.stances = {{{1}, test::frame_position(*instance.model, nominal, "LH_SHANK"),
-                       test::frame_rotation(*instance.model, nominal, "LH_SHANK")}};
+    shank.stances = {{{1},
+                      test::frame_position(*instance.model, nominal, "LH_SHANK"),
+                      test::frame_rotation(*instance.model, nominal, "LH_SHANK")}};
     problem.contacts.push_back(shank);
     problem.frame_targets.push_back(
         {"LF_FOOT", 1, problem.contacts[0].stances[0].position + Vector3<double>(0, 0, 0.05), {}});
@@ -67,8 +68,9 @@ Instance make_instance(const DerivativeCase& c) {
     ContactSchedule elbow;
     elbow.frame = "link2";
     elbow.type = ContactType::Surface;
-    elbow.stances = {{{2, 3}, test::frame_position(*instance.model, nominal, "link2"),
-                       test::frame_rotation(*instance.model, nominal, "link2")}};
+    elbow.stances = {{{2, 3},
+                      test::frame_position(*instance.model, nominal, "link2"),
+                      test::frame_rotation(*instance.model, nominal, "link2")}};
     problem.contacts.push_back(elbow);
     problem.frame_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8), {}});
     problem.frame_targets.push_back(

@@ -199,10 +199,9 @@ TEST(TranscriptionLayout, InconsistentProblemsAreInputErrorsNamingTheField) {
                      "contacts[0].frame: unknown frame 'nose'");
   expect_input_error(with([](TrajectoryProblem& p) { p.contacts[0].stances[0].knots = {4}; }),
                      "contacts[0].stances[0].knots");
-  expect_input_error(with([](TrajectoryProblem& p) {
-                       p.contacts[0].stances.push_back(p.contacts[0].stances[0]);
-                     }),
-                     "contacts[0].stances[1].knots: knot");
+  expect_input_error(
+      with([](TrajectoryProblem& p) { p.contacts[0].stances.push_back(p.contacts[0].stances[0]); }),
+      "contacts[0].stances[1].knots: knot");
   expect_input_error(with([](TrajectoryProblem& p) {
                        p.frame_targets.push_back({"tip", -1, Vector3<double>::Zero(), {}});
                      }),
@@ -211,7 +210,9 @@ TEST(TranscriptionLayout, InconsistentProblemsAreInputErrorsNamingTheField) {
                        p.frame_targets.push_back({"hand", 1, Vector3<double>::Zero(), {}});
                      }),
                      "frame_targets[0].frame");
-  expect_input_error(with([](TrajectoryProblem& p) { p.frame_targets.push_back({"tip", 1, {}, {}}); }),
+  expect_input_error(with([](TrajectoryProblem& p) {
+                       p.frame_targets.push_back({"tip", 1, {}, {}});
+                     }),
                      "frame_targets[0]: expected a position, a rotation or both");
   expect_input_error(with([](TrajectoryProblem& p) {
                        p.contacts[0].type = ContactType::Surface;

@@ -57,7 +57,8 @@ bool TranscriptionNlp::get_scaling_parameters(Number& obj_scaling, bool& use_x_s
   const VectorX<double>& jacobian = transcription_.jacobian_values();
   VectorX<double> largest = VectorX<double>::Zero(m);
   for (Eigen::Index e = 0; e < jacobian.size(); ++e) {
-    const int row = transcription_.jacobian_rows()[e], column = transcription_.jacobian_columns()[e];
+    const int row = transcription_.jacobian_rows()[e],
+              column = transcription_.jacobian_columns()[e];
     largest[row] = std::max(largest[row], std::abs(jacobian[e]) * magnitudes[column]);
   }
   use_g_scaling = true;

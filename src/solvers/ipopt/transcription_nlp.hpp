@@ -25,9 +25,8 @@ class TranscriptionNlp : public Ipopt::TNLP {
                     IndexStyleEnum& index_style) override;
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override;
-  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index n,
-                              Number* x_scaling, bool& use_g_scaling, Index m,
-                              Number* g_scaling) override;
+  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index n, Number* x_scaling,
+                              bool& use_g_scaling, Index m, Number* g_scaling) override;
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
                           Index m, bool init_lambda, Number* lambda) override;
   bool eval_f(Index n, const Number* x, bool new_x, Number& obj_value) override;
