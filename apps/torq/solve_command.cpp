@@ -12,6 +12,7 @@
 #include "solution_file.hpp"
 #include "torq/common/error.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/tasks/option_words.hpp"
 #include "torq/tasks/task.hpp"
 
 namespace torq::cli {
@@ -91,6 +92,17 @@ int nonnegative_integer(ArgumentReader& args, const Option& option, int largest)
   return static_cast<int>(*value);
 }
 
+/// The value of an option that takes one of `words`.
+template <typename Value, std::size_t N>
+Value word_of(ArgumentReader& args, const Option& option,
+              const std::array<OptionWord<Value>, N>& words) {
+  const std::string text = args.value_of(option);
+  const std::optional<Value> value = parse_option_word(words, text);
+  if (!value)
+    args.fail(option.name + ": expected " + list_option_words(words) + ", got '" + text + "'");
+  return *value;
+}
+
 SolveSettings parse_arguments(std::vector<std::string> arguments) {
   ArgumentReader args(std::move(arguments), kCommand);
   SolveSettings settings;
@@ -104,17 +116,9 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
     const Option option = split_option(argument);
     const std::string& name = option.name;
     if (name == "--dynamics") {
-      const std::string value = args.value_of(option);
-      if (value != "forward" && value != "inverse")
-        args.fail("--dynamics: expected forward or inverse, got '" + value + "'");
-      settings.dynamics =
-          value == "forward" ? DynamicsFormulation::Forward : DynamicsFormulation::Inverse;
+      settings.dynamics = word_of(args, option, kDynamicsWords);
     } else if (name == "--hessian") {
-      const std::string value = args.value_of(option);
-      if (value != "exact" && value != "limited-memory")
-        args.fail("--hessian: expected exact or limited-memory, got '" + value + "'");
-      settings.hessian =
-          value == "exact" ? HessianApproximation::Exact : HessianApproximation::LimitedMemory;
+      settings.hessian = word_of(args, option, kHessianWords);
     } else if (name == "--tolerance") {
       settings.tolerance = positive_number(args, option);
     } else if (name == "--max-time") {
@@ -124,25 +128,11 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
     } else if (name == "--print-level") {
       settings.print_level = nonnegative_integer(args, option, 12);
     } else if (name == "--mu-strategy") {
-      const std::string value = args.value_of(option);
-      if (value != "monotone" && value != "adaptive")
-        args.fail("--mu-strategy: expected monotone or adaptive, got '" + value + "'");
-      settings.mu_strategy = value == "monotone" ? MuStrategy::Monotone : MuStrategy::Adaptive;
+      settings.mu_strategy = word_of(args, option, kMuStrategyWords);
     } else if (name == "--mu-oracle") {
-      const std::string value = args.value_of(option);
-      if (value == "quality-function")
-        settings.mu_oracle = MuOracle::QualityFunction;
-      else if (value == "probing")
-        settings.mu_oracle = MuOracle::Probing;
-      else if (value == "loqo")
-        settings.mu_oracle = MuOracle::Loqo;
-      else
-        args.fail("--mu-oracle: expected quality-function, probing or loqo, got '" + value + "'");
+      settings.mu_oracle = word_of(args, option, kMuOracleWords);
     } else if (name == "--scaling") {
-      const std::string value = args.value_of(option);
-      if (value != "physical" && value != "gradient")
-        args.fail("--scaling: expected physical or gradient, got '" + value + "'");
-      settings.physical_scaling = value == "physical";
+      settings.physical_scaling = word_of(args, option, kScalingWords);
     } else if (name == "--linear-solver") {
       settings.linear_solver = args.value_of(option);
     } else if (name == "--ipopt-option") {

@@ -12,6 +12,7 @@
 
 #include "torq/algorithms/kinematics.hpp"
 #include "torq/model/data.hpp"
+#include "torq/tasks/option_words.hpp"
 #include "torq/tasks/task.hpp"
 #include "yaml_field.hpp"
 
@@ -439,25 +440,23 @@ class TaskReader {
       overrides.torque_limit = vector_or_scalar(bounds["torque_limit"], model().num_actuated());
   }
 
+  /// One of `words`, or an error listing them.
+  template <typename Value, std::size_t N>
+  static Value read_word(const YamlField& field, const std::array<OptionWord<Value>, N>& words) {
+    const std::string text = field.text();
+    const std::optional<Value> value = parse_option_word(words, text);
+    if (!value) field.fail("expected " + list_option_words(words, "'") + ", got '" + text + "'");
+    return *value;
+  }
+
   void read_solver(const YamlField& solver) {
     solver.expect_map({"dynamics", "hessian", "tolerance", "max_iterations", "max_time",
                        "mu_strategy", "mu_oracle", "linear_solver", "print_level", "scaling",
                        "options"});
     IpoptOptions& options = task_.solver;
-    if (solver["dynamics"].defined()) {
-      const std::string dynamics = solver["dynamics"].text();
-      if (dynamics != "forward" && dynamics != "inverse")
-        solver["dynamics"].fail("expected 'forward' or 'inverse', got '" + dynamics + "'");
-      task_.problem.dynamics =
-          dynamics == "forward" ? DynamicsFormulation::Forward : DynamicsFormulation::Inverse;
-    }
-    if (solver["hessian"].defined()) {
-      const std::string hessian = solver["hessian"].text();
-      if (hessian != "exact" && hessian != "limited-memory")
-        solver["hessian"].fail("expected 'exact' or 'limited-memory', got '" + hessian + "'");
-      options.hessian =
-          hessian == "exact" ? HessianApproximation::Exact : HessianApproximation::LimitedMemory;
-    }
+    if (solver["dynamics"].defined())
+      task_.problem.dynamics = read_word(solver["dynamics"], kDynamicsWords);
+    if (solver["hessian"].defined()) options.hessian = read_word(solver["hessian"], kHessianWords);
     if (solver["tolerance"].defined())
       options.tolerance = solver["tolerance"].number_in(1e-300, 1e300, "a positive tolerance");
     if (solver["max_iterations"].defined()) {
@@ -467,31 +466,13 @@ class TaskReader {
     if (solver["max_time"].defined())
       options.max_cpu_time_s =
           solver["max_time"].number_in(1e-300, 1e300, "a positive number of seconds");
-    if (solver["mu_strategy"].defined()) {
-      const std::string strategy = solver["mu_strategy"].text();
-      if (strategy != "monotone" && strategy != "adaptive")
-        solver["mu_strategy"].fail("expected 'monotone' or 'adaptive', got '" + strategy + "'");
-      options.mu_strategy = strategy == "monotone" ? MuStrategy::Monotone : MuStrategy::Adaptive;
-    }
-    if (solver["mu_oracle"].defined()) {
-      const std::string oracle = solver["mu_oracle"].text();
-      if (oracle == "quality-function")
-        options.mu_oracle = MuOracle::QualityFunction;
-      else if (oracle == "probing")
-        options.mu_oracle = MuOracle::Probing;
-      else if (oracle == "loqo")
-        options.mu_oracle = MuOracle::Loqo;
-      else
-        solver["mu_oracle"].fail("expected 'quality-function', 'probing' or 'loqo', got '" +
-                                 oracle + "'");
-    }
+    if (solver["mu_strategy"].defined())
+      options.mu_strategy = read_word(solver["mu_strategy"], kMuStrategyWords);
+    if (solver["mu_oracle"].defined())
+      options.mu_oracle = read_word(solver["mu_oracle"], kMuOracleWords);
     if (solver["linear_solver"].defined()) options.linear_solver = solver["linear_solver"].text();
-    if (solver["scaling"].defined()) {
-      const std::string scaling = solver["scaling"].text();
-      if (scaling != "physical" && scaling != "gradient")
-        solver["scaling"].fail("expected 'physical' or 'gradient', got '" + scaling + "'");
-      options.physical_scaling = scaling == "physical";
-    }
+    if (solver["scaling"].defined())
+      options.physical_scaling = read_word(solver["scaling"], kScalingWords);
     if (solver["print_level"].defined()) {
       options.print_level = solver["print_level"].integer();
       if (options.print_level < 0 || options.print_level > 12)
