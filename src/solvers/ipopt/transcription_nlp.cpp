@@ -1,5 +1,9 @@
 #include "transcription_nlp.hpp"
 
+#include <IpIpoptCalculatedQuantities.hpp>
+#include <IpIpoptData.hpp>
+#include <IpOrigIpoptNLP.hpp>
+#include <IpTNLPAdapter.hpp>
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -149,10 +153,27 @@ void TranscriptionNlp::finalize_solution(Ipopt::SolverReturn, Index n, const Num
   result_.objective = obj_value;
 }
 
-bool TranscriptionNlp::intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value,
-                                             Number inf_pr, Number, Number, Number, Number, Number,
-                                             Number, Index, const Ipopt::IpoptData*,
-                                             Ipopt::IpoptCalculatedQuantities*) {
+bool TranscriptionNlp::intermediate_callback(Ipopt::AlgorithmMode mode, Index iter,
+                                             Number obj_value, Number inf_pr, Number, Number,
+                                             Number, Number, Number, Number, Index,
+                                             const Ipopt::IpoptData* ip_data,
+                                             Ipopt::IpoptCalculatedQuantities* ip_cq) {
+  // Keep the least infeasible iterate: a solve that stops early (iteration or time limit)
+  // returns it rather than Ipopt's last iterate, which may be worse. Ipopt 3.11 hands the
+  // iterate over only in its internal form: scaled, with the fixed variables removed.
+  if (mode == Ipopt::RegularMode && ip_data && ip_cq && inf_pr < least_infeasibility_) {
+    auto* original = dynamic_cast<Ipopt::OrigIpoptNLP*>(Ipopt::GetRawPtr(ip_cq->GetIpoptNLP()));
+    auto* adapter =
+        original ? dynamic_cast<Ipopt::TNLPAdapter*>(Ipopt::GetRawPtr(original->nlp())) : nullptr;
+    if (adapter && Ipopt::IsValid(ip_data->curr())) {
+      const Ipopt::SmartPtr<const Ipopt::Vector> x =
+          original->NLP_scaling()->unapply_vector_scaling_x(ip_data->curr()->x());
+      least_infeasible_.resize(transcription_.num_variables());
+      adapter->ResortX(*x, least_infeasible_.data());
+      least_infeasibility_ = inf_pr;
+      least_infeasible_iteration_ = iter;
+    }
+  }
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
   result_.log.push_back({iter, obj_value, inf_pr, elapsed.count()});
   return !on_iteration_ || on_iteration_(result_.log.back());

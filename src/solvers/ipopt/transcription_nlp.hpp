@@ -5,6 +5,7 @@
 #include <IpTNLP.hpp>
 #include <chrono>
 #include <functional>
+#include <limits>
 
 #include "torq/solvers/solve_result.hpp"
 #include "torq/transcription/transcription.hpp"
@@ -49,6 +50,10 @@ class TranscriptionNlp : public Ipopt::TNLP {
 
   /// Whether the last evaluation failed (an exception or a non-finite value), and why.
   bool last_evaluation_failed() const { return last_evaluation_failed_; }
+  /// The iterate of the smallest primal infeasibility seen (regular iterations only), or
+  /// empty when none could be read.
+  const VectorX<double>& least_infeasible_iterate() const { return least_infeasible_; }
+  int least_infeasible_iteration() const { return least_infeasible_iteration_; }
   const std::string& evaluation_error() const { return evaluation_error_; }
 
  private:
@@ -63,6 +68,9 @@ class TranscriptionNlp : public Ipopt::TNLP {
   std::chrono::steady_clock::time_point start_;
   std::function<bool(const IterationRecord&)> on_iteration_;
   bool last_evaluation_failed_ = false;
+  VectorX<double> least_infeasible_;
+  double least_infeasibility_ = std::numeric_limits<double>::infinity();
+  int least_infeasible_iteration_ = -1;
   std::string evaluation_error_;
 };
 
