@@ -56,7 +56,8 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
   --quiet                      no per-iteration lines
 
 exit codes: 0 solved; 4 not solved (iteration or time limit, infeasible, ...: the status
-is printed and written, with the last iterate); 1 bad input; 2 bad command line.
+is printed and written, with the least infeasible iterate); 1 bad input; 2 bad command
+line.
 )";
 }
 
