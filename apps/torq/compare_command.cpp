@@ -79,7 +79,7 @@ Column read_column(const std::string& path) {
 }  // namespace
 
 void print_compare_command_summary(std::ostream& out) {
-  out << "  compare SOLUTION.json...  solution files side by side\n";
+  out << "  compare SOLUTION...      solution files of torq solve side by side\n";
 }
 
 int run_compare_command(std::vector<std::string> arguments) {

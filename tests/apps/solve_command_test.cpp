@@ -243,6 +243,28 @@ TEST_F(SolveCommand, BothDynamicsFormulationsSolveTheSameProblem) {
   EXPECT_GT(i["objective"].get<double>(), 1.0);
 }
 
+TEST_F(SolveCommand, CompareShowsSolutionsSideBySide) {
+  const std::string task_path = task(kIiwaTask);
+  ASSERT_EQ(solve(task_path, out("forward"), {"--dynamics", "forward"}).exit_code, kSolved);
+  ASSERT_EQ(solve(task_path, out("inverse"), {"--dynamics", "inverse"}).exit_code, kSolved);
+  const test::CliResult compared =
+      run_torq({"compare", out("inverse") + "/solution.json", out("forward") + "/solution.json"});
+  ASSERT_EQ(compared.exit_code, 0) << compared;
+  const std::vector<std::string> lines = lines_of(compared.out);
+  ASSERT_EQ(lines.size(), 10u) << compared.out;
+  // One row per quantity, the inverse column first, as given.
+  EXPECT_TRUE(lines[1].find("dynamics") == 0 && lines[1].find("inverse") < lines[1].find("forward"))
+      << lines[1];
+  EXPECT_TRUE(Contains(lines[3], "solved")) << lines[3];
+  const json i = read_json(out("inverse") + "/solution.json");
+  EXPECT_TRUE(Contains(lines[4], std::to_string(i["iterations"].get<int>()))) << lines[4];
+  EXPECT_TRUE(Contains(compared.out, "max dynamics defect"));
+
+  const test::CliResult not_a_solution = run_torq({"compare", task_path});
+  EXPECT_EQ(not_a_solution.exit_code, 1) << not_a_solution;
+  EXPECT_EQ(run_torq({"compare"}).exit_code, 2);
+}
+
 TEST_F(SolveCommand, LimitedMemoryHessian) {
   const test::CliResult result = solve(task(kEasyTask), out(), {"--hessian", "limited-memory"});
   ASSERT_EQ(result.exit_code, kSolved) << result;
