@@ -16,8 +16,9 @@ Json rows(const std::vector<VectorX<double>>& vectors) {
 
 }  // namespace
 
-std::string solution_json(const Task& task, Transcription& transcription,
-                          HessianApproximation hessian, const SolveResult& result) {
+std::string solution_json(const Task& task, const Transcription& transcription,
+                          HessianApproximation hessian, const SolveResult& result,
+                          double max_dynamics_defect) {
   const Model<double>& model = transcription.model();
   const Trajectory trajectory = transcription.variables().unpack(result.x);
   Json json;
@@ -55,7 +56,7 @@ std::string solution_json(const Task& task, Transcription& transcription,
   json["solve_time_s"] = result.solve_time_s;
   json["objective"] = number_or_null(result.objective);
   json["constraint_violation"] = number_or_null(result.constraint_violation);
-  json["max_dynamics_defect"] = number_or_null(transcription.largest_dynamics_defect(result.x));
+  json["max_dynamics_defect"] = number_or_null(max_dynamics_defect);
   Json log = Json::array();
   for (const IterationRecord& record : result.log)
     log.push_back({{"iter", record.iteration},

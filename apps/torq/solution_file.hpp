@@ -11,9 +11,11 @@
 namespace torq::cli {
 
 /// The solution file's text: the robot, names, formulation, times, the trajectory split per
-/// knot, the status and counts, and the per-iteration log.
-std::string solution_json(const Task& task, Transcription& transcription,
-                          HessianApproximation hessian, const SolveResult& result);
+/// knot, the status and counts (with `max_dynamics_defect`, the transcription's
+/// largest_dynamics_defect at result.x), and the per-iteration log.
+std::string solution_json(const Task& task, const Transcription& transcription,
+                          HessianApproximation hessian, const SolveResult& result,
+                          double max_dynamics_defect);
 
 /// iteration,objective,infeasibility,time_s per line, after a header.
 std::string solver_log_csv(const SolveResult& result);

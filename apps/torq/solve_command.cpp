@@ -246,11 +246,13 @@ int run_solve_command(std::vector<std::string> arguments) {
     };
   }
   const SolveResult result = solve_with_ipopt(transcription, guess, task.solver);
+  const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
 
   const std::filesystem::path solution_path = directory / "solution.json";
   const std::filesystem::path log_path = directory / "solver_log.csv";
-  write_file_atomically(solution_path.string(),
-                        solution_json(task, transcription, task.solver.hessian, result));
+  write_file_atomically(
+      solution_path.string(),
+      solution_json(task, transcription, task.solver.hessian, result, max_dynamics_defect));
   write_file_atomically(log_path.string(), solver_log_csv(result));
 
   const double per_iteration = result.solve_time_s / std::max(1, result.iterations);
@@ -260,7 +262,7 @@ int run_solve_command(std::vector<std::string> arguments) {
             << " ms per iteration)" << std::defaultfloat << "\n"
             << "  objective " << format_number(result.objective) << ", constraint violation "
             << format_number(result.constraint_violation) << ", max dynamics defect "
-            << format_number(transcription.largest_dynamics_defect(result.x)) << "\n"
+            << format_number(max_dynamics_defect) << "\n"
             << "  wrote " << solution_path.string() << " and " << log_path.string() << "\n";
   return result.solved() ? 0 : kNotSolved;
 }

@@ -177,20 +177,22 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
     result.status = SolveStatus::EvaluationError;
     result.message += std::string("; last evaluation failed: ") + nlp->evaluation_error();
   }
+  // Ipopt reports its own scaled measures; the violation is measured on the problem as posed.
+  result.constraint_violation = transcription.constraint_violation(result.x);
   // A solve that ends unsolved returns its least infeasible iterate, if it beats the last.
   const VectorX<double>& least_infeasible = nlp->least_infeasible_iterate();
   if (!result.solved() && least_infeasible.size() == result.x.size() &&
-      least_infeasible.allFinite() &&
-      transcription.constraint_violation(least_infeasible) <
-          transcription.constraint_violation(result.x)) {
-    result.x = least_infeasible;
-    result.message += "; the point returned is the least infeasible iterate, iteration " +
-                      std::to_string(nlp->least_infeasible_iteration());
+      least_infeasible.allFinite()) {
+    const double least_violation = transcription.constraint_violation(least_infeasible);
+    if (least_violation < result.constraint_violation) {
+      result.x = least_infeasible;
+      result.constraint_violation = least_violation;
+      result.message += "; the point returned is the least infeasible iterate, iteration " +
+                        std::to_string(nlp->least_infeasible_iteration());
+    }
   }
-  // Ipopt reports its own scaled measures; the violation is measured on the problem as posed.
   transcription.set_point(result.x);
   result.objective = transcription.objective();
-  result.constraint_violation = transcription.constraint_violation(result.x);
   if (Ipopt::IsValid(application->Statistics()))
     result.iterations = application->Statistics()->IterationCount();
   else if (!result.log.empty())
