@@ -10,6 +10,7 @@
 #include "torq/algorithms/center_of_mass.hpp"
 #include "torq/algorithms/energy.hpp"
 #include "torq/algorithms/forward_dynamics.hpp"
+#include "torq/algorithms/forward_dynamics_derivatives.hpp"
 #include "torq/algorithms/inverse_dynamics.hpp"
 #include "torq/algorithms/inverse_dynamics_gradient.hpp"
 #include "torq/algorithms/jacobian.hpp"
@@ -57,6 +58,8 @@ TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
     center_of_mass(model, data, s.q);
     kinetic_energy(model, data, s.q, s.v);
     potential_energy(model, data, s.q);
+    inverse_dynamics_derivatives(model, data, s.q, s.v, s.a, contacts, lambda);
+    forward_dynamics_derivatives(model, data, s.q, s.v, s.tau, contacts, lambda);
     EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
   }
 }

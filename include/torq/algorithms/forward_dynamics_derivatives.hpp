@@ -21,12 +21,15 @@ void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
   forward_dynamics(model, data, q, v, tau, contacts, lambda);
   inverse_dynamics_derivatives(model, data, q, v, data.ddq, contacts, lambda);
   factorize_mass_matrix(model, data);
-  data.ddq_dq = -data.dtau_dq;
-  solve_with_mass_matrix(model, data, data.ddq_dq);
-  data.ddq_dv = -data.dtau_dv;
-  solve_with_mass_matrix(model, data, data.ddq_dv);
+  // Solved transposed, dFD/dq^T = -dID/dq^T M^-1 (M is symmetric, and nq = nv), which
+  // works on whole columns (solve_transposed_with_mass_matrix); M^-1 is its own transpose.
+  data.ddq_dq = -data.dtau_dq.transpose();
+  data.ddq_dv = -data.dtau_dv.transpose();
   data.ddq_dtau.setIdentity();
-  solve_with_mass_matrix(model, data, data.ddq_dtau);
+  solve_transposed_with_mass_matrix(model, data, RightHandSides::WithinSubtree, data.ddq_dq,
+                                    data.ddq_dv, data.ddq_dtau);
+  data.ddq_dq.transposeInPlace();
+  data.ddq_dv.transposeInPlace();
 }
 
 /// dFD/dlambda = M^-1 J_c^T (nv x dim lambda), after forward_dynamics_derivatives.
