@@ -58,6 +58,15 @@ struct SecondOrderDerivatives::Impl {
   // allocates nothing once the sizes are set.
   VectorX<D> q, v, a, lambda, mu, gradient;
   VectorX<double> gradient_value;
+  // Work space of forward_dynamics_hessian.
+  MatrixX<double> inverse_dynamics_hessian, cross, ddq_dlambda;
+  VectorX<double> ddq, weights;
+
+  /// Writes the Hessian of mu^T ID over (q, v, a, lambda) into H.
+  void inverse_dynamics_hessian_into(const VectorX<double>& q, const VectorX<double>& v,
+                                     const VectorX<double>& a, ContactList contacts,
+                                     const VectorX<double>& lambda, const VectorX<double>& mu,
+                                     MatrixX<double>& H);
 
   /// Runs `pass(count, first)` for each chunk of directions over (q, v) (or over q alone
   /// when v_value is empty), with this->q and this->v seeded for that chunk.
@@ -79,9 +88,10 @@ SecondOrderDerivatives::SecondOrderDerivatives(const Model<double>& model)
     : impl_(std::make_unique<Impl>(model)) {}
 SecondOrderDerivatives::~SecondOrderDerivatives() = default;
 
-const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
+void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
     const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& a,
-    ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu) {
+    ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu,
+    MatrixX<double>& H) {
   // Forward mode over the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp): each
   // chunk of directions over q gives those columns of the Hessian, rows over (q, v, a,
   // lambda). The gradient is linear in v, a and lambda, so no direction over them is
@@ -89,13 +99,12 @@ const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
   // function of q alone (inverse_dynamics_velocity_hessian, analytical), the (a, lambda)
   // rows do not depend on v and their own block is zero, and the (q, v)-(a, lambda) blocks
   // follow by symmetry.
-  Impl& im = *impl_;
-  const Model<double>& model = im.model;
+  Impl& im = *this;
   check_size(mu.size(), model.nv, "mu (inverse dynamics weights)");
   check_size(a.size(), model.nv, "a");
   const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
   const int nz = nq + 2 * nv + nl;
-  hessian_.resize(nz, nz);
+  H.resize(nz, nz);
   constant_into(v, im.v);
   constant_into(a, im.a);
   constant_into(lambda, im.lambda);
@@ -106,14 +115,20 @@ const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
     seed_directions_into(q, first, count, im.q);
     inverse_dynamics_gradient(im.dual_model, im.dual_data, im.q, im.v, im.a, contacts, im.lambda,
                               im.mu, im.gradient);
-    scatter(im.gradient, count, 0, first, hessian_);
+    scatter(im.gradient, count, 0, first, H);
   }
-  hessian_.block(0, nq, nq, nv) = hessian_.block(nq, 0, nv, nq).transpose();
-  hessian_.block(nq + nv, nq, nv + nl, nv).setZero();
+  H.block(0, nq, nq, nv) = H.block(nq, 0, nv, nq).transpose();
+  H.block(nq + nv, nq, nv + nl, nv).setZero();
   im.gradient_value.resize(nz);
   inverse_dynamics_gradient(model, im.data, q, v, a, contacts, lambda, mu, im.gradient_value);
-  inverse_dynamics_velocity_hessian(model, im.data, hessian_.block(nq, nq, nv, nv));
-  mirror_linear_arguments(nq + nv, hessian_);
+  inverse_dynamics_velocity_hessian(model, im.data, H.block(nq, nq, nv, nv));
+  mirror_linear_arguments(nq + nv, H);
+}
+
+const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
+    const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& a,
+    ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu) {
+  impl_->inverse_dynamics_hessian_into(q, v, a, contacts, lambda, mu, hessian_);
   return hessian_;
 }
 
@@ -126,35 +141,37 @@ const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
   //   d2 (mu^T FD) / dz2 = -(H_zz + H_za D + D^T H_az),
   // where H is the Hessian of y^T ID at a = FD over (z, a) (tau enters ID - tau linearly,
   // so its rows of H are zero). One inverse-dynamics Hessian and the first derivatives
-  // replace differentiating a factorization of M.
-  const Model<double>& model = impl_->model;
+  // replace differentiating a factorization of M. ID = M(q) a + h(q, v) - J(q)^T lambda is
+  // linear in a with a coefficient that depends on q alone, so of H_za only the q rows,
+  // H_qa, are nonzero: the product is nq x nz.
+  Impl& im = *impl_;
+  const Model<double>& model = im.model;
   check_size(mu.size(), model.nv, "mu (forward dynamics weights)");
   const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
-  const int nz = nq + 2 * nv + nl;
-  Data<double>& data = impl_->data;
+  const int nz = nq + 2 * nv + nl, qv = nq + nv;
+  Data<double>& data = im.data;
   forward_dynamics_derivatives(model, data, q, v, tau, contacts, lambda);
-  const VectorX<double> ddq = data.ddq;
-  VectorX<double> y = mu;
-  solve_with_mass_matrix(model, data, y);
-  MatrixX<double> D(nv, nz);
-  D << data.ddq_dq, data.ddq_dv, data.ddq_dtau, MatrixX<double>(nv, nl);
-  if (nl > 0) {
-    MatrixX<double> ddq_dlambda(nv, nl);
-    forward_dynamics_contact_derivative(model, data, contacts, ddq_dlambda);
-    D.rightCols(nl) = ddq_dlambda;
-  }
-  // Hessian of y^T ID over (q, v, a, lambda), rearranged to the blocks over z and a.
-  const MatrixX<double> H_id = inverse_dynamics_hessian(q, v, ddq, contacts, lambda, y);
-  MatrixX<double> H_zz = MatrixX<double>::Zero(nz, nz), H_za = MatrixX<double>::Zero(nz, nv);
+  im.ddq = data.ddq;
+  im.weights.noalias() = data.ddq_dtau * mu;  // y = M^-1 mu
+  im.ddq_dlambda.resize(nv, nl);
+  if (nl > 0) forward_dynamics_contact_derivative(model, data, contacts, im.ddq_dlambda);
+  // Hessian of y^T ID over (q, v, a, lambda); data.ddq_* are not touched by it.
+  MatrixX<double>& H_id = im.inverse_dynamics_hessian;
+  im.inverse_dynamics_hessian_into(q, v, im.ddq, contacts, lambda, im.weights, H_id);
+  const auto H_qa = H_id.block(0, qv, nq, nv);
+  MatrixX<double>& cross = im.cross;  // H_qa D, the q rows of H_za D
+  cross.resize(nq, nz);
+  cross.leftCols(nq).noalias() = H_qa * data.ddq_dq;
+  cross.middleCols(nq, nv).noalias() = H_qa * data.ddq_dv;
+  cross.middleCols(qv, nv).noalias() = H_qa * data.ddq_dtau;
+  if (nl > 0) cross.rightCols(nl).noalias() = H_qa * im.ddq_dlambda;
   // In H_id the order is (q, v, a, lambda); in z it is (q, v, tau, lambda).
-  const int qv = nq + nv;
-  H_zz.topLeftCorner(qv, qv) = H_id.topLeftCorner(qv, qv);
-  H_zz.topRightCorner(qv, nl) = H_id.block(0, qv + nv, qv, nl);
-  H_zz.bottomLeftCorner(nl, qv) = H_id.block(qv + nv, 0, nl, qv);
-  H_za.topRows(qv) = H_id.block(0, qv, qv, nv);
-  H_za.bottomRows(nl) = H_id.block(qv + nv, qv, nl, nv);
-  const MatrixX<double> cross = H_za * D;
-  hessian_ = -(H_zz + cross + cross.transpose());
+  hessian_.setZero(nz, nz);
+  hessian_.topLeftCorner(qv, qv) = -H_id.topLeftCorner(qv, qv);
+  hessian_.topRightCorner(qv, nl) = -H_id.topRightCorner(qv, nl);
+  hessian_.bottomLeftCorner(nl, qv) = -H_id.bottomLeftCorner(nl, qv);
+  hessian_.topRows(nq) -= cross;
+  hessian_.leftCols(nq) -= cross.transpose();
   return hessian_;
 }
 

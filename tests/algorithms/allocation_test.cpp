@@ -64,9 +64,11 @@ TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
   }
 }
 
-// The Hessian of mu^T ID is evaluated at every knot of every solver iteration: after a first
-// call has sized its work space it allocates nothing, nor does the gradient it is built on.
-TEST(Allocation, InverseDynamicsGradientAndHessianDoNotAllocatePerCall) {
+// The Hessians of mu^T ID and mu^T FD are evaluated at every knot of every solver iteration:
+// after a first call has sized their work space they allocate nothing, nor does the gradient
+// they are built on. (The FD Hessian without contacts: dFD/dlambda goes through
+// contact_jacobian_transpose, which has a Jacobian of its own.)
+TEST(Allocation, GradientAndHessiansDoNotAllocatePerCall) {
   for (const auto& robot : test::bundled_robots()) {
     const Model<double>& model = robot.model;
     Data<double> data(model);
@@ -79,10 +81,12 @@ TEST(Allocation, InverseDynamicsGradientAndHessianDoNotAllocatePerCall) {
     const VectorX<double> lambda = VectorX<double>::Ones(9);
     VectorX<double> gradient(model.nq + 2 * model.nv + 9);
     second_order.inverse_dynamics_hessian(s.q, s.v, s.a, contacts, lambda, s.v);
+    second_order.forward_dynamics_hessian(s.q, s.v, s.tau, {}, VectorX<double>(), s.v);
 
     const long before = g_allocations.load();
     inverse_dynamics_gradient(model, data, s.q, s.v, s.a, contacts, lambda, s.v, gradient);
     second_order.inverse_dynamics_hessian(s.q, s.v, s.a, contacts, lambda, s.v);
+    second_order.forward_dynamics_hessian(s.q, s.v, s.tau, {}, VectorX<double>(), s.v);
     EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
   }
 }
