@@ -1,6 +1,9 @@
 #include "torq/algorithms/second_order_derivatives.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/forward_dynamics_derivatives.hpp"
@@ -14,10 +17,12 @@ namespace {
 constexpr int kChunk = 8;
 using D = Dual<kChunk>;
 
-/// Writes d(g)/d(direction k) into column `first_column + k` of H, rows from `first_row`.
-void scatter(const VectorX<D>& g, int count, int first_row, int first_column, MatrixX<double>& H) {
+/// Writes d(g)/d(direction k) into column columns[first + k] of H (k < count), rows from
+/// `first_row`.
+void scatter(const VectorX<D>& g, const std::vector<int>& columns, int first, int count,
+             int first_row, MatrixX<double>& H) {
   for (int i = 0; i < g.size(); ++i)
-    for (int k = 0; k < count; ++k) H(first_row + i, first_column + k) = g[i].grad[k];
+    for (int k = 0; k < count; ++k) H(first_row + i, columns[first + k]) = g[i].grad[k];
 }
 
 /// The rows/columns of the linear arguments mirror those of q and v (the Hessian is
@@ -28,15 +33,12 @@ void mirror_linear_arguments(int n_seeded, MatrixX<double>& H) {
   H.bottomRightCorner(n_linear, n_linear).setZero();
 }
 
-/// Sets x_dual to x with unit derivative along direction k for entry `first + k` (k < count),
-/// none elsewhere; x_dual keeps its storage when the size does not change.
-void seed_directions_into(const VectorX<double>& x, int first, int count, VectorX<D>& x_dual) {
-  x_dual.resize(x.size());
-  for (int i = 0; i < x.size(); ++i) {
-    x_dual[i] = D(x[i]);
-    const int k = i - first;
-    if (k >= 0 && k < count) x_dual[i].grad[k] = 1.0;
-  }
+/// The body of a frame, with the frame index checked.
+int frame_body(const Model<D>& model, int frame) {
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
+    throw std::invalid_argument("frame index " + std::to_string(frame) + ": expected 0.." +
+                                std::to_string(model.frames.size() - 1));
+  return model.frames[frame].body;
 }
 
 /// x_dual = x with no derivative, in place.
@@ -49,7 +51,9 @@ void constant_into(const VectorX<double>& x, VectorX<D>& x_dual) {
 
 struct SecondOrderDerivatives::Impl {
   explicit Impl(const Model<double>& m)
-      : model(m), data(m), dual_model(m.cast<D>()), dual_data(dual_model) {}
+      : model(m), data(m), dual_model(m.cast<D>()), dual_data(dual_model) {
+    seeded.reserve(m.nq);
+  }
   const Model<double>& model;
   Data<double> data;
   Model<D> dual_model;
@@ -68,17 +72,40 @@ struct SecondOrderDerivatives::Impl {
                                      const VectorX<double>& lambda, const VectorX<double>& mu,
                                      MatrixX<double>& H);
 
-  /// Runs `pass(count, first)` for each chunk of directions over (q, v) (or over q alone
-  /// when v_value is empty), with this->q and this->v seeded for that chunk.
+  // The coordinates of q seeded by a Hessian: the ones its function can depend on through
+  // anything but a linear term (its nonzero columns over q). Capacity nq, kept.
+  std::vector<int> seeded;
+
+  /// Seeds every coordinate of q but the base position r: inverse dynamics, frame
+  /// orientations and velocities are unchanged by a translation of the whole robot (uniform
+  /// gravity; point forces keep their world direction and move with their points), and a
+  /// frame position is r plus a function of the other coordinates.
+  void seed_all_but_base_position() {
+    seeded.clear();
+    for (int i = model.floating_base ? 3 : 0; i < model.nq; ++i) seeded.push_back(i);
+  }
+
+  /// Seeds the coordinates of the joints that support `body` (its placement depends on no
+  /// other), but the base position.
+  void seed_supporting(int body) {
+    seeded.clear();
+    for (int b = body; b > 0; b = model.parents[b]) {
+      const int base_position = model.joint_types[b] == JointType::FloatingBaseMRP ? 3 : 0;
+      for (int k = joint_nq(model.joint_types[b]) - 1; k >= base_position; --k)
+        seeded.push_back(model.idx_q[b] + k);
+    }
+    std::reverse(seeded.begin(), seeded.end());
+  }
+
+  /// Runs `pass(count, first)` for each chunk of the seeded coordinates, with this->q equal to
+  /// q_value and a unit derivative along direction k for coordinate seeded[first + k].
   template <typename Pass>
-  void for_each_chunk(const VectorX<double>& q_value, const VectorX<double>& v_value,
-                      const Pass& pass) {
-    const int nq = static_cast<int>(q_value.size());
-    const int n = nq + static_cast<int>(v_value.size());
+  void for_each_chunk(const VectorX<double>& q_value, const Pass& pass) {
+    const int n = static_cast<int>(seeded.size());
     for (int first = 0; first < n; first += kChunk) {
       const int count = std::min(kChunk, n - first);
-      seed_directions_into(q_value, first, count, q);
-      seed_directions_into(v_value, first - nq, count, v);
+      constant_into(q_value, q);
+      for (int k = 0; k < count; ++k) q[seeded[first + k]].grad[k] = 1.0;
       pass(count, first);
     }
   }
@@ -110,13 +137,13 @@ void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
   constant_into(lambda, im.lambda);
   constant_into(mu, im.mu);
   im.gradient.resize(nz);
-  for (int first = 0; first < nq; first += kChunk) {
-    const int count = std::min(kChunk, nq - first);
-    seed_directions_into(q, first, count, im.q);
+  H.leftCols(nq).setZero();  // the base position columns stay zero
+  seed_all_but_base_position();
+  for_each_chunk(q, [&](int count, int first) {
     inverse_dynamics_gradient(im.dual_model, im.dual_data, im.q, im.v, im.a, contacts, im.lambda,
                               im.mu, im.gradient);
-    scatter(im.gradient, count, 0, first, H);
-  }
+    scatter(im.gradient, seeded, first, count, 0, H);
+  });
   H.block(0, nq, nq, nv) = H.block(nq, 0, nv, nq).transpose();
   H.block(nq + nv, nq, nv + nl, nv).setZero();
   im.gradient_value.resize(nz);
@@ -183,10 +210,11 @@ const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(const Vect
   const Vector3<D> mud = mu.cast<D>();
   Matrix6X<D> J6(6, dual_model.nv);
   Matrix3X<D> dp_dq(3, dual_model.nq);
-  impl_->for_each_chunk(q, VectorX<double>(), [&](int count, int first) {
+  impl_->seed_supporting(frame_body(dual_model, frame));
+  impl_->for_each_chunk(q, [&](int count, int first) {
     compute_joint_jacobians(dual_model, impl_->dual_data, impl_->q);
     frame_position_derivative(dual_model, impl_->dual_data, impl_->q, frame, J6, dp_dq);
-    scatter(dp_dq.transpose() * mud, count, 0, first, hessian_);
+    scatter(dp_dq.transpose() * mud, impl_->seeded, first, count, 0, hessian_);
   });
   return hessian_;
 }
@@ -200,11 +228,12 @@ const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(
   const Matrix3<D> reference = reference_rotation.cast<D>();
   Matrix6X<D> J6(6, dual_model.nv);
   Matrix3X<D> de_dq(3, dual_model.nq);
-  impl_->for_each_chunk(q, VectorX<double>(), [&](int count, int first) {
+  impl_->seed_supporting(frame_body(dual_model, frame));
+  impl_->for_each_chunk(q, [&](int count, int first) {
     compute_joint_jacobians(dual_model, impl_->dual_data, impl_->q);
     frame_orientation_error_derivative(dual_model, impl_->dual_data, impl_->q, frame, reference, J6,
                                        de_dq);
-    scatter(de_dq.transpose() * mud, count, 0, first, hessian_);
+    scatter(de_dq.transpose() * mud, impl_->seeded, first, count, 0, hessian_);
   });
   return hessian_;
 }
@@ -216,11 +245,16 @@ const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(
   const int nq = dual_model.nq, nv = dual_model.nv;
   hessian_.setZero(nq + nv, nq + nv);
   const VectorX<D> vd = v.cast<D>(), mud = mu.cast<D>();
-  impl_->for_each_chunk(q, VectorX<double>(), [&](int count, int first) {
-    scatter(configuration_rate_derivative(dual_model, impl_->q, vd).transpose() * mud, count, 0,
-            first, hessian_);
-    scatter(configuration_rate_matrix(dual_model, impl_->q).transpose() * mud, count, nq, first,
-            hessian_);
+  // G(q) depends on the base orientation alone (the MRP rate matrix).
+  impl_->seeded.clear();
+  if (dual_model.floating_base)
+    for (int k = 3; k < 6; ++k) impl_->seeded.push_back(dual_model.idx_q[1] + k);
+  impl_->for_each_chunk(q, [&](int count, int first) {
+    const std::vector<int>& seeded = impl_->seeded;
+    scatter(configuration_rate_derivative(dual_model, impl_->q, vd).transpose() * mud, seeded,
+            first, count, 0, hessian_);
+    scatter(configuration_rate_matrix(dual_model, impl_->q).transpose() * mud, seeded, first, count,
+            nq, hessian_);
   });
   mirror_linear_arguments(nq, hessian_);
   return hessian_;
