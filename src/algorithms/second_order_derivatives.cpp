@@ -210,9 +210,10 @@ const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(const Vect
   const Vector3<D> mud = mu.cast<D>();
   Matrix6X<D> J6(6, dual_model.nv);
   Matrix3X<D> dp_dq(3, dual_model.nq);
-  impl_->seed_supporting(frame_body(dual_model, frame));
+  const int body = frame_body(dual_model, frame);
+  impl_->seed_supporting(body);
   impl_->for_each_chunk(q, [&](int count, int first) {
-    compute_joint_jacobians(dual_model, impl_->dual_data, impl_->q);
+    compute_supporting_joint_jacobians(dual_model, impl_->dual_data, impl_->q, body);
     frame_position_derivative(dual_model, impl_->dual_data, impl_->q, frame, J6, dp_dq);
     scatter(dp_dq.transpose() * mud, impl_->seeded, first, count, 0, hessian_);
   });
@@ -228,9 +229,10 @@ const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(
   const Matrix3<D> reference = reference_rotation.cast<D>();
   Matrix6X<D> J6(6, dual_model.nv);
   Matrix3X<D> de_dq(3, dual_model.nq);
-  impl_->seed_supporting(frame_body(dual_model, frame));
+  const int body = frame_body(dual_model, frame);
+  impl_->seed_supporting(body);
   impl_->for_each_chunk(q, [&](int count, int first) {
-    compute_joint_jacobians(dual_model, impl_->dual_data, impl_->q);
+    compute_supporting_joint_jacobians(dual_model, impl_->dual_data, impl_->q, body);
     frame_orientation_error_derivative(dual_model, impl_->dual_data, impl_->q, frame, reference, J6,
                                        de_dq);
     scatter(de_dq.transpose() * mud, impl_->seeded, first, count, 0, hessian_);

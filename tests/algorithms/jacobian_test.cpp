@@ -61,6 +61,27 @@ TEST_P(FrameJacobian, MatchesFiniteDifferencesOfKinematicsForEveryFrame) {
   }
 }
 
+// The supporting-path version fills the same columns and placements for each body's path.
+TEST_P(FrameJacobian, SupportingJointJacobiansMatchTheWholeTree) {
+  const Model<double>& model = GetParam().model;
+  Data<double> full(model), path(model);
+  std::mt19937 rng(22);
+  const VectorX<double> q = random_configuration(model, rng);
+  compute_joint_jacobians(model, full, q);
+  Matrix6X<double> J_full(6, model.nv), J_path(6, model.nv);
+  for (int f = 0; f < static_cast<int>(model.frames.size()); ++f) {
+    compute_supporting_joint_jacobians(model, path, q, model.frames[f].body);
+    frame_jacobian(model, full, f, ReferenceFrame::Local, J_full);
+    frame_jacobian(model, path, f, ReferenceFrame::Local, J_path);
+    EXPECT_LT((J_full - J_path).norm(), 1e-12) << model.frames[f].name;
+    EXPECT_LT(
+        (frame_placement(model, full, f).translation - frame_placement(model, path, f).translation)
+            .norm(),
+        1e-12)
+        << model.frames[f].name;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, FrameJacobian, ::testing::ValuesIn(test::robots_under_test()),
                          [](const auto& info) { return info.param.name; });
 

@@ -9,27 +9,53 @@ enum class ReferenceFrame {
   LocalWorldAligned,  // velocity of the frame origin, in world axes
 };
 
+namespace detail {
+
+/// The joint Jacobian columns of body i, from data.oMi[i].
+template <typename S>
+void joint_jacobian_columns(const Model<S>& model, Data<S>& data, int i) {
+  const int iv = model.idx_v[i];
+  const SE3<S>& oMi = data.oMi[i];
+  if (model.joint_types[i] == JointType::FloatingBaseMRP) {
+    // v_B moves the base origin along world axes; w_B rotates it about its own axes.
+    auto J = data.joint_jacobian_world.template middleCols<6>(iv);
+    J.setZero();
+    J.template topLeftCorner<3, 3>().setIdentity();
+    for (int k = 0; k < 3; ++k) {
+      const Vector3<S> w = oMi.rotation.col(k);
+      J.col(3 + k) << oMi.translation.cross(w), w;
+    }
+  } else {
+    data.joint_jacobian_world.col(iv) =
+        oMi.act(one_dof_motion_subspace(model.joint_types[i], model.joint_axes[i])).vector();
+  }
+}
+
+}  // namespace detail
+
 /// Fills data.oMi and data.joint_jacobian_world (the columns of every joint, as twists at
 /// the world origin in world axes).
 template <typename S>
 void compute_joint_jacobians(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q) {
   forward_kinematics(model, data, q);
-  for (int i = 1; i < model.num_bodies(); ++i) {
-    const int iv = model.idx_v[i];
-    const SE3<S>& oMi = data.oMi[i];
-    if (model.joint_types[i] == JointType::FloatingBaseMRP) {
-      // v_B moves the base origin along world axes; w_B rotates it about its own axes.
-      auto J = data.joint_jacobian_world.template middleCols<6>(iv);
-      J.setZero();
-      J.template topLeftCorner<3, 3>().setIdentity();
-      for (int k = 0; k < 3; ++k) {
-        const Vector3<S> w = oMi.rotation.col(k);
-        J.col(3 + k) << oMi.translation.cross(w), w;
-      }
-    } else {
-      data.joint_jacobian_world.col(iv) =
-          oMi.act(one_dof_motion_subspace(model.joint_types[i], model.joint_axes[i])).vector();
-    }
+  for (int i = 1; i < model.num_bodies(); ++i) detail::joint_jacobian_columns(model, data, i);
+}
+
+/// compute_joint_jacobians for the bodies that support `body` (the path from the root to
+/// it) alone, which is all frame_jacobian and frame_placement read for a frame on `body`:
+/// the cost of its depth instead of the whole tree. Other bodies' entries are left as they
+/// were.
+template <typename S>
+void compute_supporting_joint_jacobians(const Model<S>& model, Data<S>& data,
+                                        const ConstVectorRef<S>& q, int body) {
+  check_size(q.size(), model.nq, "q");
+  // Bodies are numbered depth first: i supports body when body is in [i, subtree_end[i]].
+  for (int i = 1; i <= body; ++i) {
+    if (body > data.subtree_end[i]) continue;
+    data.liMi[i] = joint_local_placement(model, i, q);
+    const int p = model.parents[i];
+    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+    detail::joint_jacobian_columns(model, data, i);
   }
 }
 
@@ -61,5 +87,7 @@ void frame_jacobian(const Model<S>& model, const Data<S>& data, int frame, Refer
 
 extern template void compute_joint_jacobians<double>(const Model<double>&, Data<double>&,
                                                      const ConstVectorRef<double>&);
+extern template void compute_supporting_joint_jacobians<double>(const Model<double>&, Data<double>&,
+                                                                const ConstVectorRef<double>&, int);
 
 }  // namespace torq
