@@ -74,6 +74,24 @@ TEST(IpoptAdapter, PassedThroughOptionsReachIpopt) {
   EXPECT_EQ(result.iterations, 3);
 }
 
+TEST(IpoptAdapter, TheMumpsWorkspaceSizeChangesNeitherTheIteratesNorTheStatus) {
+  // torq's default workspace (20 % over MUMPS's estimate) is smaller than Ipopt's (1000 %);
+  // at 0 % a factorization that outgrows it makes Ipopt enlarge it and factorize again.
+  SolveResult results[3];
+  const int percents[3] = {0, IpoptOptions{}.mumps_memory_percent, 1000};
+  for (int i = 0; i < 3; ++i) {
+    SwingUp swing_up;
+    IpoptOptions options;
+    options.mumps_memory_percent = percents[i];
+    results[i] = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
+    ASSERT_TRUE(results[i].solved()) << percents[i] << " %: " << results[i].message;
+  }
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_EQ(results[i].iterations, results[0].iterations);
+    EXPECT_LT((results[i].x - results[0].x).lpNorm<Eigen::Infinity>(), 1e-9);
+  }
+}
+
 TEST(IpoptAdapter, IterationAndTimeLimitsAreStatuses) {
   SwingUp swing_up;
   IpoptOptions options;

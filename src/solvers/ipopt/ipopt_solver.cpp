@@ -80,6 +80,7 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
              std::string(options.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive"));
   if (options.mu_oracle) setter.set("mu_oracle", std::string(mu_oracle_name(*options.mu_oracle)));
   setter.set("linear_solver", options.linear_solver);
+  setter.set("mumps_mem_percent", options.mumps_memory_percent);
   if (options.derivative_test != DerivativeTest::None)
     setter.set("derivative_test",
                std::string(options.derivative_test == DerivativeTest::FirstOrder ? "first-order"
