@@ -19,7 +19,8 @@ void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
                                   const ConstVectorRef<S>& v, const ConstVectorRef<S>& tau,
                                   ContactList contacts, const ConstVectorRef<S>& lambda) {
   forward_dynamics(model, data, q, v, tau, contacts, lambda);
-  inverse_dynamics_derivatives(model, data, q, v, data.ddq, contacts, lambda);
+  // Inverse dynamics at a = FD reuses the kinematics and contact wrenches of forward dynamics.
+  detail::inverse_dynamics_derivatives(model, data, q, v, data.ddq, contacts, lambda, true);
   factorize_mass_matrix(model, data);
   // Solved transposed, dFD/dq^T = -dID/dq^T M^-1 (M is symmetric, and nq = nv), which
   // works on whole columns (solve_transposed_with_mass_matrix); M^-1 is its own transpose.

@@ -24,16 +24,14 @@ void accumulate_joint_forces(const Model<S>& model, Data<S>& data) {
   }
 }
 
-/// Generalized forces (nv) that produce acceleration a at (q, v) under the contact forces
-/// lambda (stacked as `contacts` orders them). Result in data.tau.
+namespace detail {
+
+/// Inverse dynamics once the kinematics are in data (propagate_kinematics at (q, v), and
+/// set_contact_wrenches when there are contacts): the acceleration and force sweeps.
 template <typename S>
-const VectorX<S>& inverse_dynamics(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
-                                   const ConstVectorRef<S>& v, const ConstVectorRef<S>& a,
-                                   ContactList contacts, const ConstVectorRef<S>& lambda) {
-  check_size(a.size(), model.nv, "a");
-  detail::propagate_kinematics(model, data, q, v);
+void inverse_dynamics_after_kinematics(const Model<S>& model, Data<S>& data,
+                                       const ConstVectorRef<S>& a, bool with_contacts) {
   const Motion<S> world_acceleration = -model.gravity;
-  if (!contacts.empty()) set_contact_wrenches(model, data, contacts, lambda);
   for (int i = 1; i < model.num_bodies(); ++i) {
     const int p = model.parents[i];
     const int iv = model.idx_v[i];
@@ -48,9 +46,23 @@ const VectorX<S>& inverse_dynamics(const Model<S>& model, Data<S>& data, const C
     data.a[i] = data.liMi[i].act_inverse(parent_acceleration) + joint_acceleration + data.c[i];
     const Inertia<S>& I = model.inertias[i];
     data.f[i] = I * data.a[i] + data.v[i].cross(I * data.v[i]);
-    if (!contacts.empty()) data.f[i] -= data.f_ext[i];
+    if (with_contacts) data.f[i] -= data.f_ext[i];
   }
   accumulate_joint_forces(model, data);
+}
+
+}  // namespace detail
+
+/// Generalized forces (nv) that produce acceleration a at (q, v) under the contact forces
+/// lambda (stacked as `contacts` orders them). Result in data.tau.
+template <typename S>
+const VectorX<S>& inverse_dynamics(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
+                                   const ConstVectorRef<S>& v, const ConstVectorRef<S>& a,
+                                   ContactList contacts, const ConstVectorRef<S>& lambda) {
+  check_size(a.size(), model.nv, "a");
+  detail::propagate_kinematics(model, data, q, v);
+  if (!contacts.empty()) set_contact_wrenches(model, data, contacts, lambda);
+  detail::inverse_dynamics_after_kinematics(model, data, a, !contacts.empty());
   return data.tau;
 }
 

@@ -58,17 +58,25 @@ DofKind dof_kind(const Model<S>& model, const Data<S>& data, int dof) {
 
 }  // namespace detail
 
-/// Computes tau = ID(q, v, a, lambda) (data.tau), dtau/dq (data.dtau_dq, nv x nq), dtau/dv
-/// (data.dtau_dv) and dtau/da = M(q) (data.mass_matrix). dtau/dlambda is -J_c^T
-/// (contact_jacobian_transpose below).
+namespace detail {
+
+/// inverse_dynamics_derivatives; with kinematics_done, the kinematics at (q, v) and the
+/// contact wrenches are taken from data (forward dynamics computed them).
 template <typename S>
 void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
                                   const ConstVectorRef<S>& v, const ConstVectorRef<S>& a,
-                                  ContactList contacts, const ConstVectorRef<S>& lambda) {
+                                  ContactList contacts, const ConstVectorRef<S>& lambda,
+                                  bool kinematics_done) {
   using detail::DofKind;
-  inverse_dynamics(model, data, q, v, a, contacts, lambda);
-  compute_joint_jacobians(model, data, q);
+  if (kinematics_done) {
+    check_size(a.size(), model.nv, "a");
+    inverse_dynamics_after_kinematics(model, data, a, !contacts.empty());
+  } else {
+    inverse_dynamics(model, data, q, v, a, contacts, lambda);
+  }
   const int nb = model.num_bodies();
+  // Inverse dynamics placed the bodies (data.oMi): the joint Jacobian columns follow.
+  for (int k = 1; k < nb; ++k) detail::joint_jacobian_columns(model, data, k);
   const int nv = model.nv;
 
   // World-frame body quantities: velocity, acceleration (with gravity), inertia, subtree
@@ -193,6 +201,18 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
 
   // The base orientation columns: from base-frame rotation increments to MRP.
   tangent_to_configuration_derivative(model, q, data.dtau_dq);
+}
+
+}  // namespace detail
+
+/// Computes tau = ID(q, v, a, lambda) (data.tau), dtau/dq (data.dtau_dq, nv x nq), dtau/dv
+/// (data.dtau_dv) and dtau/da = M(q) (data.mass_matrix). dtau/dlambda is -J_c^T
+/// (contact_jacobian_transpose below).
+template <typename S>
+void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
+                                  const ConstVectorRef<S>& v, const ConstVectorRef<S>& a,
+                                  ContactList contacts, const ConstVectorRef<S>& lambda) {
+  detail::inverse_dynamics_derivatives(model, data, q, v, a, contacts, lambda, false);
 }
 
 /// J_c^T (nv x dim lambda), so that dtau/dlambda = -J_c^T: the point-contact rows of the
