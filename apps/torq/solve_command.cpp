@@ -222,6 +222,7 @@ int run_solve_command(std::vector<std::string> arguments) {
   const VectorX<double> guess = settings.initial_guess
                                     ? read_solution_as_guess(*settings.initial_guess, transcription)
                                     : transcription.initial_guess(task.nominal_configuration);
+  check_ipopt_options(task.solver);  // a bad option must not leave an --out directory behind
   const std::filesystem::path directory = prepare_output_directory(settings.out);
 
   const bool forward = task.problem.dynamics == DynamicsFormulation::Forward;

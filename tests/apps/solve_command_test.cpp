@@ -396,7 +396,7 @@ TEST_F(SolveCommand, BadIpoptOptionsAreBadInputAndWriteNothing) {
     ASSERT_TRUE(result.exited) << result;
     EXPECT_EQ(result.exit_code, kInputError) << result;
     EXPECT_TRUE(Contains(result.err, "torq: error: " + c.message));
-    EXPECT_FALSE(std::filesystem::exists(out() + "/solution.json")) << "wrote a solution";
+    EXPECT_FALSE(std::filesystem::exists(out())) << "created the --out directory";
   }
   // From the task file's solver.options, too.
   const test::CliResult from_file =

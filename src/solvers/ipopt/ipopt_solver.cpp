@@ -141,18 +141,30 @@ std::optional<int> derivative_check_errors(const std::string& report) {
   return std::nullopt;
 }
 
-}  // namespace
-
-SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>& initial_guess,
-                             const IpoptOptions& options) {
-  check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
+/// An application with `options` set: throws InputError for a bad option.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> configured_application(const IpoptOptions& options,
+                                                                bool console_output) {
   // A pass-through linear_solver overrides the option; check the one Ipopt will use.
   const auto linear_solver = options.string_options.find("linear_solver");
   check_linear_solver(linear_solver != options.string_options.end() ? linear_solver->second
                                                                     : options.linear_solver);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> application =
-      new Ipopt::IpoptApplication(/*create_console_out=*/options.print_level > 0);
+      new Ipopt::IpoptApplication(console_output);
   set_options(*application->Options(), options);
+  return application;
+}
+
+}  // namespace
+
+void check_ipopt_options(const IpoptOptions& options) {
+  configured_application(options, /*console_output=*/false);
+}
+
+SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>& initial_guess,
+                             const IpoptOptions& options) {
+  check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> application =
+      configured_application(options, /*console_output=*/options.print_level > 0);
   Ipopt::SmartPtr<detail::CaptureJournal> derivative_report;
   if (options.derivative_test != DerivativeTest::None) {
     derivative_report = new detail::CaptureJournal(Ipopt::J_NLP, Ipopt::J_WARNING);

@@ -52,6 +52,11 @@ struct IpoptOptions {
 /// one-variable problem (HSL and Pardiso solvers are loaded at run time, if at all).
 const std::vector<std::string>& available_linear_solvers();
 
+/// Throws the InputError solve_with_ipopt would throw for these options (an unknown option,
+/// a value of the wrong type or range, a linear solver this build lacks), without solving:
+/// a caller can reject bad options before it prepares anything for the solve.
+void check_ipopt_options(const IpoptOptions& options);
+
 /// Solves the transcription from `initial_guess`. Throws InputError for an unknown option,
 /// an option value of the wrong type or range, or a linear solver this build lacks; every
 /// other outcome is a status of the result.
