@@ -75,7 +75,7 @@ TEST(IpoptAdapter, PassedThroughOptionsReachIpopt) {
 }
 
 TEST(IpoptAdapter, TheMumpsWorkspaceSizeChangesNeitherTheIteratesNorTheStatus) {
-  // torq's default workspace (20 % over MUMPS's estimate) is smaller than Ipopt's (1000 %);
+  // torq's default workspace (100 % over MUMPS's estimate) is smaller than Ipopt's (1000 %);
   // at 0 % a factorization that outgrows it makes Ipopt enlarge it and factorize again.
   SolveResult results[3];
   const int percents[3] = {0, IpoptOptions{}.mumps_memory_percent, 1000};

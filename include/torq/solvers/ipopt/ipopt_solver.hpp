@@ -28,10 +28,11 @@ struct IpoptOptions {
   std::string linear_solver = "mumps";
   /// MUMPS's workspace beyond its own estimate, in percent (Ipopt's mumps_mem_percent,
   /// default 1000). The workspace is allocated again for every factorization: at 1000 % the
-  /// page faults of touching it took a third of the ANYmal jump's solve time (490 000 minor
-  /// faults against 50 000 at 20 %). A factorization that needs more makes Ipopt double the
-  /// percentage and factorize again.
-  int mumps_memory_percent = 20;
+  /// page faults of touching it took a quarter of the ANYmal jump's solve time (490 000
+  /// minor faults; 34 000 at 100 %). A factorization that outgrows it makes Ipopt double the
+  /// percentage and factorize again: delayed pivots cost the iiwa circle 2 such repeats at
+  /// 100 % and 4 at 20 %, which is why the default is not lower.
+  int mumps_memory_percent = 100;
   int print_level = 0;  // Ipopt's console output, 0..12
   /// Scales the NLP by physical magnitudes (torques by their limits, forces by the robot's
   /// weight; each constraint row then by its largest Jacobian entry, as Ipopt's
