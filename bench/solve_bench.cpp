@@ -195,6 +195,7 @@ void print_table(const std::vector<CaseResult>& results, const Settings& setting
 
 int main(int argc, char** argv) {
   using namespace torq;
+  retain_freed_memory();  // as the torq command line does
   const Settings settings = parse_arguments(argc, argv);
   std::vector<CaseResult> results;
   try {

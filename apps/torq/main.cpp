@@ -10,6 +10,7 @@
 #include "model_command.hpp"
 #include "solve_command.hpp"
 #include "torq/common/error.hpp"
+#include "torq/solvers/ipopt/ipopt_solver.hpp"
 
 namespace {
 
@@ -66,6 +67,7 @@ int check_standard_output(int exit_code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  torq::retain_freed_memory();  // see there: each factorization reuses the memory of the last
   try {
     return check_standard_output(run(std::vector<std::string>(argv + 1, argv + argc)));
   } catch (const torq::cli::UsageError& e) {

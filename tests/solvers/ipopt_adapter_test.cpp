@@ -3,8 +3,11 @@
 // and Ipopt's own derivative checker on small transcriptions.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "solvers/solver_test_problems.hpp"
 #include "torq/common/error.hpp"
@@ -74,22 +77,37 @@ TEST(IpoptAdapter, PassedThroughOptionsReachIpopt) {
   EXPECT_EQ(result.iterations, 3);
 }
 
-TEST(IpoptAdapter, TheMumpsWorkspaceSizeChangesNeitherTheIteratesNorTheStatus) {
-  // torq's default workspace (100 % over MUMPS's estimate) is smaller than Ipopt's (1000 %);
-  // at 0 % a factorization that outgrows it makes Ipopt enlarge it and factorize again.
-  SolveResult results[3];
-  const int percents[3] = {0, IpoptOptions{}.mumps_memory_percent, 1000};
-  for (int i = 0; i < 3; ++i) {
-    SwingUp swing_up;
-    IpoptOptions options;
-    options.mumps_memory_percent = percents[i];
-    results[i] = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
-    ASSERT_TRUE(results[i].solved()) << percents[i] << " %: " << results[i].message;
+long minor_page_faults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt;
+}
+
+/// Page faults of allocating, touching and freeing `bytes`, twice over.
+long faults_of_two_workspaces(std::size_t bytes) {
+  const long before = minor_page_faults();
+  for (int round = 0; round < 2; ++round) {
+    // volatile: the compiler may not elide the allocation or the writes.
+    char* volatile block = static_cast<char*>(std::malloc(bytes));
+    if (block == nullptr) return -1;
+    for (std::size_t byte = 0; byte < bytes; byte += 4096) block[byte] = static_cast<char>(round);
+    std::free(block);
   }
-  for (int i = 1; i < 3; ++i) {
-    EXPECT_EQ(results[i].iterations, results[0].iterations);
-    EXPECT_LT((results[i].x - results[0].x).lpNorm<Eigen::Infinity>(), 1e-9);
-  }
+  return minor_page_faults() - before;
+}
+
+TEST(IpoptAdapter, RetainedFreedMemoryIsReusedWithoutPageFaults) {
+#if defined(__GLIBC__)
+  constexpr std::size_t kBytes = 64 << 20;  // a MUMPS workspace of the TALOS jump's size
+  constexpr long kPages = kBytes / 4096;
+  retain_freed_memory();
+  const long faults = faults_of_two_workspaces(kBytes);
+  ASSERT_GE(faults, 0) << "allocation failed";
+  // The first round faults its pages in; the second reuses them.
+  EXPECT_LT(faults, kPages + kPages / 4) << faults << " faults for " << kPages << " pages";
+#else
+  GTEST_SKIP() << "retain_freed_memory acts on glibc only";
+#endif
 }
 
 TEST(IpoptAdapter, IterationAndTimeLimitsAreStatuses) {

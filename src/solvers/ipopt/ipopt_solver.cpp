@@ -6,7 +6,12 @@
 #include <IpSolveStatistics.hpp>
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <regex>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "capture_journal.hpp"
 #include "torq/algorithms/check.hpp"
@@ -80,7 +85,6 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
              std::string(options.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive"));
   if (options.mu_oracle) setter.set("mu_oracle", std::string(mu_oracle_name(*options.mu_oracle)));
   setter.set("linear_solver", options.linear_solver);
-  setter.set("mumps_mem_percent", options.mumps_memory_percent);
   if (options.derivative_test != DerivativeTest::None)
     setter.set("derivative_test",
                std::string(options.derivative_test == DerivativeTest::FirstOrder ? "first-order"
@@ -155,6 +159,13 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> configured_application(const IpoptOptio
 }
 
 }  // namespace
+
+void retain_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
+}
 
 void check_ipopt_options(const IpoptOptions& options) {
   configured_application(options, /*console_output=*/false);

@@ -26,13 +26,6 @@ struct IpoptOptions {
   MuStrategy mu_strategy = MuStrategy::Monotone;
   std::optional<MuOracle> mu_oracle;  // for the adaptive strategy; unset: Ipopt's default
   std::string linear_solver = "mumps";
-  /// MUMPS's workspace beyond its own estimate, in percent (Ipopt's mumps_mem_percent,
-  /// default 1000). The workspace is allocated again for every factorization: at 1000 % the
-  /// page faults of touching it took a quarter of the ANYmal jump's solve time (490 000
-  /// minor faults; 34 000 at 100 %). A factorization that outgrows it makes Ipopt double the
-  /// percentage and factorize again: delayed pivots cost the iiwa circle 2 such repeats at
-  /// 100 % and 4 at 20 %, which is why the default is not lower.
-  int mumps_memory_percent = 100;
   int print_level = 0;  // Ipopt's console output, 0..12
   /// Scales the NLP by physical magnitudes (torques by their limits, forces by the robot's
   /// weight; each constraint row then by its largest Jacobian entry, as Ipopt's
@@ -52,6 +45,15 @@ struct IpoptOptions {
 /// The linear solvers this Ipopt build can use, found once per process by trying each on a
 /// one-variable problem (HSL and Pardiso solvers are loaded at run time, if at all).
 const std::vector<std::string>& available_linear_solvers();
+
+/// Makes the C library keep freed memory for reuse rather than give it back to the system
+/// (glibc: no separate mappings for large blocks, no trimming of the heap). MUMPS allocates
+/// its workspace, ten times its estimate by Ipopt's default, for every factorization; given
+/// back each time, it is faulted in afresh by the next one, which cost the ANYmal jump a
+/// quarter of its solve time (490 000 page faults). A smaller workspace avoids that too but
+/// makes MUMPS compact and refactorize more often. The setting is process-wide, so the
+/// library never makes it by itself: `torq` and `torq_solve_bench` call this once at start.
+void retain_freed_memory();
 
 /// Throws the InputError solve_with_ipopt would throw for these options (an unknown option,
 /// a value of the wrong type or range, a linear solver this build lacks), without solving:
