@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/tasks/option_words.hpp"
 #include "torq/tasks/task.hpp"
 #include "torq/transcription/transcription.hpp"
 
@@ -132,7 +133,7 @@ CaseResult run_case(const ReferenceTask& reference, DynamicsFormulation dynamics
   CaseResult result;
   result.task = reference.name;
   result.dynamics = dynamics_formulation_name(dynamics);
-  result.hessian = hessian == HessianApproximation::Exact ? "exact" : "limited-memory";
+  result.hessian = option_word_text(kHessianWords, hessian);
   result.paper_s = dynamics == DynamicsFormulation::Forward ? reference.paper_forward_s
                                                             : reference.paper_inverse_s;
   std::vector<double> times;

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "json_io.hpp"
+#include "torq/tasks/option_words.hpp"
 
 namespace torq::cli {
 namespace {
@@ -38,9 +39,8 @@ std::string solution_json(const Task& task, const Transcription& transcription,
                         {"dim", contact.dimension()}});
   }
   json["contacts"] = contacts;
-  json["dynamics"] =
-      transcription.dynamics() == DynamicsFormulation::Forward ? "forward" : "inverse";
-  json["hessian"] = hessian == HessianApproximation::Exact ? "exact" : "limited-memory";
+  json["dynamics"] = dynamics_formulation_name(transcription.dynamics());
+  json["hessian"] = option_word_text(kHessianWords, hessian);
   const double h = task.problem.time_step;
   json["time_step"] = h;
   Json times = Json::array();

@@ -225,12 +225,10 @@ int run_solve_command(std::vector<std::string> arguments) {
   check_ipopt_options(task.solver);  // a bad option must not leave an --out directory behind
   const std::filesystem::path directory = prepare_output_directory(settings.out);
 
-  const bool forward = task.problem.dynamics == DynamicsFormulation::Forward;
-  const bool exact = task.solver.hessian == HessianApproximation::Exact;
   std::cout << "task " << task.name << ": " << task.robot_model << ", " << task.problem.num_knots
             << " knots (" << task.duration << " s at " << task.rate << " Hz), "
-            << (forward ? "forward" : "inverse") << " dynamics, "
-            << (exact ? "exact" : "limited-memory") << " Hessian\n"
+            << dynamics_formulation_name(task.problem.dynamics) << " dynamics, "
+            << option_word_text(kHessianWords, task.solver.hessian) << " Hessian\n"
             << "  " << transcription.num_variables() << " variables, "
             << transcription.num_constraints() << " constraints, "
             << transcription.jacobian_rows().size() << " Jacobian and "

@@ -41,6 +41,15 @@ std::optional<Value> parse_option_word(const std::array<OptionWord<Value>, N>& w
   return std::nullopt;
 }
 
+/// The word that names `value` (every value of the enums above has one).
+template <typename Value, std::size_t N>
+constexpr const char* option_word_text(const std::array<OptionWord<Value>, N>& words,
+                                       Value value) {
+  for (const OptionWord<Value>& word : words)
+    if (word.value == value) return word.text;
+  return "";
+}
+
 /// "a, b or c", each word in `quote`s.
 template <typename Value, std::size_t N>
 std::string list_option_words(const std::array<OptionWord<Value>, N>& words,
