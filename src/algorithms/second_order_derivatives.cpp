@@ -53,6 +53,7 @@ struct SecondOrderDerivatives::Impl {
   explicit Impl(const Model<double>& m)
       : model(m), data(m), dual_model(m.cast<D>()), dual_data(dual_model) {
     seeded.reserve(m.nq);
+    color_coordinates();
   }
   const Model<double>& model;
   Data<double> data;
@@ -72,18 +73,62 @@ struct SecondOrderDerivatives::Impl {
                                      const VectorX<double>& lambda, const VectorX<double>& mu,
                                      MatrixX<double>& H);
 
+  // Colours of the coordinates of q for the inverse-dynamics Hessian (see
+  // color_coordinates): colour[i] (-1 for the base position, never seeded), their number,
+  // and owner[c * nb + b], the coordinate of colour c that is an ancestor of body b or on b
+  // itself (-1 if none).
+  std::vector<int> colour, owner;
+  int colours = 0;
+  // World motion column S_i and the offset c_i of a unit v_i in the acceleration
+  // (inverse_dynamics_gradient.hpp), per velocity coordinate, 6 x nv.
+  Matrix6X<double> world_column, acceleration_offset;
+
+  /// Colours the coordinates of q by their depth: the number of coordinates above them on the
+  /// path to the root. Two coordinates of one colour are then never ancestor and descendant,
+  /// and mu^T ID depends on q_j only through the bodies of j's subtree and the joints that
+  /// support it: a change of q_j moves no other part of the tree. So one direction can seed a
+  /// whole colour, and in the derivative of an entry of the gradient that belongs to body b
+  /// (q_i, v_i, a_i of a joint of b, or the force of a contact on b) only the coordinate of
+  /// that colour at or above b contributes. The entries of strict ancestors of a coloured
+  /// coordinate mix the colour and are found otherwise (inverse_dynamics_hessian_into).
+  /// The base position is not coloured: inverse dynamics is unchanged by a translation of the
+  /// whole robot (uniform gravity; point forces keep their world direction and move with
+  /// their points), so its columns are zero.
+  void color_coordinates() {
+    const int nb = model.num_bodies();
+    colour.assign(model.nq, -1);
+    std::vector<int> depth(nb, 0);  // coloured coordinates above the first one of body b
+    for (int b = 1; b < nb; ++b) {
+      const int p = model.parents[b];
+      const int base_position = model.joint_types[b] == JointType::FloatingBaseMRP ? 3 : 0;
+      const int coloured_in_parent =
+          p > 0 ? joint_nq(model.joint_types[p]) -
+                      (model.joint_types[p] == JointType::FloatingBaseMRP ? 3 : 0)
+                : 0;
+      int d = p > 0 ? depth[p] + coloured_in_parent : 0;
+      depth[b] = d;
+      for (int k = base_position; k < joint_nq(model.joint_types[b]); ++k)
+        colour[model.idx_q[b] + k] = d++;
+      colours = std::max(colours, d);
+    }
+    owner.assign(static_cast<std::size_t>(colours) * nb, -1);
+    for (int b = 1; b < nb; ++b) {
+      const int p = model.parents[b];
+      for (int c = 0; c < colours; ++c) owner[c * nb + b] = p > 0 ? owner[c * nb + p] : -1;
+      for (int k = 0; k < joint_nq(model.joint_types[b]); ++k) {
+        const int i = model.idx_q[b] + k;
+        if (colour[i] >= 0) owner[colour[i] * nb + b] = i;
+      }
+    }
+  }
+
+  /// world_column and acceleration_offset at the state of the last double evaluation of
+  /// inverse_dynamics_gradient (data.oMi, data.ov), as that routine forms them.
+  void compute_world_columns(const VectorX<double>& v);
+
   // The coordinates of q seeded by a Hessian: the ones its function can depend on through
   // anything but a linear term (its nonzero columns over q). Capacity nq, kept.
   std::vector<int> seeded;
-
-  /// Seeds every coordinate of q but the base position r: inverse dynamics, frame
-  /// orientations and velocities are unchanged by a translation of the whole robot (uniform
-  /// gravity; point forces keep their world direction and move with their points), and a
-  /// frame position is r plus a function of the other coordinates.
-  void seed_all_but_base_position() {
-    seeded.clear();
-    for (int i = model.floating_base ? 3 : 0; i < model.nq; ++i) seeded.push_back(i);
-  }
 
   /// Seeds the coordinates of the joints that support `body` (its placement depends on no
   /// other), but the base position.
@@ -115,39 +160,119 @@ SecondOrderDerivatives::SecondOrderDerivatives(const Model<double>& model)
     : impl_(std::make_unique<Impl>(model)) {}
 SecondOrderDerivatives::~SecondOrderDerivatives() = default;
 
+void SecondOrderDerivatives::Impl::compute_world_columns(const VectorX<double>& v) {
+  const int nb = model.num_bodies();
+  world_column.resize(6, model.nv);
+  acceleration_offset.resize(6, model.nv);
+  for (int k = 1; k < nb; ++k) {
+    const SE3<double>& oMi = data.oMi[k];
+    const int iv = model.idx_v[k];
+    if (model.joint_types[k] == JointType::FloatingBaseMRP) {
+      const Motion<double> vp(v.segment<3>(iv), Vector3<double>::Zero());
+      for (int t = 0; t < 3; ++t) {
+        world_column.col(iv + t) << Vector3<double>::Unit(t), Vector3<double>::Zero();
+        acceleration_offset.col(iv + t).setZero();
+      }
+      for (int r = 0; r < 3; ++r) {
+        const Vector3<double> axis = oMi.rotation.col(r);
+        const Motion<double> Sj(oMi.translation.cross(axis), axis);
+        world_column.col(iv + 3 + r) = Sj.vector();
+        acceleration_offset.col(iv + 3 + r) = (-Sj.cross(vp) - Sj.cross(data.ov[k])).vector();
+      }
+    } else {
+      const int p = model.parents[k];
+      const Motion<double> Sj =
+          oMi.act(one_dof_motion_subspace(model.joint_types[k], model.joint_axes[k]));
+      const Motion<double> vp = p > 0 ? data.ov[p] : Motion<double>::Zero();
+      world_column.col(iv) = Sj.vector();
+      acceleration_offset.col(iv) = (Sj.cross(vp) * -2.0).vector();
+    }
+  }
+}
+
 void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
     const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& a,
     ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu,
     MatrixX<double>& H) {
-  // Forward mode over the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp): each
-  // chunk of directions over q gives those columns of the Hessian, rows over (q, v, a,
-  // lambda). The gradient is linear in v, a and lambda, so no direction over them is
-  // needed: the (q, v) block is the transpose of the (v, q) one, the (v, v) block is a
-  // function of q alone (inverse_dynamics_velocity_hessian, analytical), the (a, lambda)
-  // rows do not depend on v and their own block is zero, and the (q, v)-(a, lambda) blocks
-  // follow by symmetry.
+  // Forward mode over the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp), one
+  // direction per colour of coordinates of q (color_coordinates): each pass gives columns of
+  // the Hessian, rows over (q, v, a, lambda), for the rows at or below each seeded
+  // coordinate. Of the rows of strict ancestors, the q rows follow by symmetry and the v and
+  // a rows from the derivatives of the subtree sums X_b = sum I_k Psi_k and Y_b = sum B_k^T
+  // Psi_k at the coordinate's body b, which the same pass carries: d(dphi/da_i)/dq_j = S_i .
+  // dX_b and d(dphi/dv_i)/dq_j = S_i . dY_b + c_i . dX_b, S_i and c_i not depending on q_j.
+  // The gradient is linear in v, a and lambda, so no direction over them is needed: the
+  // (q, v) block is the transpose of the (v, q) one, the (v, v) block is a function of q alone
+  // (inverse_dynamics_velocity_hessian, analytical), the (a, lambda) rows do not depend on v
+  // and their own block is zero, and the (q, v)-(a, lambda) blocks follow by symmetry.
   Impl& im = *this;
   check_size(mu.size(), model.nv, "mu (inverse dynamics weights)");
   check_size(a.size(), model.nv, "a");
+  const int nb = model.num_bodies();
   const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
   const int nz = nq + 2 * nv + nl;
   H.resize(nz, nz);
+  im.gradient_value.resize(nz);
+  inverse_dynamics_gradient(model, im.data, q, v, a, contacts, lambda, mu, im.gradient_value);
+  compute_world_columns(v);
   constant_into(v, im.v);
   constant_into(a, im.a);
   constant_into(lambda, im.lambda);
   constant_into(mu, im.mu);
   im.gradient.resize(nz);
-  H.leftCols(nq).setZero();  // the base position columns stay zero
-  seed_all_but_base_position();
-  for_each_chunk(q, [&](int count, int first) {
+  H.leftCols(nq).setZero();  // the base position columns, and unrelated pairs, stay zero
+  const std::vector<int>& dof_body = data.dof_body;
+  for (int first = 0; first < colours; first += kChunk) {
+    const int count = std::min(kChunk, colours - first);
+    constant_into(q, im.q);
+    for (int i = 0; i < nq; ++i)
+      if (colour[i] >= first && colour[i] < first + count) im.q[i].grad[colour[i] - first] = 1.0;
     inverse_dynamics_gradient(im.dual_model, im.dual_data, im.q, im.v, im.a, contacts, im.lambda,
                               im.mu, im.gradient);
-    scatter(im.gradient, seeded, first, count, 0, H);
-  });
+    // Rows at or below the seeded coordinate of each colour.
+    for (int k = 0; k < count; ++k) {
+      const int* owner_of = &owner[static_cast<std::size_t>(first + k) * nb];
+      for (int i = 0; i < nv; ++i) {
+        const int j = owner_of[dof_body[i]];
+        if (j < 0) continue;
+        H(i, j) = im.gradient[i].grad[k];
+        H(nq + i, j) = im.gradient[nq + i].grad[k];
+        H(nq + nv + i, j) = im.gradient[nq + nv + i].grad[k];
+      }
+      int row = nq + 2 * nv;
+      for (const Contact& contact : contacts) {
+        const int j = owner_of[model.frames[contact.frame].body];
+        for (int r = row; r < row + contact.dimension(); ++r)
+          if (j >= 0) H(r, j) = im.gradient[r].grad[k];
+        row += contact.dimension();
+      }
+    }
+    // The v and a rows of strict ancestors, from the subtree sums at the coordinate's body.
+    for (int j = 0; j < nq; ++j) {
+      if (colour[j] < first || colour[j] >= first + count) continue;
+      const int k = colour[j] - first, b = dof_body[j];
+      if (model.parents[b] == 0) continue;
+      Vector6<double> dX, dY;
+      const Force<D>& X = im.dual_data.weighted_inertia[b];
+      const Force<D>& Y = im.dual_data.weighted_coupling[b];
+      for (int t = 0; t < 3; ++t) {
+        dX[t] = X.linear[t].grad[k];
+        dX[3 + t] = X.angular[t].grad[k];
+        dY[t] = Y.linear[t].grad[k];
+        dY[3 + t] = Y.angular[t].grad[k];
+      }
+      for (int p = model.parents[b]; p > 0; p = model.parents[p]) {
+        for (int i = model.idx_v[p]; i < model.idx_v[p] + joint_nv(model.joint_types[p]); ++i) {
+          const double S_dX = world_column.col(i).dot(dX);
+          H(nq + nv + i, j) = S_dX;
+          H(nq + i, j) = world_column.col(i).dot(dY) + acceleration_offset.col(i).dot(dX);
+          H(i, j) = H(j, i);  // q rows: by symmetry, column i was (or is) seeded
+        }
+      }
+    }
+  }
   H.block(0, nq, nq, nv) = H.block(nq, 0, nv, nq).transpose();
   H.block(nq + nv, nq, nv + nl, nv).setZero();
-  im.gradient_value.resize(nz);
-  inverse_dynamics_gradient(model, im.data, q, v, a, contacts, lambda, mu, im.gradient_value);
   inverse_dynamics_velocity_hessian(model, im.data, H.block(nq, nq, nv, nv));
   mirror_linear_arguments(nq + nv, H);
 }

@@ -8,7 +8,10 @@
 // routine is the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp), not the nv x nv
 // Jacobians, so a pass costs O(n) instead of O(n^2), and only q is seeded: that gradient is
 // linear in v, a and lambda, so the blocks over them follow by symmetry, are zero, or (the
-// v-v block) are computed analytically. The forward-dynamics Hessian follows from the
+// v-v block) are computed analytically. Coordinates on different branches of the tree share
+// a direction (coloured by depth, as a sparse Jacobian is compressed), so the number of
+// passes follows the depth of the tree, not its size: one pass for ANYmal, two for TALOS.
+// The forward-dynamics Hessian follows from the
 // inverse-dynamics one by the implicit-function rule (see the implementation), which avoids
 // differentiating a factorization of M.
 #include <memory>
