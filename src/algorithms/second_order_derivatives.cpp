@@ -51,7 +51,13 @@ void constant_into(const VectorX<double>& x, VectorX<D>& x_dual) {
 
 struct SecondOrderDerivatives::Impl {
   explicit Impl(const Model<double>& m)
-      : model(m), data(m), dual_model(m.cast<D>()), dual_data(dual_model) {
+      : model(m),
+        data(m),
+        dual_model(m.cast<D>()),
+        dual_data(dual_model),
+        frame_jacobian(6, m.nv),
+        frame_derivative(3, m.nq),
+        frame_gradient(m.nq) {
     seeded.reserve(m.nq);
     color_coordinates();
   }
@@ -62,6 +68,11 @@ struct SecondOrderDerivatives::Impl {
   // Dual copies of the arguments and the dual gradient, kept between calls so that a call
   // allocates nothing once the sizes are set.
   VectorX<D> q, v, a, lambda, mu, gradient;
+  // Work space of the frame Hessians: the frame's Jacobian and the derivative of its position
+  // or orientation error, dual.
+  Matrix6X<D> frame_jacobian;
+  Matrix3X<D> frame_derivative;
+  VectorX<D> frame_gradient;  // frame_derivative^T mu
   VectorX<double> gradient_value;
   // Work space of forward_dynamics_hessian.
   MatrixX<double> inverse_dynamics_hessian, cross, ddq_dlambda;
@@ -280,8 +291,8 @@ void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
 const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
     const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& a,
     ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu) {
-  impl_->inverse_dynamics_hessian_into(q, v, a, contacts, lambda, mu, hessian_);
-  return hessian_;
+  impl_->inverse_dynamics_hessian_into(q, v, a, contacts, lambda, mu, inverse_dynamics_hessian_);
+  return inverse_dynamics_hessian_;
 }
 
 const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
@@ -318,51 +329,53 @@ const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
   cross.middleCols(qv, nv).noalias() = H_qa * data.ddq_dtau;
   if (nl > 0) cross.rightCols(nl).noalias() = H_qa * im.ddq_dlambda;
   // In H_id the order is (q, v, a, lambda); in z it is (q, v, tau, lambda).
-  hessian_.setZero(nz, nz);
-  hessian_.topLeftCorner(qv, qv) = -H_id.topLeftCorner(qv, qv);
-  hessian_.topRightCorner(qv, nl) = -H_id.topRightCorner(qv, nl);
-  hessian_.bottomLeftCorner(nl, qv) = -H_id.bottomLeftCorner(nl, qv);
-  hessian_.topRows(nq) -= cross;
-  hessian_.leftCols(nq) -= cross.transpose();
-  return hessian_;
+  forward_dynamics_hessian_.setZero(nz, nz);
+  forward_dynamics_hessian_.topLeftCorner(qv, qv) = -H_id.topLeftCorner(qv, qv);
+  forward_dynamics_hessian_.topRightCorner(qv, nl) = -H_id.topRightCorner(qv, nl);
+  forward_dynamics_hessian_.bottomLeftCorner(nl, qv) = -H_id.bottomLeftCorner(nl, qv);
+  forward_dynamics_hessian_.topRows(nq) -= cross;
+  forward_dynamics_hessian_.leftCols(nq) -= cross.transpose();
+  return forward_dynamics_hessian_;
 }
 
 const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(const VectorX<double>& q,
                                                                       int frame,
                                                                       const Vector3<double>& mu) {
   const Model<D>& dual_model = impl_->dual_model;
-  hessian_.setZero(q.size(), q.size());
+  frame_hessian_.setZero(q.size(), q.size());
   const Vector3<D> mud = mu.cast<D>();
-  Matrix6X<D> J6(6, dual_model.nv);
-  Matrix3X<D> dp_dq(3, dual_model.nq);
+  Matrix6X<D>& J6 = impl_->frame_jacobian;
+  Matrix3X<D>& dp_dq = impl_->frame_derivative;
   const int body = frame_body(dual_model, frame);
   impl_->seed_supporting(body);
   impl_->for_each_chunk(q, [&](int count, int first) {
     compute_supporting_joint_jacobians(dual_model, impl_->dual_data, impl_->q, body);
     frame_position_derivative(dual_model, impl_->dual_data, impl_->q, frame, J6, dp_dq);
-    scatter(dp_dq.transpose() * mud, impl_->seeded, first, count, 0, hessian_);
+    impl_->frame_gradient.noalias() = dp_dq.transpose() * mud;
+    scatter(impl_->frame_gradient, impl_->seeded, first, count, 0, frame_hessian_);
   });
-  return hessian_;
+  return frame_hessian_;
 }
 
 const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(
     const VectorX<double>& q, int frame, const Matrix3<double>& reference_rotation,
     const Vector3<double>& mu) {
   const Model<D>& dual_model = impl_->dual_model;
-  hessian_.setZero(q.size(), q.size());
+  frame_hessian_.setZero(q.size(), q.size());
   const Vector3<D> mud = mu.cast<D>();
   const Matrix3<D> reference = reference_rotation.cast<D>();
-  Matrix6X<D> J6(6, dual_model.nv);
-  Matrix3X<D> de_dq(3, dual_model.nq);
+  Matrix6X<D>& J6 = impl_->frame_jacobian;
+  Matrix3X<D>& de_dq = impl_->frame_derivative;
   const int body = frame_body(dual_model, frame);
   impl_->seed_supporting(body);
   impl_->for_each_chunk(q, [&](int count, int first) {
     compute_supporting_joint_jacobians(dual_model, impl_->dual_data, impl_->q, body);
     frame_orientation_error_derivative(dual_model, impl_->dual_data, impl_->q, frame, reference, J6,
                                        de_dq);
-    scatter(de_dq.transpose() * mud, impl_->seeded, first, count, 0, hessian_);
+    impl_->frame_gradient.noalias() = de_dq.transpose() * mud;
+    scatter(impl_->frame_gradient, impl_->seeded, first, count, 0, frame_hessian_);
   });
-  return hessian_;
+  return frame_hessian_;
 }
 
 const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(
@@ -370,7 +383,7 @@ const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(
   const Model<D>& dual_model = impl_->dual_model;
   check_size(mu.size(), dual_model.nq, "mu (configuration rate weights)");
   const int nq = dual_model.nq, nv = dual_model.nv;
-  hessian_.setZero(nq + nv, nq + nv);
+  configuration_rate_hessian_.setZero(nq + nv, nq + nv);
   const VectorX<D> vd = v.cast<D>(), mud = mu.cast<D>();
   // G(q) depends on the base orientation alone (the MRP rate matrix).
   impl_->seeded.clear();
@@ -379,12 +392,12 @@ const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(
   impl_->for_each_chunk(q, [&](int count, int first) {
     const std::vector<int>& seeded = impl_->seeded;
     scatter(configuration_rate_derivative(dual_model, impl_->q, vd).transpose() * mud, seeded,
-            first, count, 0, hessian_);
+            first, count, 0, configuration_rate_hessian_);
     scatter(configuration_rate_matrix(dual_model, impl_->q).transpose() * mud, seeded, first, count,
-            nq, hessian_);
+            nq, configuration_rate_hessian_);
   });
-  mirror_linear_arguments(nq, hessian_);
-  return hessian_;
+  mirror_linear_arguments(nq, configuration_rate_hessian_);
+  return configuration_rate_hessian_;
 }
 
 }  // namespace torq

@@ -1,10 +1,11 @@
-// The algorithms allocate nothing per call once the Data exists: counted by replacing the
-// global operator new in this test binary.
+// The algorithms allocate nothing per call once the Data exists: counted by interposing
+// malloc, calloc and realloc in this test binary (glibc), which catches Eigen's heap storage
+// (it calls std::malloc directly) as well as operator new (which calls malloc).
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstddef>
 #include <cstdlib>
-#include <new>
 
 #include "support/robots.hpp"
 #include "torq/algorithms/center_of_mass.hpp"
@@ -21,13 +22,23 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
-void* operator new(std::size_t size) {
+// glibc's own entry points, which the definitions below forward to.
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
+extern "C" void* __libc_realloc(void* p, std::size_t size);
+
+extern "C" void* malloc(std::size_t size) noexcept {
   ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
+  return __libc_malloc(size);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
+  ++g_allocations;
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* p, std::size_t size) noexcept {
+  ++g_allocations;
+  return __libc_realloc(p, size);
+}
 
 namespace torq {
 namespace {
@@ -64,10 +75,10 @@ TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
   }
 }
 
-// The Hessians of mu^T ID and mu^T FD are evaluated at every knot of every solver iteration:
-// after a first call has sized their work space they allocate nothing, nor does the gradient
-// they are built on. (The FD Hessian without contacts: dFD/dlambda goes through
-// contact_jacobian_transpose, which has a Jacobian of its own.)
+// The Hessians of mu^T ID, mu^T FD and of frame positions and orientation errors are
+// evaluated at every knot of every solver iteration: after a first call has sized their work
+// space they allocate nothing, with contacts or without, nor does the gradient they are
+// built on.
 TEST(Allocation, GradientAndHessiansDoNotAllocatePerCall) {
   for (const auto& robot : test::bundled_robots()) {
     const Model<double>& model = robot.model;
@@ -80,13 +91,24 @@ TEST(Allocation, GradientAndHessiansDoNotAllocatePerCall) {
         {static_cast<int>(model.frames.size()) - 2, ContactType::Surface}};
     const VectorX<double> lambda = VectorX<double>::Ones(9);
     VectorX<double> gradient(model.nq + 2 * model.nv + 9);
-    second_order.inverse_dynamics_hessian(s.q, s.v, s.a, contacts, lambda, s.v);
-    second_order.forward_dynamics_hessian(s.q, s.v, s.tau, {}, VectorX<double>(), s.v);
+    const int frame = static_cast<int>(model.frames.size()) - 1;
+    const Vector3<double> weights(0.3, -0.4, 1.0);
+    const Matrix3<double> reference = Matrix3<double>::Identity();
+    const VectorX<double> no_forces;
+    SecondOrderDerivatives in_flight(model);  // no contacts: other sizes of work space
+    const auto every_hessian = [&] {
+      second_order.inverse_dynamics_hessian(s.q, s.v, s.a, contacts, lambda, s.v);
+      second_order.forward_dynamics_hessian(s.q, s.v, s.tau, contacts, lambda, s.v);
+      second_order.frame_position_hessian(s.q, frame, weights);
+      second_order.frame_orientation_error_hessian(s.q, frame, reference, weights);
+      in_flight.inverse_dynamics_hessian(s.q, s.v, s.a, {}, no_forces, s.v);
+      in_flight.forward_dynamics_hessian(s.q, s.v, s.tau, {}, no_forces, s.v);
+    };
+    every_hessian();
 
     const long before = g_allocations.load();
     inverse_dynamics_gradient(model, data, s.q, s.v, s.a, contacts, lambda, s.v, gradient);
-    second_order.inverse_dynamics_hessian(s.q, s.v, s.a, contacts, lambda, s.v);
-    second_order.forward_dynamics_hessian(s.q, s.v, s.tau, {}, VectorX<double>(), s.v);
+    every_hessian();
     EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
   }
 }

@@ -21,7 +21,10 @@ void tangent_to_configuration_derivative(const Model<S>& model, const ConstVecto
   auto& D = const_cast<Eigen::MatrixBase<Derived>&>(derivative_out);
   const int iv = model.idx_v[1];
   const Matrix3<S> E_inv = mrp_rate_matrix<S>(q.template segment<3>(model.idx_q[1] + 3)).inverse();
-  D.template middleCols<3>(iv + 3) = (D.template middleCols<3>(iv + 3) * E_inv).eval();
+  for (int r = 0; r < D.rows(); ++r) {  // a row at a time: no heap temporary
+    const Eigen::Matrix<S, 1, 3> row = D.template block<1, 3>(r, iv + 3);
+    D.template block<1, 3>(r, iv + 3) = row * E_inv;
+  }
 }
 
 /// log of a rotation matrix, numerically safe near the identity (angle < pi).
@@ -85,7 +88,8 @@ Vector3<S> frame_orientation_error_derivative(const Model<S>& model, const Data<
   frame_jacobian(model, data, frame, ReferenceFrame::Local, J6);
   const Vector3<S> e = rotation_log_vector<S>(reference_rotation.transpose() *
                                               frame_placement(model, data, frame).rotation);
-  de_dq = rotation_log_jacobian(e) * J6.template bottomRows<3>();
+  const Matrix3<S> log_jacobian = rotation_log_jacobian(e);
+  de_dq.noalias() = log_jacobian * J6.template bottomRows<3>();
   tangent_to_configuration_derivative(model, q, de_dq);
   return e;
 }

@@ -219,11 +219,11 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
 /// world-aligned frame Jacobians, the surface-contact rows of the local ones. Call
 /// compute_joint_jacobians first.
 template <typename S, typename Derived>
-void contact_jacobian_transpose(const Model<S>& model, const Data<S>& data, ContactList contacts,
+void contact_jacobian_transpose(const Model<S>& model, Data<S>& data, ContactList contacts,
                                 const Eigen::MatrixBase<Derived>& out) {
   auto& JT = const_cast<Eigen::MatrixBase<Derived>&>(out);
   check_size(JT.cols(), contact_dimension(contacts), "contact Jacobian transpose columns");
-  Matrix6X<S> J(6, model.nv);
+  Matrix6X<S>& J = data.contact_jacobian;
   int offset = 0;
   for (const Contact& contact : contacts) {
     if (contact.type == ContactType::Point) {

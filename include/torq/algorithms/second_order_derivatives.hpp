@@ -23,8 +23,10 @@ namespace torq {
 
 class SecondOrderDerivatives {
  public:
-  /// Builds the dual-number copies of the model and its work space, once. The
-  /// inverse-dynamics Hessian allocates nothing per call once the sizes are set.
+  /// Builds the dual-number copies of the model and its work space, once. Each Hessian is
+  /// returned by reference to a matrix of this object, valid until the next call of the same
+  /// routine. The inverse- and forward-dynamics and frame Hessians allocate nothing per call
+  /// once a call with the same contact dimension has sized their work space.
   explicit SecondOrderDerivatives(const Model<double>& model);
   ~SecondOrderDerivatives();
   SecondOrderDerivatives(const SecondOrderDerivatives&) = delete;
@@ -62,7 +64,10 @@ class SecondOrderDerivatives {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  MatrixX<double> hessian_;
+  // One result per kind of Hessian, so that a transcription, which asks for every kind at each
+  // knot, does not resize one matrix back and forth.
+  MatrixX<double> inverse_dynamics_hessian_, forward_dynamics_hessian_, frame_hessian_,
+      configuration_rate_hessian_;
 };
 
 }  // namespace torq

@@ -67,6 +67,7 @@ struct Data {
   std::vector<Matrix6<S>> oI, oB,
       oC;                      // inertia, velocity-coupling, contact terms; then subtree sums
   Matrix6X<S> column_work[8];  // per-dof work vectors
+  Matrix6X<S> contact_jacobian;  // one contact frame's Jacobian (contact_jacobian_transpose)
   MatrixX<S> dtau_dq, dtau_dv;
 
   // Gradient of mu^T ID (inverse_dynamics_gradient.hpp): per body the world twist
@@ -138,6 +139,7 @@ Data<S>::Data(const Model<S>& model)
     }
   }
   for (auto& work : column_work) work = Matrix6X<S>::Zero(6, model.nv);
+  contact_jacobian = Matrix6X<S>::Zero(6, model.nv);
 }
 
 extern template struct Data<double>;
