@@ -35,8 +35,7 @@ void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
 
 /// dFD/dlambda = M^-1 J_c^T (nv x dim lambda), after forward_dynamics_derivatives.
 template <typename S, typename Derived>
-void forward_dynamics_contact_derivative(const Model<S>& model, Data<S>& data,
-                                         ContactList contacts,
+void forward_dynamics_contact_derivative(const Model<S>& model, Data<S>& data, ContactList contacts,
                                          const Eigen::MatrixBase<Derived>& out) {
   auto& result = const_cast<Eigen::MatrixBase<Derived>&>(out);
   contact_jacobian_transpose(model, data, contacts, result);

@@ -65,8 +65,8 @@ struct Data {
   std::vector<Motion<S>> ov, oa;  // body velocities and accelerations, world
   std::vector<Force<S>> of;       // body forces, then subtree sums, world
   std::vector<Matrix6<S>> oI, oB,
-      oC;                      // inertia, velocity-coupling, contact terms; then subtree sums
-  Matrix6X<S> column_work[8];  // per-dof work vectors
+      oC;                        // inertia, velocity-coupling, contact terms; then subtree sums
+  Matrix6X<S> column_work[8];    // per-dof work vectors
   Matrix6X<S> contact_jacobian;  // one contact frame's Jacobian (contact_jacobian_transpose)
   MatrixX<S> dtau_dq, dtau_dv;
 
