@@ -380,24 +380,32 @@ const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(
 
 const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(
     const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& mu) {
-  const Model<D>& dual_model = impl_->dual_model;
-  check_size(mu.size(), dual_model.nq, "mu (configuration rate weights)");
-  const int nq = dual_model.nq, nv = dual_model.nv;
-  configuration_rate_hessian_.setZero(nq + nv, nq + nv);
-  const VectorX<D> vd = v.cast<D>(), mud = mu.cast<D>();
-  // G(q) depends on the base orientation alone (the MRP rate matrix).
-  impl_->seeded.clear();
-  if (dual_model.floating_base)
-    for (int k = 3; k < 6; ++k) impl_->seeded.push_back(dual_model.idx_q[1] + k);
-  impl_->for_each_chunk(q, [&](int count, int first) {
-    const std::vector<int>& seeded = impl_->seeded;
-    scatter(configuration_rate_derivative(dual_model, impl_->q, vd).transpose() * mud, seeded,
-            first, count, 0, configuration_rate_hessian_);
-    scatter(configuration_rate_matrix(dual_model, impl_->q).transpose() * mud, seeded, first, count,
-            nq, configuration_rate_hessian_);
-  });
-  mirror_linear_arguments(nq, configuration_rate_hessian_);
-  return configuration_rate_hessian_;
+  const Model<double>& model = impl_->model;
+  check_size(q.size(), model.nq, "q");
+  check_size(v.size(), model.nv, "v");
+  check_size(mu.size(), model.nq, "mu (configuration rate weights)");
+  const int nq = model.nq, nv = model.nv;
+  MatrixX<double>& H = configuration_rate_hessian_;
+  H.setZero(nq + nv, nq + nv);
+  if (!model.floating_base) return H;  // G = I
+  // G(q) v = (..., E(psi) w, ...) depends on the base orientation psi and its rate w alone:
+  // one pass of three directions over psi, on fixed-size vectors.
+  const int i = model.idx_q[1] + 3;
+  Vector3<D> psi;
+  for (int k = 0; k < 3; ++k) {
+    psi[k] = D(q[i + k]);
+    psi[k].grad[k] = 1.0;
+  }
+  const Vector3<D> w = v.segment<3>(i).cast<D>(), weights = mu.segment<3>(i).cast<D>();
+  const Vector3<D> gradient_psi = mrp_rate_derivative<D>(psi, w).transpose() * weights;
+  const Vector3<D> gradient_w = mrp_rate_matrix<D>(psi).transpose() * weights;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) {
+      H(i + r, i + k) = gradient_psi[r].grad[k];
+      H(nq + i + r, i + k) = gradient_w[r].grad[k];
+    }
+  mirror_linear_arguments(nq, H);
+  return H;
 }
 
 }  // namespace torq

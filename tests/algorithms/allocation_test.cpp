@@ -75,10 +75,10 @@ TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
   }
 }
 
-// The Hessians of mu^T ID, mu^T FD and of frame positions and orientation errors are
-// evaluated at every knot of every solver iteration: after a first call has sized their work
-// space they allocate nothing, with contacts or without, nor does the gradient they are
-// built on.
+// The Hessians of mu^T ID, mu^T FD, of frame positions and orientation errors and of
+// mu^T G(q) v are evaluated at every knot of every solver iteration: after a first call has
+// sized their work space they allocate nothing, with contacts or without, nor does the
+// gradient they are built on.
 TEST(Allocation, GradientAndHessiansDoNotAllocatePerCall) {
   for (const auto& robot : test::bundled_robots()) {
     const Model<double>& model = robot.model;
@@ -101,6 +101,7 @@ TEST(Allocation, GradientAndHessiansDoNotAllocatePerCall) {
       second_order.forward_dynamics_hessian(s.q, s.v, s.tau, contacts, lambda, s.v);
       second_order.frame_position_hessian(s.q, frame, weights);
       second_order.frame_orientation_error_hessian(s.q, frame, reference, weights);
+      second_order.configuration_rate_hessian(s.q, s.v, s.q);
       in_flight.inverse_dynamics_hessian(s.q, s.v, s.a, {}, no_forces, s.v);
       in_flight.forward_dynamics_hessian(s.q, s.v, s.tau, {}, no_forces, s.v);
     };

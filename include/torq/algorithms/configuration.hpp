@@ -31,20 +31,17 @@ MatrixX<S> configuration_rate_matrix(const Model<S>& model, const ConstVectorRef
   return G;
 }
 
-/// d(G(q) v)/dq (nq x nq): nonzero only in the MRP block, where
-/// d(E(psi) w)/dpsi = 1/2 (-w psi^T - [w]x + (psi . w) I + psi w^T). d(G(q) v)/dv = G(q).
+/// d(G(q) v)/dq (nq x nq): nonzero only in the MRP block, d(E(psi) w)/dpsi
+/// (mrp_rate_derivative). d(G(q) v)/dv = G(q).
 template <typename S>
 MatrixX<S> configuration_rate_derivative(const Model<S>& model, const ConstVectorRef<S>& q,
                                          const ConstVectorRef<S>& v) {
   check_size(q.size(), model.nq, "q");
   check_size(v.size(), model.nv, "v");
   MatrixX<S> D = MatrixX<S>::Zero(model.nq, model.nq);
-  if (model.floating_base) {
-    const Vector3<S> psi = q.template segment<3>(3), w = v.template segment<3>(3);
-    Matrix3<S> block = -w * psi.transpose() - skew(w) + psi * w.transpose();
-    block.diagonal().array() += psi.dot(w);
-    D.template block<3, 3>(3, 3) = S(0.5) * block;
-  }
+  if (model.floating_base)
+    D.template block<3, 3>(3, 3) =
+        mrp_rate_derivative<S>(q.template segment<3>(3), v.template segment<3>(3));
   return D;
 }
 

@@ -27,6 +27,14 @@ Matrix3<S> mrp_rate_matrix(const Vector3<S>& psi) {
   return E * S(0.25);
 }
 
+/// d(E(psi) w)/dpsi = 1/2 (-w psi^T - [w]x + (psi . w) I + psi w^T), for a fixed w.
+template <typename S>
+Matrix3<S> mrp_rate_derivative(const Vector3<S>& psi, const Vector3<S>& w) {
+  Matrix3<S> D = -w * psi.transpose() - skew(w) + psi * w.transpose();
+  D.diagonal().array() += psi.dot(w);
+  return D * S(0.5);
+}
+
 /// The MRP of a rotation matrix, the one with |psi| <= 1 (rotation angle <= pi).
 inline Vector3<double> mrp_from_rotation(const Matrix3<double>& R) {
   Eigen::Quaterniond quat(R);
