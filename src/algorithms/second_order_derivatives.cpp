@@ -42,7 +42,7 @@ int frame_body(const Model<D>& model, int frame) {
 }
 
 /// x_dual = x with no derivative, in place.
-void constant_into(const VectorX<double>& x, VectorX<D>& x_dual) {
+void constant_into(const ConstVectorRef<double>& x, VectorX<D>& x_dual) {
   x_dual.resize(x.size());
   for (int i = 0; i < x.size(); ++i) x_dual[i] = D(x[i]);
 }
@@ -79,10 +79,11 @@ struct SecondOrderDerivatives::Impl {
   VectorX<double> ddq, weights;
 
   /// Writes the Hessian of mu^T ID over (q, v, a, lambda) into H.
-  void inverse_dynamics_hessian_into(const VectorX<double>& q, const VectorX<double>& v,
-                                     const VectorX<double>& a, ContactList contacts,
-                                     const VectorX<double>& lambda, const VectorX<double>& mu,
-                                     MatrixX<double>& H);
+  void inverse_dynamics_hessian_into(const ConstVectorRef<double>& q,
+                                     const ConstVectorRef<double>& v,
+                                     const ConstVectorRef<double>& a, ContactList contacts,
+                                     const ConstVectorRef<double>& lambda,
+                                     const ConstVectorRef<double>& mu, MatrixX<double>& H);
 
   // Colours of the coordinates of q for the inverse-dynamics Hessian (see
   // color_coordinates): colour[i] (-1 for the base position, never seeded), their number,
@@ -135,7 +136,7 @@ struct SecondOrderDerivatives::Impl {
 
   /// world_column and acceleration_offset at the state of the last double evaluation of
   /// inverse_dynamics_gradient (data.oMi, data.ov), as that routine forms them.
-  void compute_world_columns(const VectorX<double>& v);
+  void compute_world_columns(const ConstVectorRef<double>& v);
 
   // The coordinates of q seeded by a Hessian: the ones its function can depend on through
   // anything but a linear term (its nonzero columns over q). Capacity nq, kept.
@@ -156,7 +157,7 @@ struct SecondOrderDerivatives::Impl {
   /// Runs `pass(count, first)` for each chunk of the seeded coordinates, with this->q equal to
   /// q_value and a unit derivative along direction k for coordinate seeded[first + k].
   template <typename Pass>
-  void for_each_chunk(const VectorX<double>& q_value, const Pass& pass) {
+  void for_each_chunk(const ConstVectorRef<double>& q_value, const Pass& pass) {
     const int n = static_cast<int>(seeded.size());
     for (int first = 0; first < n; first += kChunk) {
       const int count = std::min(kChunk, n - first);
@@ -171,7 +172,7 @@ SecondOrderDerivatives::SecondOrderDerivatives(const Model<double>& model)
     : impl_(std::make_unique<Impl>(model)) {}
 SecondOrderDerivatives::~SecondOrderDerivatives() = default;
 
-void SecondOrderDerivatives::Impl::compute_world_columns(const VectorX<double>& v) {
+void SecondOrderDerivatives::Impl::compute_world_columns(const ConstVectorRef<double>& v) {
   const int nb = model.num_bodies();
   world_column.resize(6, model.nv);
   acceleration_offset.resize(6, model.nv);
@@ -202,9 +203,9 @@ void SecondOrderDerivatives::Impl::compute_world_columns(const VectorX<double>& 
 }
 
 void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
-    const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& a,
-    ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu,
-    MatrixX<double>& H) {
+    const ConstVectorRef<double>& q, const ConstVectorRef<double>& v,
+    const ConstVectorRef<double>& a, ContactList contacts, const ConstVectorRef<double>& lambda,
+    const ConstVectorRef<double>& mu, MatrixX<double>& H) {
   // Forward mode over the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp), one
   // direction per colour of coordinates of q (color_coordinates): each pass gives columns of
   // the Hessian, rows over (q, v, a, lambda), for the rows at or below each seeded
@@ -289,15 +290,17 @@ void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
 }
 
 const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
-    const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& a,
-    ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu) {
+    const ConstVectorRef<double>& q, const ConstVectorRef<double>& v,
+    const ConstVectorRef<double>& a, ContactList contacts, const ConstVectorRef<double>& lambda,
+    const ConstVectorRef<double>& mu) {
   impl_->inverse_dynamics_hessian_into(q, v, a, contacts, lambda, mu, inverse_dynamics_hessian_);
   return inverse_dynamics_hessian_;
 }
 
 const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
-    const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& tau,
-    ContactList contacts, const VectorX<double>& lambda, const VectorX<double>& mu) {
+    const ConstVectorRef<double>& q, const ConstVectorRef<double>& v,
+    const ConstVectorRef<double>& tau, ContactList contacts, const ConstVectorRef<double>& lambda,
+    const ConstVectorRef<double>& mu) {
   // FD is defined implicitly by ID(q, v, FD, lambda) = tau. With y = M^-1 mu and
   // D = d FD / dz the first derivatives (z = (q, v, tau, lambda)), the second-order
   // implicit-function rule gives
@@ -338,9 +341,8 @@ const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
   return forward_dynamics_hessian_;
 }
 
-const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(const VectorX<double>& q,
-                                                                      int frame,
-                                                                      const Vector3<double>& mu) {
+const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(
+    const ConstVectorRef<double>& q, int frame, const Vector3<double>& mu) {
   const Model<D>& dual_model = impl_->dual_model;
   frame_hessian_.setZero(q.size(), q.size());
   const Vector3<D> mud = mu.cast<D>();
@@ -358,7 +360,7 @@ const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(const Vect
 }
 
 const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(
-    const VectorX<double>& q, int frame, const Matrix3<double>& reference_rotation,
+    const ConstVectorRef<double>& q, int frame, const Matrix3<double>& reference_rotation,
     const Vector3<double>& mu) {
   const Model<D>& dual_model = impl_->dual_model;
   frame_hessian_.setZero(q.size(), q.size());
@@ -379,7 +381,8 @@ const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(
 }
 
 const MatrixX<double>& SecondOrderDerivatives::configuration_rate_hessian(
-    const VectorX<double>& q, const VectorX<double>& v, const VectorX<double>& mu) {
+    const ConstVectorRef<double>& q, const ConstVectorRef<double>& v,
+    const ConstVectorRef<double>& mu) {
   const Model<double>& model = impl_->model;
   check_size(q.size(), model.nq, "q");
   check_size(v.size(), model.nv, "v");

@@ -30,6 +30,13 @@ ForwardDynamicsDefect::ForwardDynamicsDefect(TranscriptionContext& context, int 
   hessian_.add_pair(kTau, kQ);
   hessian_.add_pair(kLambda, kQ);
   next_velocity_derivative_.setZero(context.model.nv, hessian_.size());
+  // Rows of FD's Hessian, over (q, v, generalized forces, lambda), for the local variables.
+  const int nq = context.model.nq, nv = context.model.nv;
+  for (int i = 0; i < nq + nv; ++i) fd_index_.push_back(i);
+  for (int i = 0; i < tau_.size; ++i)
+    fd_index_.push_back(nq + nv + context.model.first_actuated_dof() + i);
+  for (int i = 0; i < lambda_.size; ++i) fd_index_.push_back(nq + 2 * nv + i);
+  fd_weights_.setZero(nv);
   contact_derivative_.setZero(context.model.nv, lambda_.size);
 }
 
@@ -107,38 +114,39 @@ void ForwardDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<Vector
 }
 
 void ForwardDynamicsDefect::add_hessian(const VectorX<double>& x,
-                                        const VectorX<double>& multipliers,
+                                        const ConstVectorRef<double>& multipliers,
                                         HessianWriter& hessian) {
   const Model<double>& model = context_.model;
   const int nq = model.nq, nv = model.nv;
   const double h = context_.time_step;
   integrate_velocity(x, true);
-  const VectorX<double> mu_q = multipliers.head(nq), mu_v = multipliers.tail(nv);
+  const auto mu_q = multipliers.head(nq);
+  const auto mu_v = multipliers.tail(nv);
 
   // mu_q^T q* + mu_v^T v* = mu_q^T q_k + h mu_q^T G(q_k) v* + mu_v^T v*. Through v*, FD
   // enters with the weights h mu_v + h^2 G^T mu_q; G(q_k) v* adds h d2(mu_q^T G(q) w)/dq2 and
-  // the cross terms h d2(mu_q^T G(q) w)/dq dw dv*/d(.).
-  const VectorX<double> weights =
-      h * mu_v + h * h * configuration_rate_matrix(model, q_value_).transpose() * mu_q;
+  // the cross terms h d2(mu_q^T G(q) w)/dq dw dv*/d(.). G is the identity but for the MRP
+  // block E(psi) of a floating base (nq = nv).
+  fd_weights_ = h * mu_v + h * h * mu_q;
+  if (model.floating_base)
+    fd_weights_.segment<3>(3) =
+        h * mu_v.segment<3>(3) +
+        h * h * mrp_rate_matrix<double>(q_value_.segment<3>(3)).transpose() * mu_q.segment<3>(3);
   const MatrixX<double>& fd_hessian = context_.second_order.forward_dynamics_hessian(
-      q_value_, v_value_, generalized_force_, context_.contacts, lambda_value_, weights);
+      q_value_, v_value_, generalized_force_, context_.contacts, lambda_value_, fd_weights_);
 
   // From FD's arguments (q, v, generalized forces, lambda) to (q_k, v_k, tau_k, lambda_k).
-  std::vector<int> fd_index;
-  for (int i = 0; i < nq + nv; ++i) fd_index.push_back(i);
-  for (int i = 0; i < tau_.size; ++i) fd_index.push_back(nq + nv + model.first_actuated_dof() + i);
-  for (int i = 0; i < lambda_.size; ++i) fd_index.push_back(nq + 2 * nv + i);
   const int n = hessian_.size();
-  MatrixX<double> local(n, n);
+  auto local = TranscriptionContext::work_block(context_.local_hessian, n, n);
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) local(i, j) = fd_hessian(fd_index[i], fd_index[j]);
+    for (int i = 0; i < n; ++i) local(i, j) = fd_hessian(fd_index_[i], fd_index_[j]);
 
   if (model.floating_base) {
     const MatrixX<double>& rate_hessian =
         context_.second_order.configuration_rate_hessian(q_value_, next_velocity_, mu_q);
     local.topLeftCorner(nq, nq) += h * rate_hessian.topLeftCorner(nq, nq);
-    const MatrixX<double> cross =
-        h * rate_hessian.topRightCorner(nq, nv) * next_velocity_derivative_;
+    auto cross = TranscriptionContext::work_block(context_.mapped_columns, nq, n);
+    cross.noalias() = h * rate_hessian.topRightCorner(nq, nv) * next_velocity_derivative_;
     local.topRows(nq) += cross;
     local.leftCols(nq) += cross.transpose();
   }

@@ -44,12 +44,13 @@ void FrameConstraint::evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<doub
     jacobian->dense(derivative_.middleCols(run.offset - q_.offset, run.size));
 }
 
-void FrameConstraint::add_hessian(const VectorX<double>& x, const VectorX<double>& multipliers,
+void FrameConstraint::add_hessian(const VectorX<double>& x,
+                                  const ConstVectorRef<double>& multipliers,
                                   HessianWriter& hessian) {
   q_value_ = segment(x, q_);
   const MatrixX<double>& full = frame_function_hessian(q_value_, multipliers.head<3>());
   const int n = static_cast<int>(support_coordinates_.size());
-  MatrixX<double> local(n, n);
+  auto local = TranscriptionContext::work_block(context_.local_hessian, n, n);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
       local(i, j) = full(support_coordinates_[i], support_coordinates_[j]);

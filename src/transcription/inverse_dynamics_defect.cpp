@@ -100,33 +100,42 @@ void InverseDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<Vector
 }
 
 void InverseDynamicsDefect::add_hessian(const VectorX<double>& x,
-                                        const VectorX<double>& multipliers,
+                                        const ConstVectorRef<double>& multipliers,
                                         HessianWriter& hessian) {
   const Model<double>& model = context_.model;
   const int nq = model.nq, nv = model.nv, nl = lambda_.size;
   const double h = context_.time_step;
   read_arguments(x);
-  const VectorX<double> mu_q = multipliers.head(nq), mu_tau = multipliers.tail(nv);
+  const auto mu_q = multipliers.head(nq);
+  const auto mu_tau = multipliers.tail(nv);
   const MatrixX<double>& id_hessian = context_.second_order.inverse_dynamics_hessian(
       q_value_, v_value_, acceleration_, context_.contacts, lambda_value_, mu_tau);
 
-  // ID's arguments (q, v, a, lambda) = T (q_k, v_k, v_{k+1}, lambda_k), so the local
-  // Hessian is T^T H T.
-  const int n = hessian_.size();
-  MatrixX<double> T = MatrixX<double>::Zero(nq + 2 * nv + nl, n);
-  T.topLeftCorner(nq + nv, nq + nv).setIdentity();
-  T.block(nq + nv, hessian_.offset(kV), nv, nv).diagonal().setConstant(-1.0 / h);
-  T.block(nq + nv, hessian_.offset(kNextV), nv, nv).diagonal().setConstant(1.0 / h);
-  T.block(nq + 2 * nv, hessian_.offset(kLambda), nl, nl).setIdentity();
-  MatrixX<double> local = T.transpose() * id_hessian * T;
+  // ID's arguments (q, v, a, lambda) = T (q_k, v_k, v_{k+1}, lambda_k), a = (v_{k+1} - v_k)
+  // / h, so the local Hessian is T^T H T. T is an identity but for the -1/h and 1/h of a:
+  // each product is taken block by block, columns (H T) then rows (T^T (H T)).
+  const int n = hessian_.size(), nz = nq + 2 * nv + nl;
+  const int in_q = 0, in_v = nq, in_a = nq + nv, in_lambda = nq + 2 * nv;  // rows of H
+  const int lq = hessian_.offset(kQ), lv = hessian_.offset(kV), lnext = hessian_.offset(kNextV),
+            ll = hessian_.offset(kLambda);
+  auto HT = TranscriptionContext::work_block(context_.mapped_columns, nz, n);
+  HT.middleCols(lq, nq) = id_hessian.middleCols(in_q, nq);
+  HT.middleCols(lv, nv) = id_hessian.middleCols(in_v, nv) - id_hessian.middleCols(in_a, nv) / h;
+  HT.middleCols(lnext, nv) = id_hessian.middleCols(in_a, nv) / h;
+  HT.middleCols(ll, nl) = id_hessian.middleCols(in_lambda, nl);
+  auto local = TranscriptionContext::work_block(context_.local_hessian, n, n);
+  local.middleRows(lq, nq) = HT.middleRows(in_q, nq);
+  local.middleRows(lv, nv) = HT.middleRows(in_v, nv) - HT.middleRows(in_a, nv) / h;
+  local.middleRows(lnext, nv) = HT.middleRows(in_a, nv) / h;
+  local.middleRows(ll, nl) = HT.middleRows(in_lambda, nl);
 
   if (model.floating_base) {
     // h mu_q^T G(q_k) v_{k+1}, over (q_k, v_{k+1}).
     const MatrixX<double>& rate_hessian =
         context_.second_order.configuration_rate_hessian(q_value_, next_v_value_, mu_q);
-    local.topLeftCorner(nq, nq) += h * rate_hessian.topLeftCorner(nq, nq);
-    local.block(hessian_.offset(kNextV), 0, nv, nq) += h * rate_hessian.bottomLeftCorner(nv, nq);
-    local.block(0, hessian_.offset(kNextV), nq, nv) += h * rate_hessian.topRightCorner(nq, nv);
+    local.block(lq, lq, nq, nq) += h * rate_hessian.topLeftCorner(nq, nq);
+    local.block(lnext, lq, nv, nq) += h * rate_hessian.bottomLeftCorner(nv, nq);
+    local.block(lq, lnext, nq, nv) += h * rate_hessian.topRightCorner(nq, nv);
   }
   hessian_.write(local, hessian);
 }

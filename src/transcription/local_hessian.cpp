@@ -26,7 +26,7 @@ std::vector<HessianBlock> LocalHessian::structure() const {
   return blocks;
 }
 
-void LocalHessian::write(const MatrixX<double>& local, HessianWriter& out) const {
+void LocalHessian::write(const Eigen::Ref<const MatrixX<double>>& local, HessianWriter& out) const {
   detail::require(local.rows() == size_ && local.cols() == size_,
                   "local Hessian of the wrong size");
   for (const auto& [i, j] : pairs_)

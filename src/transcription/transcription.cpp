@@ -419,8 +419,7 @@ const VectorX<double>& Transcription::hessian_values(double objective_factor,
   hessian_values_.setZero();
   for (PlacedConstraint& placed : constraints_) {
     if (placed.hessian.empty()) continue;
-    const VectorX<double> block_multipliers =
-        multipliers.segment(placed.first_row, placed.block->num_rows());
+    const auto block_multipliers = multipliers.segment(placed.first_row, placed.block->num_rows());
     // A block without weight adds nothing: skip its second derivatives.
     if (block_multipliers.isZero(0)) continue;
     HessianWriter writer(placed.hessian, placed.hessian_value_index, hessian_values_.data());

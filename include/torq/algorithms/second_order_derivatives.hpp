@@ -33,33 +33,35 @@ class SecondOrderDerivatives {
   SecondOrderDerivatives& operator=(const SecondOrderDerivatives&) = delete;
 
   /// Hessian of mu^T ID(q, v, a, lambda) with respect to z = (q, v, a, lambda).
-  const MatrixX<double>& inverse_dynamics_hessian(const VectorX<double>& q,
-                                                  const VectorX<double>& v,
-                                                  const VectorX<double>& a, ContactList contacts,
-                                                  const VectorX<double>& lambda,
-                                                  const VectorX<double>& mu);
+  const MatrixX<double>& inverse_dynamics_hessian(const ConstVectorRef<double>& q,
+                                                  const ConstVectorRef<double>& v,
+                                                  const ConstVectorRef<double>& a,
+                                                  ContactList contacts,
+                                                  const ConstVectorRef<double>& lambda,
+                                                  const ConstVectorRef<double>& mu);
 
   /// Hessian of mu^T FD(q, v, tau, lambda) with respect to z = (q, v, tau, lambda), tau the
   /// generalized forces (nv).
-  const MatrixX<double>& forward_dynamics_hessian(const VectorX<double>& q,
-                                                  const VectorX<double>& v,
-                                                  const VectorX<double>& tau, ContactList contacts,
-                                                  const VectorX<double>& lambda,
-                                                  const VectorX<double>& mu);
+  const MatrixX<double>& forward_dynamics_hessian(const ConstVectorRef<double>& q,
+                                                  const ConstVectorRef<double>& v,
+                                                  const ConstVectorRef<double>& tau,
+                                                  ContactList contacts,
+                                                  const ConstVectorRef<double>& lambda,
+                                                  const ConstVectorRef<double>& mu);
 
   /// Hessian of mu^T p(q), p the world position of a frame (nq x nq).
-  const MatrixX<double>& frame_position_hessian(const VectorX<double>& q, int frame,
+  const MatrixX<double>& frame_position_hessian(const ConstVectorRef<double>& q, int frame,
                                                 const Vector3<double>& mu);
 
   /// Hessian of mu^T log(R_ref^T R(q)), the orientation error of a frame (nq x nq).
-  const MatrixX<double>& frame_orientation_error_hessian(const VectorX<double>& q, int frame,
+  const MatrixX<double>& frame_orientation_error_hessian(const ConstVectorRef<double>& q, int frame,
                                                          const Matrix3<double>& reference_rotation,
                                                          const Vector3<double>& mu);
 
   /// Hessian of mu^T G(q) v with respect to z = (q, v).
-  const MatrixX<double>& configuration_rate_hessian(const VectorX<double>& q,
-                                                    const VectorX<double>& v,
-                                                    const VectorX<double>& mu);
+  const MatrixX<double>& configuration_rate_hessian(const ConstVectorRef<double>& q,
+                                                    const ConstVectorRef<double>& v,
+                                                    const ConstVectorRef<double>& mu);
 
  private:
   struct Impl;

@@ -29,7 +29,7 @@ class ConstraintBlock {
   virtual void evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<double>> values,
                         JacobianWriter* jacobian) = 0;
   /// Adds sum_i multipliers_i * d2 g_i / dx2 in the order of hessian_structure().
-  virtual void add_hessian(const VectorX<double>& x, const VectorX<double>& multipliers,
+  virtual void add_hessian(const VectorX<double>& x, const ConstVectorRef<double>& multipliers,
                            HessianWriter& hessian);
 };
 
@@ -39,7 +39,7 @@ inline void ConstraintBlock::bounds(Eigen::Ref<VectorX<double>> lower,
   upper.setZero();
 }
 
-inline void ConstraintBlock::add_hessian(const VectorX<double>&, const VectorX<double>&,
+inline void ConstraintBlock::add_hessian(const VectorX<double>&, const ConstVectorRef<double>&,
                                          HessianWriter&) {}
 
 }  // namespace torq

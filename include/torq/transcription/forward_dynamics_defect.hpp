@@ -20,7 +20,7 @@ class ForwardDynamicsDefect final : public ConstraintBlock {
   std::vector<HessianBlock> hessian_structure() const override;
   void evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<double>> values,
                 JacobianWriter* jacobian) override;
-  void add_hessian(const VectorX<double>& x, const VectorX<double>& multipliers,
+  void add_hessian(const VectorX<double>& x, const ConstVectorRef<double>& multipliers,
                    HessianWriter& hessian) override;
 
  private:
@@ -38,6 +38,8 @@ class ForwardDynamicsDefect final : public ConstraintBlock {
   VectorX<double> next_velocity_;
   MatrixX<double> next_velocity_derivative_;  // nv x (nq + nv + n_tau + n_lambda)
   MatrixX<double> contact_derivative_;        // nv x n_lambda
+  std::vector<int> fd_index_;                 // the row of FD's Hessian of each local variable
+  VectorX<double> fd_weights_;                // the weights of FD in the Hessian (nv)
 };
 
 }  // namespace torq

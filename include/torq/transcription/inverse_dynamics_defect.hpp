@@ -19,7 +19,7 @@ class InverseDynamicsDefect final : public ConstraintBlock {
   std::vector<HessianBlock> hessian_structure() const override;
   void evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<double>> values,
                 JacobianWriter* jacobian) override;
-  void add_hessian(const VectorX<double>& x, const VectorX<double>& multipliers,
+  void add_hessian(const VectorX<double>& x, const ConstVectorRef<double>& multipliers,
                    HessianWriter& hessian) override;
 
  private:

@@ -27,7 +27,7 @@ class LocalHessian {
 
   std::vector<HessianBlock> structure() const;
   /// Writes the declared pairs of the symmetric `local` matrix (size() x size()).
-  void write(const MatrixX<double>& local, HessianWriter& out) const;
+  void write(const Eigen::Ref<const MatrixX<double>>& local, HessianWriter& out) const;
 
  private:
   std::vector<VariableBlock> variables_;

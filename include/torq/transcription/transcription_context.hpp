@@ -2,6 +2,7 @@
 // What the blocks of one transcription share: the model, the contacts in the order of
 // lambda, the variable layout, the time step, and the dynamics work space. The work space
 // is used by one block at a time (evaluation is sequential) and holds nothing between calls.
+#include <algorithm>
 #include <vector>
 
 #include "torq/algorithms/contact.hpp"
@@ -25,6 +26,18 @@ struct TranscriptionContext {
   Data<double> data;
   SecondOrderDerivatives second_order;
   Matrix6X<double> frame_jacobian;  // 6 x nv
+  // Work space of add_hessian: the local Hessian matrices (LocalHessian), and the dynamics
+  // Hessian with its columns mapped to the local variables. Taken through work_block.
+  MatrixX<double> local_hessian, mapped_columns;
+
+  /// The top-left rows x cols block of `work`, which grows to the largest block asked for
+  /// and never shrinks, so blocks of different sizes share one allocation.
+  static Eigen::Block<MatrixX<double>> work_block(MatrixX<double>& work, int rows, int cols) {
+    if (work.rows() < rows || work.cols() < cols)
+      work.resize(std::max<Eigen::Index>(work.rows(), rows),
+                  std::max<Eigen::Index>(work.cols(), cols));
+    return work.topLeftCorner(rows, cols);
+  }
 };
 
 }  // namespace torq
