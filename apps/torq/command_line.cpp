@@ -1,7 +1,6 @@
 #include "command_line.hpp"
 
 #include <charconv>
-#include <cmath>
 #include <system_error>
 
 namespace torq::cli {
@@ -26,17 +25,6 @@ Option split_option(const std::string& argument) {
   const auto equals = argument.find('=');
   if (!argument.starts_with("--") || equals == std::string::npos) return {argument, std::nullopt};
   return {argument.substr(0, equals), argument.substr(equals + 1)};
-}
-
-std::optional<double> parse_finite_number(std::string_view text) {
-  // from_chars, unlike a person, does not take "+0.5".
-  if (text.starts_with('+') && !text.starts_with("+-")) text.remove_prefix(1);
-  double value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || error != std::errc() || end != text.data() + text.size() ||
-      !std::isfinite(value))
-    return std::nullopt;
-  return value;
 }
 
 std::optional<std::uint32_t> parse_seed(std::string_view text) {

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "torq/common/number_text.hpp"
+
 namespace torq::cli {
 
 /// A command line torq cannot make sense of (exit code 2). `command` is the command whose
@@ -55,8 +57,6 @@ bool is_help_flag(std::string_view argument);
 bool looks_like_option(std::string_view argument);
 Option split_option(const std::string& argument);
 
-/// The whole of `text` as a finite number; nothing for "1abc", "nan", "inf" or "".
-std::optional<double> parse_finite_number(std::string_view text);
 /// The whole of `text` as a decimal integer in [0, 2^32 - 1] (a std::mt19937 seed).
 std::optional<std::uint32_t> parse_seed(std::string_view text);
 

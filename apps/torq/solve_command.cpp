@@ -157,18 +157,6 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
   return settings;
 }
 
-/// An option typed by its text, as in a task file's solver.options.
-void add_ipopt_option(IpoptOptions& options, const std::string& name, const std::string& text) {
-  const std::optional<double> number = parse_finite_number(text);
-  if (number && text.find_first_of(".eE") == std::string::npos &&
-      *number == static_cast<int>(*number))
-    options.integer_options[name] = static_cast<int>(*number);
-  else if (number)
-    options.numeric_options[name] = *number;
-  else
-    options.string_options[name] = text;
-}
-
 void apply(const SolveSettings& settings, Task& task) {
   if (settings.dynamics) task.problem.dynamics = *settings.dynamics;
   IpoptOptions& options = task.solver;
@@ -181,7 +169,8 @@ void apply(const SolveSettings& settings, Task& task) {
   if (settings.mu_oracle) options.mu_oracle = *settings.mu_oracle;
   if (settings.physical_scaling) options.physical_scaling = *settings.physical_scaling;
   if (settings.linear_solver) options.linear_solver = *settings.linear_solver;
-  for (const auto& [name, value] : settings.ipopt_options) add_ipopt_option(options, name, value);
+  for (const auto& [name, value] : settings.ipopt_options)
+    add_ipopt_option_from_text(options, name, value);
 }
 
 std::string format_number(double value, int precision = 3) {

@@ -2,30 +2,16 @@
 
 #include <tinyxml2.h>
 
-#include <charconv>
-#include <cmath>
 #include <optional>
 #include <string_view>
 #include <vector>
 
 #include "torq/common/error.hpp"
+#include "torq/common/number_text.hpp"
 
 namespace torq {
 
 namespace {
-
-/// The whole of `text` (surrounding blanks aside) as a finite number. tinyxml2's own
-/// QueryDoubleAttribute would take "1abc" as 1 and accept "nan".
-std::optional<double> parse_finite_number(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\n\r");
-  if (first == std::string_view::npos) return std::nullopt;
-  text = text.substr(first, text.find_last_not_of(" \t\n\r") - first + 1);
-  double value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-    return std::nullopt;
-  return value;
-}
 
 /// Whitespace-separated finite numbers; nullopt if any word is not one.
 std::optional<std::vector<double>> parse_number_list(std::string_view text) {

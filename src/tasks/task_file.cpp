@@ -487,16 +487,11 @@ class TaskReader {
     }
   }
 
-  /// A pass-through Ipopt option, typed by its YAML value: an integer, a number or a word.
-  /// Ipopt itself checks the name and the type when the solve starts.
+  /// A pass-through Ipopt option, typed by how its value is written
+  /// (add_ipopt_option_from_text, as `torq solve --ipopt-option` types it).
   static void add_ipopt_option(const YamlField& field, const std::string& name,
                                IpoptOptions& options) {
-    if (field.reads_as_integer())
-      options.integer_options[name] = field.integer();
-    else if (field.reads_as_number())
-      options.numeric_options[name] = field.number();
-    else
-      options.string_options[name] = field.text();
+    add_ipopt_option_from_text(options, name, field.text());
   }
 
   const std::string& source_;

@@ -74,11 +74,6 @@ class YamlField {
   }
 
   /// Whether this scalar reads as an integer / a number.
-  bool reads_as_integer() const {
-    long long value = 0;
-    return node_.IsScalar() && node_.Scalar().find_first_of(".eE") == std::string::npos &&
-           YAML::convert<long long>::decode(node_, value);
-  }
   bool reads_as_number() const {
     double value = 0;
     return node_.IsScalar() && YAML::convert<double>::decode(node_, value);

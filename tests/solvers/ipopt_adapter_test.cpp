@@ -2,7 +2,6 @@
 // solvers this build has, statuses for limits and evaluation errors, the per-iteration log,
 // and Ipopt's own derivative checker on small transcriptions.
 #include <gtest/gtest.h>
-
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -66,6 +65,31 @@ TEST(IpoptAdapter, UnknownOptionsAndWrongValuesAreInputErrorsNamingTheOption) {
   IpoptOptions wrong_value;
   wrong_value.string_options["nlp_scaling_method"] = "sideways";
   expect_rejected(wrong_value, {"nlp_scaling_method", "sideways"});
+}
+
+TEST(IpoptAdapter, PassThroughOptionsAreTypedByHowTheirValueIsWritten) {
+  IpoptOptions options;
+  add_ipopt_option_from_text(options, "acceptable_iter", "7");
+  add_ipopt_option_from_text(options, "max_soc", "+4");
+  add_ipopt_option_from_text(options, "bound_push", "1e-3");
+  add_ipopt_option_from_text(options, "bound_frac", "1.0");  // a number, though whole
+  add_ipopt_option_from_text(options, "mu_init", " 0.5 ");
+  add_ipopt_option_from_text(options, "big", "3000000000");  // beyond int: a number
+  add_ipopt_option_from_text(options, "nlp_scaling_method", "none");
+  add_ipopt_option_from_text(options, "nan_word", "nan");
+  add_ipopt_option_from_text(options, "empty", "");
+  EXPECT_EQ(options.integer_options,
+            (std::map<std::string, int>{{"acceptable_iter", 7}, {"max_soc", 4}}));
+  EXPECT_EQ(options.numeric_options,
+            (std::map<std::string, double>{
+                {"bound_push", 1e-3}, {"bound_frac", 1.0}, {"mu_init", 0.5}, {"big", 3e9}}));
+  EXPECT_EQ(options.string_options,
+            (std::map<std::string, std::string>{
+                {"nlp_scaling_method", "none"}, {"nan_word", "nan"}, {"empty", ""}}));
+  // A later value replaces an earlier one of another type.
+  add_ipopt_option_from_text(options, "acceptable_iter", "many");
+  EXPECT_EQ(options.integer_options.count("acceptable_iter"), 0u);
+  EXPECT_EQ(options.string_options.at("acceptable_iter"), "many");
 }
 
 TEST(IpoptAdapter, PassedThroughOptionsReachIpopt) {

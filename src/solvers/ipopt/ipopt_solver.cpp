@@ -16,6 +16,7 @@
 #include "capture_journal.hpp"
 #include "torq/algorithms/check.hpp"
 #include "torq/common/error.hpp"
+#include "torq/common/number_text.hpp"
 #include "transcription_nlp.hpp"
 
 namespace torq {
@@ -165,6 +166,23 @@ void retain_freed_memory() {
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
 #endif
+}
+
+void add_ipopt_option_from_text(IpoptOptions& options, const std::string& name,
+                                std::string_view text) {
+  const std::optional<double> number = parse_finite_number(text);
+  const bool whole = number && text.find_first_of(".eE") == std::string_view::npos &&
+                     *number >= std::numeric_limits<int>::min() &&
+                     *number <= std::numeric_limits<int>::max();
+  options.integer_options.erase(name);
+  options.numeric_options.erase(name);
+  options.string_options.erase(name);
+  if (whole)
+    options.integer_options[name] = static_cast<int>(*number);
+  else if (number)
+    options.numeric_options[name] = *number;
+  else
+    options.string_options[name] = std::string(text);
 }
 
 void check_ipopt_options(const IpoptOptions& options) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "torq/solvers/solve_result.hpp"
@@ -54,6 +55,13 @@ const std::vector<std::string>& available_linear_solvers();
 /// makes MUMPS compact and refactorize more often. The setting is process-wide, so the
 /// library never makes it by itself: `torq` and `torq_solve_bench` call this once at start.
 void retain_freed_memory();
+
+/// Adds the pass-through Ipopt option `name`, typed by how its value is written (a task
+/// file's solver.options, `torq solve --ipopt-option`): a whole number in the range of int is
+/// an integer option, any other finite number a numeric one, anything else a word. Ipopt
+/// checks the name and the type when the options are set.
+void add_ipopt_option_from_text(IpoptOptions& options, const std::string& name,
+                                std::string_view text);
 
 /// Throws the InputError solve_with_ipopt would throw for these options (an unknown option,
 /// a value of the wrong type or range, a linear solver this build lacks), without solving:
