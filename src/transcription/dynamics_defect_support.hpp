@@ -2,6 +2,7 @@
 // Shared by the two dynamics defects (private to src/transcription): the variables a defect
 // at knot k reads, and the sparsity of matrices shaped like G(q) (identity but for the 3 x 3
 // MRP block of a floating base), such as d(q + h G(q) v)/dq and d(h G(q) v)/dv.
+#include <array>
 #include <vector>
 
 #include "torq/transcription/sparse_blocks.hpp"
@@ -30,12 +31,21 @@ struct ConfigurationMapPart {
   BlockPattern pattern;
 };
 
-inline std::vector<ConfigurationMapPart> configuration_map_parts(const Model<double>& model) {
-  if (!model.floating_base) return {{0, model.nq, BlockPattern::Diagonal}};
+/// One or three parts, in a fixed-size array: they are listed at every evaluation.
+struct ConfigurationMapParts {
+  std::array<ConfigurationMapPart, 3> parts;
+  int count;
+  const ConfigurationMapPart* begin() const { return parts.data(); }
+  const ConfigurationMapPart* end() const { return parts.data() + count; }
+};
+
+inline ConfigurationMapParts configuration_map_parts(const Model<double>& model) {
+  if (!model.floating_base) return {{{{0, model.nq, BlockPattern::Diagonal}}}, 1};
   // The floating base is body 1, its coordinates come first: r, psi, then the joints.
-  return {{0, 3, BlockPattern::Diagonal},
-          {3, 3, BlockPattern::Dense},
-          {6, model.nq - 6, BlockPattern::Diagonal}};
+  return {{{{0, 3, BlockPattern::Diagonal},
+            {3, 3, BlockPattern::Dense},
+            {6, model.nq - 6, BlockPattern::Diagonal}}},
+          3};
 }
 
 /// Appends the blocks of a G-shaped matrix in rows [first_row, first_row + nq) of a

@@ -66,7 +66,8 @@ void ForwardDynamicsDefect::integrate_velocity(const VectorX<double>& x, bool wi
   const double h = context_.time_step;
   q_value_ = segment(x, q_);
   v_value_ = segment(x, v_);
-  generalized_force_ = generalized_force_from_actuation(model, segment(x, tau_));
+  generalized_force_.resize(model.nv);
+  generalized_force_from_actuation_into(model, segment(x, tau_), generalized_force_);
   lambda_value_ = segment(x, lambda_);
   if (with_derivatives)
     forward_dynamics_derivatives(model, data, q_value_, v_value_, generalized_force_,
@@ -94,15 +95,25 @@ void ForwardDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<Vector
   const int nq = model.nq, nv = model.nv;
   const double h = context_.time_step;
   integrate_velocity(x, jacobian != nullptr);
-  values.head(nq) = integrate(model, q_value_, next_velocity_, h) - segment(x, next_q_);
+  values.head(nq) = q_value_;
+  add_configuration_rate(model, q_value_, next_velocity_, h, values.head(nq));
+  values.head(nq) -= segment(x, next_q_);
   values.tail(nv) = next_velocity_ - segment(x, next_v_);
   if (!jacobian) return;
 
-  // dq*/d(.) = h G(q_k) dv*/d(.), plus I + h d(G(q) v*)/dq at fixed v* for q_k.
-  MatrixX<double> configuration_derivative =
-      h * configuration_rate_matrix(model, q_value_) * next_velocity_derivative_;
+  // dq*/d(.) = h G(q_k) dv*/d(.), plus I + h d(G(q) v*)/dq at fixed v* for q_k. G is the
+  // identity but for the MRP block E(psi) of a floating base (its rows 3..5).
+  const MatrixX<double>& D = next_velocity_derivative_;
+  auto configuration_derivative =
+      TranscriptionContext::work_block(context_.configuration_derivative, nq, D.cols());
+  configuration_derivative = h * D;
+  if (model.floating_base)
+    configuration_derivative.middleRows<3>(3).noalias() =
+        (h * mrp_rate_matrix<double>(q_value_.segment<3>(3))) * D.middleRows<3>(3);
+  auto rate_derivative = TranscriptionContext::work_block(context_.configuration_map, nq, nq);
+  configuration_rate_derivative_into(model, q_value_, next_velocity_, rate_derivative);
   auto by_q = configuration_derivative.middleCols(hessian_.offset(kQ), nq);
-  by_q += h * configuration_rate_derivative(model, q_value_, next_velocity_);
+  by_q += h * rate_derivative;
   by_q.diagonal().array() += 1.0;
 
   for (int a = 0; a < kNumArguments; ++a)

@@ -80,15 +80,21 @@ void InverseDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<Vector
   else
     inverse_dynamics(model, data, q_value_, v_value_, acceleration_, context_.contacts,
                      lambda_value_);
-  values.head(nq) = integrate(model, q_value_, next_v_value_, h) - segment(x, next_q_);
+  values.head(nq) = q_value_;
+  add_configuration_rate(model, q_value_, next_v_value_, h, values.head(nq));
+  values.head(nq) -= segment(x, next_q_);
   values.tail(nv) = data.tau;
   values.tail(model.num_actuated()) -= segment(x, tau_);
   if (!jacobian) return;
 
-  MatrixX<double> by_q = h * configuration_rate_derivative(model, q_value_, next_v_value_);
-  by_q.diagonal().array() += 1.0;
-  detail::write_configuration_map(model, by_q, *jacobian);
-  detail::write_configuration_map(model, h * configuration_rate_matrix(model, q_value_), *jacobian);
+  auto map = TranscriptionContext::work_block(context_.configuration_map, nq, nq);
+  configuration_rate_derivative_into(model, q_value_, next_v_value_, map);
+  map *= h;
+  map.diagonal().array() += 1.0;
+  detail::write_configuration_map(model, map, *jacobian);  // I + h d(G(q) v_{k+1})/dq
+  configuration_rate_matrix_into(model, q_value_, map);
+  map *= h;
+  detail::write_configuration_map(model, map, *jacobian);  // h G(q)
   jacobian->diagonal(-1.0);
   // data.mass_matrix is dID/da; a = (v_{k+1} - v_k) / h.
   jacobian->dense(data.dtau_dq);

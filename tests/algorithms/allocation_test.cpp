@@ -1,12 +1,8 @@
-// The algorithms allocate nothing per call once the Data exists: counted by interposing
-// malloc, calloc and realloc in this test binary (glibc), which catches Eigen's heap storage
-// (it calls std::malloc directly) as well as operator new (which calls malloc).
+// The algorithms allocate nothing per call once the Data exists: counted by interposing the
+// C library's allocator (support/allocation_count.hpp).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
-#include <cstdlib>
-
+#include "support/allocation_count.hpp"
 #include "support/robots.hpp"
 #include "torq/algorithms/center_of_mass.hpp"
 #include "torq/algorithms/energy.hpp"
@@ -17,28 +13,6 @@
 #include "torq/algorithms/jacobian.hpp"
 #include "torq/algorithms/mass_matrix.hpp"
 #include "torq/algorithms/second_order_derivatives.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// glibc's own entry points, which the definitions below forward to.
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
-extern "C" void* __libc_realloc(void* p, std::size_t size);
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  ++g_allocations;
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
-  ++g_allocations;
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* p, std::size_t size) noexcept {
-  ++g_allocations;
-  return __libc_realloc(p, size);
-}
 
 namespace torq {
 namespace {
@@ -54,7 +28,7 @@ TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
     const VectorX<double> lambda = VectorX<double>::Ones(3);
     Matrix6X<double> J(6, model.nv);
 
-    const long before = g_allocations.load();
+    const long before = test::allocation_count();
     forward_kinematics(model, data, s.q);
     update_frame_placements(model, data);
     compute_joint_jacobians(model, data, s.q);
@@ -71,7 +45,7 @@ TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
     potential_energy(model, data, s.q);
     inverse_dynamics_derivatives(model, data, s.q, s.v, s.a, contacts, lambda);
     forward_dynamics_derivatives(model, data, s.q, s.v, s.tau, contacts, lambda);
-    EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
+    EXPECT_EQ(test::allocation_count() - before, 0) << robot.name;
   }
 }
 
@@ -107,10 +81,10 @@ TEST(Allocation, GradientAndHessiansDoNotAllocatePerCall) {
     };
     every_hessian();
 
-    const long before = g_allocations.load();
+    const long before = test::allocation_count();
     inverse_dynamics_gradient(model, data, s.q, s.v, s.a, contacts, lambda, s.v, gradient);
     every_hessian();
-    EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
+    EXPECT_EQ(test::allocation_count() - before, 0) << robot.name;
   }
 }
 

@@ -8,40 +8,76 @@
 
 namespace torq {
 
+/// out += scale G(q) v, in place (out: nq).
+template <typename S, typename Derived>
+void add_configuration_rate(const Model<S>& model, const ConstVectorRef<S>& q,
+                            const ConstVectorRef<S>& v, const S& scale,
+                            const Eigen::MatrixBase<Derived>& out_) {
+  auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);
+  check_size(q.size(), model.nq, "q");
+  check_size(v.size(), model.nv, "v");
+  check_size(out.size(), model.nq, "configuration rate");
+  if (!model.floating_base) {
+    out += scale * v;  // G = I
+    return;
+  }
+  // The floating base comes first: r, psi, then the joints; G = I but for E(psi).
+  const int joints = model.nq - 6;
+  out.template head<3>() += scale * v.template head<3>();
+  out.template segment<3>(3) +=
+      scale * (mrp_rate_matrix<S>(q.template segment<3>(3)) * v.template segment<3>(3));
+  out.tail(joints) += scale * v.tail(joints);
+}
+
 /// qdot = G(q) v.
 template <typename S>
 VectorX<S> configuration_rate(const Model<S>& model, const ConstVectorRef<S>& q,
                               const ConstVectorRef<S>& v) {
-  check_size(q.size(), model.nq, "q");
-  check_size(v.size(), model.nv, "v");
-  VectorX<S> qdot = v;
-  if (model.floating_base)
-    qdot.template segment<3>(3) =
-        mrp_rate_matrix<S>(q.template segment<3>(3)) * v.template segment<3>(3);
+  VectorX<S> qdot = VectorX<S>::Zero(model.nq);
+  add_configuration_rate(model, q, v, S(1), qdot);
   return qdot;
+}
+
+/// Writes G(q) (nq x nv) into out.
+template <typename S, typename Derived>
+void configuration_rate_matrix_into(const Model<S>& model, const ConstVectorRef<S>& q,
+                                    const Eigen::MatrixBase<Derived>& out_) {
+  auto& G = const_cast<Eigen::MatrixBase<Derived>&>(out_);
+  check_size(q.size(), model.nq, "q");
+  G.setIdentity();
+  if (model.floating_base)
+    G.template block<3, 3>(3, 3) = mrp_rate_matrix<S>(q.template segment<3>(3));
 }
 
 /// G(q), nq x nv.
 template <typename S>
 MatrixX<S> configuration_rate_matrix(const Model<S>& model, const ConstVectorRef<S>& q) {
-  check_size(q.size(), model.nq, "q");
-  MatrixX<S> G = MatrixX<S>::Identity(model.nq, model.nv);
-  if (model.floating_base)
-    G.template block<3, 3>(3, 3) = mrp_rate_matrix<S>(q.template segment<3>(3));
+  MatrixX<S> G(model.nq, model.nv);
+  configuration_rate_matrix_into(model, q, G);
   return G;
 }
 
-/// d(G(q) v)/dq (nq x nq): nonzero only in the MRP block, d(E(psi) w)/dpsi
+/// Writes d(G(q) v)/dq (nq x nq) into out: nonzero only in the MRP block, d(E(psi) w)/dpsi
 /// (mrp_rate_derivative). d(G(q) v)/dv = G(q).
-template <typename S>
-MatrixX<S> configuration_rate_derivative(const Model<S>& model, const ConstVectorRef<S>& q,
-                                         const ConstVectorRef<S>& v) {
+template <typename S, typename Derived>
+void configuration_rate_derivative_into(const Model<S>& model, const ConstVectorRef<S>& q,
+                                        const ConstVectorRef<S>& v,
+                                        const Eigen::MatrixBase<Derived>& out_) {
+  auto& D = const_cast<Eigen::MatrixBase<Derived>&>(out_);
   check_size(q.size(), model.nq, "q");
   check_size(v.size(), model.nv, "v");
-  MatrixX<S> D = MatrixX<S>::Zero(model.nq, model.nq);
+  D.setZero();
   if (model.floating_base)
     D.template block<3, 3>(3, 3) =
         mrp_rate_derivative<S>(q.template segment<3>(3), v.template segment<3>(3));
+}
+
+/// d(G(q) v)/dq (nq x nq).
+template <typename S>
+MatrixX<S> configuration_rate_derivative(const Model<S>& model, const ConstVectorRef<S>& q,
+                                         const ConstVectorRef<S>& v) {
+  MatrixX<S> D(model.nq, model.nq);
+  configuration_rate_derivative_into(model, q, v, D);
   return D;
 }
 
@@ -49,16 +85,30 @@ MatrixX<S> configuration_rate_derivative(const Model<S>& model, const ConstVecto
 template <typename S>
 VectorX<S> integrate(const Model<S>& model, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v,
                      const S& h) {
-  return q + h * configuration_rate(model, q, v);
+  VectorX<S> next = q;
+  add_configuration_rate(model, q, v, h, next);
+  return next;
+}
+
+/// Writes the generalized forces of actuated joint torques, S^T tau (zeros on the floating
+/// base), into out (nv).
+template <typename S, typename Derived>
+void generalized_force_from_actuation_into(const Model<S>& model,
+                                           const ConstVectorRef<S>& tau_actuated,
+                                           const Eigen::MatrixBase<Derived>& out_) {
+  auto& tau = const_cast<Eigen::MatrixBase<Derived>&>(out_);
+  check_size(tau_actuated.size(), model.num_actuated(), "tau (actuated joints)");
+  check_size(tau.size(), model.nv, "generalized forces");
+  tau.setZero();
+  tau.tail(model.num_actuated()) = tau_actuated;
 }
 
 /// Generalized forces from actuated joint torques: S^T tau (zeros on the floating base).
 template <typename S>
 VectorX<S> generalized_force_from_actuation(const Model<S>& model,
                                             const ConstVectorRef<S>& tau_actuated) {
-  check_size(tau_actuated.size(), model.num_actuated(), "tau (actuated joints)");
-  VectorX<S> tau = VectorX<S>::Zero(model.nv);
-  tau.tail(model.num_actuated()) = tau_actuated;
+  VectorX<S> tau(model.nv);
+  generalized_force_from_actuation_into(model, tau_actuated, tau);
   return tau;
 }
 

@@ -29,6 +29,9 @@ struct TranscriptionContext {
   // Work space of add_hessian: the local Hessian matrices (LocalHessian), and the dynamics
   // Hessian with its columns mapped to the local variables. Taken through work_block.
   MatrixX<double> local_hessian, mapped_columns;
+  // Work space of evaluate: G-shaped nq x nq matrices (write_configuration_map) and the
+  // derivative of the configuration update. Taken through work_block.
+  MatrixX<double> configuration_map, configuration_derivative;
 
   /// The top-left rows x cols block of `work`, which grows to the largest block asked for
   /// and never shrinks, so blocks of different sizes share one allocation.
