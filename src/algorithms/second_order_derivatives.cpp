@@ -59,7 +59,7 @@ struct SecondOrderDerivatives::Impl {
         frame_derivative(3, m.nq),
         frame_gradient(m.nq) {
     seeded.reserve(m.nq);
-    color_coordinates();
+    colour_coordinates();
   }
   const Model<double>& model;
   Data<double> data;
@@ -86,7 +86,7 @@ struct SecondOrderDerivatives::Impl {
                                      const ConstVectorRef<double>& mu, MatrixX<double>& H);
 
   // Colours of the coordinates of q for the inverse-dynamics Hessian (see
-  // color_coordinates): colour[i] (-1 for the base position, never seeded), their number,
+  // colour_coordinates): colour[i] (-1 for the base position, never seeded), their number,
   // and owner[c * nb + b], the coordinate of colour c that is an ancestor of body b or on b
   // itself (-1 if none).
   std::vector<int> colour, owner;
@@ -106,7 +106,7 @@ struct SecondOrderDerivatives::Impl {
   /// The base position is not coloured: inverse dynamics is unchanged by a translation of the
   /// whole robot (uniform gravity; point forces keep their world direction and move with
   /// their points), so its columns are zero.
-  void color_coordinates() {
+  void colour_coordinates() {
     const int nb = model.num_bodies();
     colour.assign(model.nq, -1);
     std::vector<int> depth(nb, 0);  // coloured coordinates above the first one of body b
@@ -207,7 +207,7 @@ void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
     const ConstVectorRef<double>& a, ContactList contacts, const ConstVectorRef<double>& lambda,
     const ConstVectorRef<double>& mu, MatrixX<double>& H) {
   // Forward mode over the O(n) gradient of mu^T ID (inverse_dynamics_gradient.hpp), one
-  // direction per colour of coordinates of q (color_coordinates): each pass gives columns of
+  // direction per colour of coordinates of q (colour_coordinates): each pass gives columns of
   // the Hessian, rows over (q, v, a, lambda), for the rows at or below each seeded
   // coordinate. Of the rows of strict ancestors, the q rows follow by symmetry and the v and
   // a rows from the derivatives of the subtree sums X_b = sum I_k Psi_k and Y_b = sum B_k^T
@@ -241,7 +241,8 @@ void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
       if (colour[i] >= first && colour[i] < first + count) im.q[i].grad[colour[i] - first] = 1.0;
     inverse_dynamics_gradient(im.dual_model, im.dual_data, im.q, im.v, im.a, contacts, im.lambda,
                               im.mu, im.gradient);
-    // Rows at or below the seeded coordinate of each colour.
+    // Rows at or below the seeded coordinate of each colour. The q, v and a rows of a joint
+    // share its index (nq = nv, q and v laid out joint by joint), so dof_body serves all three.
     for (int k = 0; k < count; ++k) {
       const int* owner_of = &owner[static_cast<std::size_t>(first + k) * nb];
       for (int i = 0; i < nv; ++i) {
