@@ -95,21 +95,16 @@ void ForwardDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<Vector
   const int nq = model.nq, nv = model.nv;
   const double h = context_.time_step;
   integrate_velocity(x, jacobian != nullptr);
-  values.head(nq) = q_value_;
-  add_configuration_rate(model, q_value_, next_velocity_, h, values.head(nq));
+  integrate_into(model, q_value_, next_velocity_, h, values.head(nq));
   values.head(nq) -= segment(x, next_q_);
   values.tail(nv) = next_velocity_ - segment(x, next_v_);
   if (!jacobian) return;
 
-  // dq*/d(.) = h G(q_k) dv*/d(.), plus I + h d(G(q) v*)/dq at fixed v* for q_k. G is the
-  // identity but for the MRP block E(psi) of a floating base (its rows 3..5).
+  // dq*/d(.) = h G(q_k) dv*/d(.), plus I + h d(G(q) v*)/dq at fixed v* for q_k.
   const MatrixX<double>& D = next_velocity_derivative_;
   auto configuration_derivative =
       TranscriptionContext::work_block(context_.configuration_derivative, nq, D.cols());
-  configuration_derivative = h * D;
-  if (model.floating_base)
-    configuration_derivative.middleRows<3>(3).noalias() =
-        (h * mrp_rate_matrix<double>(q_value_.segment<3>(3))) * D.middleRows<3>(3);
+  configuration_rate_matrix_product(model, q_value_, h, D, configuration_derivative);
   auto rate_derivative = TranscriptionContext::work_block(context_.configuration_map, nq, nq);
   configuration_rate_derivative_into(model, q_value_, next_velocity_, rate_derivative);
   auto by_q = configuration_derivative.middleCols(hessian_.offset(kQ), nq);
@@ -136,13 +131,9 @@ void ForwardDynamicsDefect::add_hessian(const VectorX<double>& x,
 
   // mu_q^T q* + mu_v^T v* = mu_q^T q_k + h mu_q^T G(q_k) v* + mu_v^T v*. Through v*, FD
   // enters with the weights h mu_v + h^2 G^T mu_q; G(q_k) v* adds h d2(mu_q^T G(q) w)/dq2 and
-  // the cross terms h d2(mu_q^T G(q) w)/dq dw dv*/d(.). G is the identity but for the MRP
-  // block E(psi) of a floating base (nq = nv).
-  fd_weights_ = h * mu_v + h * h * mu_q;
-  if (model.floating_base)
-    fd_weights_.segment<3>(3) =
-        h * mu_v.segment<3>(3) +
-        h * h * mrp_rate_matrix<double>(q_value_.segment<3>(3)).transpose() * mu_q.segment<3>(3);
+  // the cross terms h d2(mu_q^T G(q) w)/dq dw dv*/d(.).
+  fd_weights_ = h * mu_v;
+  add_configuration_rate_transpose_product(model, q_value_, h * h, mu_q, fd_weights_);
   const MatrixX<double>& fd_hessian = context_.second_order.forward_dynamics_hessian(
       q_value_, v_value_, generalized_force_, context_.contacts, lambda_value_, fd_weights_);
 

@@ -80,8 +80,7 @@ void InverseDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<Vector
   else
     inverse_dynamics(model, data, q_value_, v_value_, acceleration_, context_.contacts,
                      lambda_value_);
-  values.head(nq) = q_value_;
-  add_configuration_rate(model, q_value_, next_v_value_, h, values.head(nq));
+  integrate_into(model, q_value_, next_v_value_, h, values.head(nq));
   values.head(nq) -= segment(x, next_q_);
   values.tail(nv) = data.tau;
   values.tail(model.num_actuated()) -= segment(x, tau_);

@@ -81,12 +81,56 @@ MatrixX<S> configuration_rate_derivative(const Model<S>& model, const ConstVecto
   return D;
 }
 
+/// out = scale G(q) in, for any number of columns of `in` (nv rows; out: nq rows), without
+/// forming G: it is the identity but for the MRP block E(psi) of a floating base.
+template <typename S, typename DerivedIn, typename DerivedOut>
+void configuration_rate_matrix_product(const Model<S>& model, const ConstVectorRef<S>& q,
+                                       const S& scale, const Eigen::MatrixBase<DerivedIn>& in,
+                                       const Eigen::MatrixBase<DerivedOut>& out_) {
+  auto& out = const_cast<Eigen::MatrixBase<DerivedOut>&>(out_);
+  check_size(q.size(), model.nq, "q");
+  check_size(in.rows(), model.nv, "configuration rate product rows");
+  out = scale * in;
+  if (model.floating_base)
+    out.template middleRows<3>(3).noalias() =
+        (scale * mrp_rate_matrix<S>(q.template segment<3>(3))) * in.template middleRows<3>(3);
+}
+
+/// out += scale G(q)^T mu, in place (mu: nq, out: nv), without forming G.
+template <typename S, typename Derived>
+void add_configuration_rate_transpose_product(const Model<S>& model, const ConstVectorRef<S>& q,
+                                              const S& scale, const ConstVectorRef<S>& mu,
+                                              const Eigen::MatrixBase<Derived>& out_) {
+  auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);
+  check_size(q.size(), model.nq, "q");
+  check_size(mu.size(), model.nq, "configuration rate weights");
+  check_size(out.size(), model.nv, "configuration rate transpose product");
+  if (!model.floating_base) {
+    out += scale * mu;  // G = I
+    return;
+  }
+  const int joints = model.nq - 6;
+  out.template head<3>() += scale * mu.template head<3>();
+  out.template segment<3>(3) +=
+      scale * mrp_rate_matrix<S>(q.template segment<3>(3)).transpose() * mu.template segment<3>(3);
+  out.tail(joints) += scale * mu.tail(joints);
+}
+
+/// out = q + h G(q) v, the semi-implicit Euler position update, in place (out: nq).
+template <typename S, typename Derived>
+void integrate_into(const Model<S>& model, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v,
+                    const S& h, const Eigen::MatrixBase<Derived>& out_) {
+  auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);
+  out = q;
+  add_configuration_rate(model, q, v, h, out);
+}
+
 /// q + h G(q) v.
 template <typename S>
 VectorX<S> integrate(const Model<S>& model, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v,
                      const S& h) {
-  VectorX<S> next = q;
-  add_configuration_rate(model, q, v, h, next);
+  VectorX<S> next(model.nq);
+  integrate_into(model, q, v, h, next);
   return next;
 }
 
