@@ -154,6 +154,25 @@ struct SecondOrderDerivatives::Impl {
     std::reverse(seeded.begin(), seeded.end());
   }
 
+  /// Writes the Hessian of mu^T f(q) into H, for a function f of a frame's placement whose
+  /// 3 x nq derivative `derivative(model, data, q, J6, out)` writes (frame_derivatives.hpp):
+  /// dual numbers over that derivative, seeding the frame's supporting joints only.
+  template <typename FrameDerivative>
+  void frame_hessian_into(const ConstVectorRef<double>& q_value, int frame,
+                          const Vector3<double>& mu, MatrixX<double>& H,
+                          const FrameDerivative& derivative) {
+    H.setZero(q_value.size(), q_value.size());
+    const Vector3<D> weights = mu.cast<D>();
+    const int body = frame_body(dual_model, frame);
+    seed_supporting(body);
+    for_each_chunk(q_value, [&](int count, int first) {
+      compute_supporting_joint_jacobians(dual_model, dual_data, q, body);
+      derivative(dual_model, dual_data, q, frame_jacobian, frame_derivative);
+      frame_gradient.noalias() = frame_derivative.transpose() * weights;
+      scatter(frame_gradient, seeded, first, count, 0, H);
+    });
+  }
+
   /// Runs `pass(count, first)` for each chunk of the seeded coordinates, with this->q equal to
   /// q_value and a unit derivative along direction k for coordinate seeded[first + k].
   template <typename Pass>
@@ -344,40 +363,24 @@ const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
 
 const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(
     const ConstVectorRef<double>& q, int frame, const Vector3<double>& mu) {
-  const Model<D>& dual_model = impl_->dual_model;
-  frame_hessian_.setZero(q.size(), q.size());
-  const Vector3<D> mud = mu.cast<D>();
-  Matrix6X<D>& J6 = impl_->frame_jacobian;
-  Matrix3X<D>& dp_dq = impl_->frame_derivative;
-  const int body = frame_body(dual_model, frame);
-  impl_->seed_supporting(body);
-  impl_->for_each_chunk(q, [&](int count, int first) {
-    compute_supporting_joint_jacobians(dual_model, impl_->dual_data, impl_->q, body);
-    frame_position_derivative(dual_model, impl_->dual_data, impl_->q, frame, J6, dp_dq);
-    impl_->frame_gradient.noalias() = dp_dq.transpose() * mud;
-    scatter(impl_->frame_gradient, impl_->seeded, first, count, 0, frame_hessian_);
-  });
+  impl_->frame_hessian_into(q, frame, mu, frame_hessian_,
+                            [&](const Model<D>& model, Data<D>& data, const VectorX<D>& q_dual,
+                                Matrix6X<D>& J6, Matrix3X<D>& derivative) {
+                              frame_position_derivative(model, data, q_dual, frame, J6, derivative);
+                            });
   return frame_hessian_;
 }
 
 const MatrixX<double>& SecondOrderDerivatives::frame_orientation_error_hessian(
     const ConstVectorRef<double>& q, int frame, const Matrix3<double>& reference_rotation,
     const Vector3<double>& mu) {
-  const Model<D>& dual_model = impl_->dual_model;
-  frame_hessian_.setZero(q.size(), q.size());
-  const Vector3<D> mud = mu.cast<D>();
   const Matrix3<D> reference = reference_rotation.cast<D>();
-  Matrix6X<D>& J6 = impl_->frame_jacobian;
-  Matrix3X<D>& de_dq = impl_->frame_derivative;
-  const int body = frame_body(dual_model, frame);
-  impl_->seed_supporting(body);
-  impl_->for_each_chunk(q, [&](int count, int first) {
-    compute_supporting_joint_jacobians(dual_model, impl_->dual_data, impl_->q, body);
-    frame_orientation_error_derivative(dual_model, impl_->dual_data, impl_->q, frame, reference, J6,
-                                       de_dq);
-    impl_->frame_gradient.noalias() = de_dq.transpose() * mud;
-    scatter(impl_->frame_gradient, impl_->seeded, first, count, 0, frame_hessian_);
-  });
+  impl_->frame_hessian_into(q, frame, mu, frame_hessian_,
+                            [&](const Model<D>& model, Data<D>& data, const VectorX<D>& q_dual,
+                                Matrix6X<D>& J6, Matrix3X<D>& derivative) {
+                              frame_orientation_error_derivative(model, data, q_dual, frame,
+                                                                 reference, J6, derivative);
+                            });
   return frame_hessian_;
 }
 
