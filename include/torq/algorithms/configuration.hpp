@@ -8,25 +8,38 @@
 
 namespace torq {
 
+namespace detail {
+/// out += scale G(q) x, or scale G(q)^T x: G is the identity but for the MRP block E(psi) of
+/// a floating base, whose coordinates come first (r, psi, then the joints; nq = nv).
+template <typename S, typename Derived>
+void add_configuration_rate_matrix_product(const Model<S>& model, const ConstVectorRef<S>& q,
+                                           const S& scale, const ConstVectorRef<S>& x,
+                                           bool transposed, Eigen::MatrixBase<Derived>& out) {
+  check_size(q.size(), model.nq, "q");
+  check_size(x.size(), model.nv, "configuration rate product argument");
+  check_size(out.size(), model.nq, "configuration rate product");
+  if (!model.floating_base) {
+    out += scale * x;  // G = I
+    return;
+  }
+  const int joints = model.nq - 6;
+  const Matrix3<S> E = mrp_rate_matrix<S>(q.template segment<3>(3));
+  out.template head<3>() += scale * x.template head<3>();
+  if (transposed)
+    out.template segment<3>(3) += scale * (E.transpose() * x.template segment<3>(3));
+  else
+    out.template segment<3>(3) += scale * (E * x.template segment<3>(3));
+  out.tail(joints) += scale * x.tail(joints);
+}
+}  // namespace detail
+
 /// out += scale G(q) v, in place (out: nq).
 template <typename S, typename Derived>
 void add_configuration_rate(const Model<S>& model, const ConstVectorRef<S>& q,
                             const ConstVectorRef<S>& v, const S& scale,
-                            const Eigen::MatrixBase<Derived>& out_) {
-  auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);
-  check_size(q.size(), model.nq, "q");
-  check_size(v.size(), model.nv, "v");
-  check_size(out.size(), model.nq, "configuration rate");
-  if (!model.floating_base) {
-    out += scale * v;  // G = I
-    return;
-  }
-  // The floating base comes first: r, psi, then the joints; G = I but for E(psi).
-  const int joints = model.nq - 6;
-  out.template head<3>() += scale * v.template head<3>();
-  out.template segment<3>(3) +=
-      scale * (mrp_rate_matrix<S>(q.template segment<3>(3)) * v.template segment<3>(3));
-  out.tail(joints) += scale * v.tail(joints);
+                            const Eigen::MatrixBase<Derived>& out) {
+  detail::add_configuration_rate_matrix_product(model, q, scale, v, false,
+                                                const_cast<Eigen::MatrixBase<Derived>&>(out));
 }
 
 /// qdot = G(q) v.
@@ -100,20 +113,9 @@ void configuration_rate_matrix_product(const Model<S>& model, const ConstVectorR
 template <typename S, typename Derived>
 void add_configuration_rate_transpose_product(const Model<S>& model, const ConstVectorRef<S>& q,
                                               const S& scale, const ConstVectorRef<S>& mu,
-                                              const Eigen::MatrixBase<Derived>& out_) {
-  auto& out = const_cast<Eigen::MatrixBase<Derived>&>(out_);
-  check_size(q.size(), model.nq, "q");
-  check_size(mu.size(), model.nq, "configuration rate weights");
-  check_size(out.size(), model.nv, "configuration rate transpose product");
-  if (!model.floating_base) {
-    out += scale * mu;  // G = I
-    return;
-  }
-  const int joints = model.nq - 6;
-  out.template head<3>() += scale * mu.template head<3>();
-  out.template segment<3>(3) +=
-      scale * mrp_rate_matrix<S>(q.template segment<3>(3)).transpose() * mu.template segment<3>(3);
-  out.tail(joints) += scale * mu.tail(joints);
+                                              const Eigen::MatrixBase<Derived>& out) {
+  detail::add_configuration_rate_matrix_product(model, q, scale, mu, true,
+                                                const_cast<Eigen::MatrixBase<Derived>&>(out));
 }
 
 /// out = q + h G(q) v, the semi-implicit Euler position update, in place (out: nq).
