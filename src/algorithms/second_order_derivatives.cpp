@@ -91,9 +91,9 @@ struct SecondOrderDerivatives::Impl {
   // itself (-1 if none).
   std::vector<int> colour, owner;
   int colours = 0;
-  // World motion column S_i and the offset c_i of a unit v_i in the acceleration
-  // (inverse_dynamics_gradient.hpp), per velocity coordinate, 6 x nv.
-  Matrix6X<double> world_column, acceleration_offset;
+  // The offset c_i of a unit v_i in the acceleration (inverse_dynamics_gradient.hpp), per
+  // velocity coordinate, 6 x nv.
+  Matrix6X<double> acceleration_offset;
 
   /// Colours the coordinates of q by their depth: the number of coordinates above them on the
   /// path to the root. Two coordinates of one colour are then never ancestor and descendant,
@@ -134,9 +134,10 @@ struct SecondOrderDerivatives::Impl {
     }
   }
 
-  /// world_column and acceleration_offset at the state of the last double evaluation of
-  /// inverse_dynamics_gradient (data.oMi, data.ov), as that routine forms them.
-  void compute_world_columns(const ConstVectorRef<double>& v);
+  /// acceleration_offset at the state of the last double evaluation of
+  /// inverse_dynamics_gradient (data.ov), as that routine forms it, from the world motion
+  /// columns in data.joint_jacobian_world.
+  void compute_acceleration_offsets(const ConstVectorRef<double>& v);
 
   // The coordinates of q seeded by a Hessian: the ones its function can depend on through
   // anything but a linear term (its nonzero columns over q). Capacity nq, kept.
@@ -191,31 +192,23 @@ SecondOrderDerivatives::SecondOrderDerivatives(const Model<double>& model)
     : impl_(std::make_unique<Impl>(model)) {}
 SecondOrderDerivatives::~SecondOrderDerivatives() = default;
 
-void SecondOrderDerivatives::Impl::compute_world_columns(const ConstVectorRef<double>& v) {
+void SecondOrderDerivatives::Impl::compute_acceleration_offsets(const ConstVectorRef<double>& v) {
   const int nb = model.num_bodies();
-  world_column.resize(6, model.nv);
+  const Matrix6X<double>& S = data.joint_jacobian_world;
   acceleration_offset.resize(6, model.nv);
   for (int k = 1; k < nb; ++k) {
-    const SE3<double>& oMi = data.oMi[k];
     const int iv = model.idx_v[k];
     if (model.joint_types[k] == JointType::FloatingBaseMRP) {
       const Motion<double> vp(v.segment<3>(iv), Vector3<double>::Zero());
-      for (int t = 0; t < 3; ++t) {
-        world_column.col(iv + t) << Vector3<double>::Unit(t), Vector3<double>::Zero();
-        acceleration_offset.col(iv + t).setZero();
-      }
-      for (int r = 0; r < 3; ++r) {
-        const Vector3<double> axis = oMi.rotation.col(r);
-        const Motion<double> Sj(oMi.translation.cross(axis), axis);
-        world_column.col(iv + 3 + r) = Sj.vector();
-        acceleration_offset.col(iv + 3 + r) = (-Sj.cross(vp) - Sj.cross(data.ov[k])).vector();
+      acceleration_offset.middleCols<3>(iv).setZero();
+      for (int j = iv + 3; j < iv + 6; ++j) {
+        const Motion<double> Sj = Motion<double>::FromVector(S.col(j));
+        acceleration_offset.col(j) = (-Sj.cross(vp) - Sj.cross(data.ov[k])).vector();
       }
     } else {
       const int p = model.parents[k];
-      const Motion<double> Sj =
-          oMi.act(one_dof_motion_subspace(model.joint_types[k], model.joint_axes[k]));
+      const Motion<double> Sj = Motion<double>::FromVector(S.col(iv));
       const Motion<double> vp = p > 0 ? data.ov[p] : Motion<double>::Zero();
-      world_column.col(iv) = Sj.vector();
       acceleration_offset.col(iv) = (Sj.cross(vp) * -2.0).vector();
     }
   }
@@ -245,7 +238,10 @@ void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
   H.resize(nz, nz);
   im.gradient_value.resize(nz);
   inverse_dynamics_gradient(model, im.data, q, v, a, contacts, lambda, mu, im.gradient_value);
-  compute_world_columns(v);
+  // Also fills data.joint_jacobian_world, the columns S_i used below.
+  inverse_dynamics_velocity_hessian(model, im.data, H.block(nq, nq, nv, nv));
+  compute_acceleration_offsets(v);
+  const Matrix6X<double>& world_column = data.joint_jacobian_world;
   constant_into(v, im.v);
   constant_into(a, im.a);
   constant_into(lambda, im.lambda);
@@ -305,7 +301,6 @@ void SecondOrderDerivatives::Impl::inverse_dynamics_hessian_into(
   }
   H.block(0, nq, nq, nv) = H.block(nq, 0, nv, nq).transpose();
   H.block(nq + nv, nq, nv + nl, nv).setZero();
-  inverse_dynamics_velocity_hessian(model, im.data, H.block(nq, nq, nv, nv));
   mirror_linear_arguments(nq + nv, H);
 }
 

@@ -174,8 +174,9 @@ void inverse_dynamics_gradient(const Model<S>& model, Data<S>& data, const Const
 }
 
 /// Writes d2(mu^T ID)/dv2 (nv x nv) into H_vv. Call inverse_dynamics_gradient first, with
-/// the same data: this reads its per-body quantities (and uses data.oB and data.column_work
-/// as work space).
+/// the same data: this reads its per-body quantities, fills data.joint_jacobian_world at its
+/// configuration (compute_joint_jacobians), and uses data.oB and data.column_work as work
+/// space.
 ///
 /// The v-gradient above is linear in v, dphi/dv_j = Y_b . S_j + X_b . c_j with Y_b =
 /// sum_k B_k^T Psi_k, so its derivative is a constant of q: with v_k changing by S_i over the
@@ -203,25 +204,13 @@ void inverse_dynamics_velocity_hessian(const Model<S>& model, Data<S>& data,
     const Matrix6<S> P = data.oB[k];
     data.oB[k] = detail::force_cross_matrix_of_motion(data.weighted_inertia[k]) + P + P.transpose();
   }
-  auto& Sw = data.column_work[0];   // S_j, world
-  auto& LS = data.column_work[1];   // L_b S_j
-  auto& LTS = data.column_work[2];  // L_b^T S_j
-  auto& Q = data.column_work[3];    // S_j x* X_b
+  const auto& Sw = data.joint_jacobian_world;  // S_j, world
+  auto& LS = data.column_work[1];              // L_b S_j
+  auto& LTS = data.column_work[2];             // L_b^T S_j
+  auto& Q = data.column_work[3];               // S_j x* X_b
   for (int k = 1; k < nb; ++k) {
-    const SE3<S>& oMi = data.oMi[k];
     const int iv = model.idx_v[k];
-    if (model.joint_types[k] == JointType::FloatingBaseMRP) {
-      auto J = Sw.template middleCols<6>(iv);
-      J.setZero();
-      J.template topLeftCorner<3, 3>().setIdentity();
-      for (int r = 0; r < 3; ++r) {
-        const Vector3<S> axis = oMi.rotation.col(r);
-        J.col(3 + r) << oMi.translation.cross(axis), axis;
-      }
-    } else {
-      Sw.col(iv) =
-          oMi.act(one_dof_motion_subspace(model.joint_types[k], model.joint_axes[k])).vector();
-    }
+    detail::joint_jacobian_columns(model, data, k);
     for (int j = iv; j < iv + joint_nv(model.joint_types[k]); ++j) {
       LS.col(j).noalias() = data.oB[k] * Sw.col(j);
       LTS.col(j).noalias() = data.oB[k].transpose() * Sw.col(j);
