@@ -50,6 +50,7 @@ SOLVE_REPETITIONS ?= 3
 bench: deps
 	$(MAKE) build
 	$(BUILD_DIR)/bin/torq_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	$(BUILD_DIR)/bin/torq_kkt_bench
 	$(BUILD_DIR)/bin/torq_solve_bench --repetitions $(SOLVE_REPETITIONS)
 
 # Regenerates the bundled model files in models/ from the reference files in ../shared/robots.

@@ -1,7 +1,7 @@
 find_package(benchmark QUIET)
-# Google Benchmark micro-benchmarks: every *_bench.cpp but the full-solve benchmark.
+# Google Benchmark micro-benchmarks: every *_bench.cpp but the full-solve and KKT benchmarks.
 file(GLOB TORQ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
-list(FILTER TORQ_BENCH_SOURCES EXCLUDE REGEX "/solve_bench\\.cpp$")
+list(FILTER TORQ_BENCH_SOURCES EXCLUDE REGEX "/(solve|kkt)_bench\\.cpp$")
 if(benchmark_FOUND AND TORQ_BENCH_SOURCES)
   add_executable(torq_bench ${TORQ_BENCH_SOURCES})
   target_link_libraries(torq_bench PRIVATE torq benchmark::benchmark benchmark::benchmark_main)
@@ -20,3 +20,11 @@ add_executable(torq_solve_bench ${CMAKE_CURRENT_SOURCE_DIR}/solve_bench.cpp)
 target_link_libraries(torq_solve_bench PRIVATE torq_tasks)
 target_compile_definitions(torq_solve_bench PRIVATE TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                     TORQ_BUILD_FLAGS="${TORQ_BENCH_BUILD_FLAGS}")
+
+# torq's KKT solver against MUMPS on the matrices of real iterates (a plain program).
+find_library(TORQ_DMUMPS_SEQ dmumps_seq REQUIRED)
+add_executable(torq_kkt_bench ${CMAKE_CURRENT_SOURCE_DIR}/kkt_bench.cpp)
+target_include_directories(torq_kkt_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests /usr/include/mumps_seq)
+target_link_libraries(torq_kkt_bench PRIVATE torq_tasks ${TORQ_DMUMPS_SEQ})
+target_compile_definitions(torq_kkt_bench PRIVATE TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                  TORQ_BUILD_FLAGS="${TORQ_BENCH_BUILD_FLAGS}")

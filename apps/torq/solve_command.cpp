@@ -44,7 +44,8 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
   --scaling physical|gradient  scale the NLP by physical magnitudes (torques by their
                                limits, forces by the weight, then rows by their largest
                                derivative) or by Ipopt's gradient-based rule alone
-  --linear-solver NAME         one this Ipopt offers (here: mumps; HSL solvers when a
+  --linear-solver NAME         torq (torq's knot-structured KKT solver, in Ipopt) or
+                               one this Ipopt offers (here: mumps; HSL solvers when a
                                libhsl is installed)
   --print-level N              Ipopt's own console output, 0..12 (default 0)
   --ipopt-option NAME=VALUE    any other Ipopt option; repeatable (VALUE typed as an

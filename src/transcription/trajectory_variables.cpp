@@ -1,5 +1,6 @@
 #include "torq/transcription/trajectory_variables.hpp"
 
+#include <algorithm>
 #include <cassert>
 
 #include "torq/algorithms/check.hpp"
@@ -39,6 +40,11 @@ VariableBlock TrajectoryVariables::torque(int knot) const {
 VariableBlock TrajectoryVariables::contact_force(int knot) const {
   assert(knot < num_knots_ - 1);
   return {knot_offset(knot) + nq_ + nv_ + num_actuated_, contact_dimension_};
+}
+
+int TrajectoryVariables::knot_of(int column) const {
+  assert(column >= 0 && column < size_);
+  return std::min(column / knot_stride_, num_knots_ - 1);
 }
 
 Trajectory TrajectoryVariables::unpack(const VectorX<double>& x) const {

@@ -136,6 +136,7 @@ Transcription::Transcription(const Model<double>& model, const TrajectoryProblem
       add(std::make_unique<EffortCost>(variables().torque(k), variables().contact_force(k), k,
                                        problem.num_knots));
   build_sparsity();
+  build_knot_layout();
   x_ = initial_guess(VectorX<double>::Zero(model.nq));
   gradient_.setZero(num_variables());
   constraint_values_.setZero(num_constraints_);
@@ -334,6 +335,35 @@ void Transcription::build_sparsity() {
     index_entries(placed.hessian, placed.hessian_value_index);
   }
   hessian_values_.setZero(static_cast<int>(hessian_rows_.size()));
+}
+
+void Transcription::build_knot_layout() {
+  const TrajectoryVariables& vars = variables();
+  knot_layout_.num_knots = vars.num_knots();
+  knot_layout_.variable_knot.resize(num_variables());
+  knot_layout_.variable_fixed.resize(num_variables());
+  for (int j = 0; j < num_variables(); ++j) {
+    knot_layout_.variable_knot[j] = vars.knot_of(j);
+    knot_layout_.variable_fixed[j] = variable_lower_[j] == variable_upper_[j];
+  }
+  // Each row's earliest and latest knot, from its Jacobian entries.
+  std::vector<int> first(num_constraints_, vars.num_knots()), last(num_constraints_, -1);
+  for (std::size_t e = 0; e < jacobian_rows_.size(); ++e) {
+    const int row = jacobian_rows_[e], knot = vars.knot_of(jacobian_columns_[e]);
+    first[row] = std::min(first[row], knot);
+    last[row] = std::max(last[row], knot);
+  }
+  knot_layout_.row_knot.resize(num_constraints_);
+  knot_layout_.row_couples_next_knot.resize(num_constraints_);
+  for (int row = 0; row < num_constraints_; ++row) {
+    detail::require(last[row] >= 0 && last[row] - first[row] <= 1,
+                    "a constraint row depends on no variable or on knots that are not adjacent");
+    knot_layout_.row_knot[row] = first[row];
+    knot_layout_.row_couples_next_knot[row] = last[row] > first[row];
+  }
+  for (std::size_t e = 0; e < hessian_rows_.size(); ++e)
+    detail::require(std::abs(vars.knot_of(hessian_rows_[e]) - vars.knot_of(hessian_columns_[e])) <= 1,
+                    "a Hessian entry couples knots that are not adjacent");
 }
 
 VectorX<double> Transcription::initial_guess(const VectorX<double>& configuration) const {

@@ -78,6 +78,10 @@ struct SolveResult {
   double constraint_violation = 0;
   VectorX<double> x;  // the final point
   std::vector<IterationRecord> log;
+  /// Factorizations of the KKT matrix and their total wall time, when the solver counts them
+  /// (torq's own linear solver does; Ipopt's MUMPS does not report them here).
+  std::optional<int> factorizations;
+  double factorization_time_s = 0;
   /// Errors the solver's derivative checker reported, when it ran.
   std::optional<int> derivative_check_errors;
   std::string derivative_check_report;

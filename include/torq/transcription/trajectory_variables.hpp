@@ -29,6 +29,9 @@ class TrajectoryVariables {
   /// Stacked contact forces at knot < num_knots() - 1 (empty without contacts).
   VariableBlock contact_force(int knot) const;
 
+  /// The knot whose variables include column `column` of x.
+  int knot_of(int column) const;
+
   Trajectory unpack(const VectorX<double>& x) const;
   VectorX<double> pack(const Trajectory& trajectory) const;
 

@@ -13,6 +13,7 @@
 
 #include "torq/transcription/constraint_block.hpp"
 #include "torq/transcription/cost_block.hpp"
+#include "torq/transcription/knot_layout.hpp"
 #include "torq/transcription/trajectory_problem.hpp"
 #include "torq/transcription/transcription_context.hpp"
 
@@ -56,6 +57,9 @@ class Transcription {
   };
   std::vector<BlockRows> constraint_blocks() const;
 
+  /// Which knot each variable and row belongs to, and which variables the bounds fix.
+  const KnotLayout& knot_layout() const { return knot_layout_; }
+
   // Sparsity: the entries (row, column) of the constraint Jacobian, and of the lower
   // triangle of the Hessian of the Lagrangian (row >= column, each entry once).
   const std::vector<int>& jacobian_rows() const { return jacobian_rows_; }
@@ -94,6 +98,7 @@ class Transcription {
   /// Throws InputError if a block over fixed variables only is violated.
   void check_constant_block(ConstraintBlock& block) const;
   void build_sparsity();
+  void build_knot_layout();
 
   DynamicsFormulation dynamics_;
   std::unique_ptr<TranscriptionContext> context_;
@@ -102,6 +107,7 @@ class Transcription {
   int num_constraints_ = 0;
   VectorX<double> variable_lower_, variable_upper_, constraint_lower_, constraint_upper_;
   std::vector<int> jacobian_rows_, jacobian_columns_, hessian_rows_, hessian_columns_;
+  KnotLayout knot_layout_;
 
   // The evaluation point and what has been computed there.
   VectorX<double> x_;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <regex>
 
 #if defined(__GLIBC__)
@@ -14,6 +15,7 @@
 #endif
 
 #include "capture_journal.hpp"
+#include "knot_linear_solver.hpp"
 #include "torq/algorithms/check.hpp"
 #include "torq/common/error.hpp"
 #include "torq/common/number_text.hpp"
@@ -85,7 +87,14 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
   setter.set("mu_strategy",
              std::string(options.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive"));
   if (options.mu_oracle) setter.set("mu_oracle", std::string(mu_oracle_name(*options.mu_oracle)));
-  setter.set("linear_solver", options.linear_solver);
+  if (options.linear_solver == kTorqLinearSolver) {
+    // torq's solver takes MA27's place (knot_linear_solver.hpp); MA27's companion scaling
+    // routine (MC19) is not there, and a knot-wise elimination needs none.
+    setter.set("linear_solver", std::string("ma27"));
+    setter.set("linear_system_scaling", std::string("none"));
+  } else {
+    setter.set("linear_solver", options.linear_solver);
+  }
   if (options.derivative_test != DerivativeTest::None)
     setter.set("derivative_test",
                std::string(options.derivative_test == DerivativeTest::FirstOrder ? "first-order"
@@ -207,6 +216,8 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
   Ipopt::SmartPtr<detail::TranscriptionNlp> nlp =
       new detail::TranscriptionNlp(transcription, initial_guess, result, options.on_iteration);
   const auto start = std::chrono::steady_clock::now();
+  std::optional<detail::KnotLinearSolverScope> knot_solver;
+  if (options.linear_solver == kTorqLinearSolver) knot_solver.emplace(transcription, options.on_kkt_factorization);
   const ApplicationReturnStatus status = application->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   result.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -215,6 +226,11 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
   result.status = meaning.status;
   result.message = meaning.message;
   const bool failed = status < 0 || status == Ipopt::Infeasible_Problem_Detected;
+  if (knot_solver) {
+    result.factorizations = knot_solver->factorizations();
+    result.factorization_time_s = knot_solver->factorization_seconds();
+    if (!knot_solver->error().empty()) result.message += "; " + knot_solver->error();
+  }
   if (failed && nlp->last_evaluation_failed()) {
     result.status = SolveStatus::EvaluationError;
     result.message += std::string("; last evaluation failed: ") + nlp->evaluation_error();

@@ -9,12 +9,22 @@
 #include <string_view>
 #include <vector>
 
+#include "torq/solvers/kkt/knot_kkt_solver.hpp"
 #include "torq/solvers/solve_result.hpp"
 #include "torq/transcription/transcription.hpp"
 
 namespace torq {
 
 enum class HessianApproximation { Exact, LimitedMemory };
+
+/// A KKT matrix as Ipopt hands it to torq's linear solver: its layout, pattern (0-based, as
+/// Ipopt gives it: either triangle, duplicates summed) and values.
+struct KktMatrixView {
+  const KktLayout& layout;
+  const std::vector<int>& rows;
+  const std::vector<int>& columns;
+  const double* values;
+};
 enum class MuStrategy { Monotone, Adaptive };
 enum class MuOracle { QualityFunction, Probing, Loqo };
 enum class DerivativeTest { None, FirstOrder, SecondOrder };
@@ -37,13 +47,20 @@ struct IpoptOptions {
   /// Called after every iteration with its record (for live progress); returning false
   /// stops the solve with the status user_stop.
   std::function<bool(const IterationRecord&)> on_iteration;
+  /// With the torq linear solver: called with every matrix it factorizes (for tests and
+  /// benchmarks that compare linear solvers on the matrices of real iterates).
+  std::function<void(const KktMatrixView&)> on_kkt_factorization;
   /// Any other Ipopt option, by name and type.
   std::map<std::string, std::string> string_options;
   std::map<std::string, int> integer_options;
   std::map<std::string, double> numeric_options;
 };
 
-/// The linear solvers this Ipopt build can use, found once per process by trying each on a
+/// The linear solver name that selects torq's knot-structured KKT solver
+/// (solvers/kkt/knot_kkt_solver.hpp), which the adapter offers to Ipopt in MA27's place.
+inline constexpr const char* kTorqLinearSolver = "torq";
+
+/// The linear solvers this Ipopt build can use, torq's among them, found once per process by trying each on a
 /// one-variable problem (HSL and Pardiso solvers are loaded at run time, if at all).
 const std::vector<std::string>& available_linear_solvers();
 

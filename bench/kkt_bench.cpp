@@ -1,0 +1,228 @@
+// torq's knot-structured KKT solver against MUMPS on the same matrices: the KKT matrices
+// Ipopt factorizes on real iterates of the reference tasks (at the paper's resolutions, both
+// formulations), and of the ANYmal jump at 51 to 801 knots (the cost per knot must stay
+// flat). Each matrix is factorized and solved by both, interleaved, repeated; the minimum
+// time of each is printed with the inertia both report and both relative residuals.
+//
+//   torq_kkt_bench [--repetitions N] [--task NAME]... [--iterations N] [--no-sweep]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support/mumps_factorization.hpp"
+#include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/solvers/kkt/knot_kkt_solver.hpp"
+#include "torq/tasks/task.hpp"
+
+#ifndef TORQ_SOURCE_DIR
+#error "TORQ_SOURCE_DIR must name the repository root"
+#endif
+#ifndef TORQ_BUILD_FLAGS
+#define TORQ_BUILD_FLAGS "unknown"
+#endif
+
+namespace torq {
+namespace {
+
+struct Settings {
+  int repetitions = 5;
+  int iterations = 8;  // Ipopt iterations whose matrices are captured
+  std::vector<std::string> tasks = {"iiwa_circle", "anymal_jump", "talos_jump"};
+  bool sweep = true;
+};
+
+struct Matrix {
+  KktLayout layout;
+  std::vector<int> rows, columns;
+  std::vector<double> values;
+};
+
+/// The matrices torq's solver factorizes in the first `iterations` iterations of a solve.
+std::vector<Matrix> capture(const Task& task, DynamicsFormulation dynamics, int iterations) {
+  TrajectoryProblem problem = task.problem;
+  problem.dynamics = dynamics;
+  Transcription transcription(task.model(), problem);
+  IpoptOptions options = task.solver;
+  options.linear_solver = kTorqLinearSolver;
+  options.max_iterations = iterations;
+  options.print_level = 0;
+  std::vector<Matrix> matrices;
+  // Keep the main systems only (the restoration phase's have another dimension).
+  options.on_kkt_factorization = [&](const KktMatrixView& view) {
+    if (matrices.empty() || view.layout.stage.size() == matrices.front().layout.stage.size())
+      matrices.push_back({view.layout, view.rows, view.columns,
+                          std::vector<double>(view.values, view.values + view.rows.size())});
+  };
+  solve_with_ipopt(transcription, transcription.initial_guess(task.nominal_configuration),
+                   options);
+  return matrices;
+}
+
+double relative_residual(const Matrix& m, const std::vector<double>& x,
+                         const std::vector<double>& b) {
+  std::vector<double> r = b;
+  for (std::size_t e = 0; e < m.rows.size(); ++e) {
+    const int i = m.rows[e], j = m.columns[e];
+    r[i] -= m.values[e] * x[j];
+    if (i != j) r[j] -= m.values[e] * x[i];
+  }
+  double largest = 0, scale = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    largest = std::max(largest, std::abs(r[i]));
+    scale = std::max(scale, std::abs(b[i]));
+  }
+  return largest / scale;
+}
+
+struct Timing {
+  double mumps_ms = 1e300, torq_ms = 1e300, torq_factor_ms = 1e300;
+  int mumps_negative = 0, torq_negative = 0;
+  bool torq_certified = false;
+  double mumps_residual = 0, torq_residual = 0;
+  long mumps_factor_entries = 0;
+};
+
+Timing time_matrix(const Matrix& m, int repetitions) {
+  const int n = static_cast<int>(m.layout.stage.size());
+  test::MumpsFactorization mumps(n, m.rows, m.columns);
+  KnotKktSolver torq(m.layout, m.rows, m.columns);
+  std::vector<double> b(n);
+  for (int i = 0; i < n; ++i) b[i] = std::sin(1.0 + i);  // a fixed, dense right-hand side
+  Timing t;
+  std::vector<double> x;
+  for (int r = 0; r < repetitions; ++r) {
+    auto start = std::chrono::steady_clock::now();
+    if (!std::getenv("TORQ_KKT_BENCH_ONLY_TORQ")) mumps.factorize(m.values.data());
+    x = b;
+    mumps.solve(x.data());
+    t.mumps_ms = std::min(
+        t.mumps_ms,
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    t.mumps_negative = mumps.negative_eigenvalues();
+    t.mumps_factor_entries = mumps.factor_entries();
+    t.mumps_residual = relative_residual(m, x, b);
+
+    start = std::chrono::steady_clock::now();
+    const KktFactorizationStatus status = torq.factorize(m.values.data());
+    t.torq_factor_ms = std::min(
+        t.torq_factor_ms,
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    x = b;
+    if (status != KktFactorizationStatus::Singular) torq.solve(x.data());
+    t.torq_ms = std::min(
+        t.torq_ms,
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    t.torq_certified = status == KktFactorizationStatus::Success;
+    t.torq_negative = t.torq_certified ? torq.num_dual() : torq.inertia().negative;
+    t.torq_residual = status != KktFactorizationStatus::Singular ? relative_residual(m, x, b) : -1;
+  }
+  return t;
+}
+
+std::string cpu_model() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+Task task_at_rate(const std::string& name, double rate) {
+  const std::string path = std::string(TORQ_SOURCE_DIR) + "/tasks/" + name + ".yaml";
+  if (rate <= 0) return load_task(path);
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  const std::string changed = std::regex_replace(
+      text.str(), std::regex("\\nrate: *[0-9.]+"), "\nrate: " + std::to_string(rate));
+  return parse_task(changed, path, std::string(TORQ_SOURCE_DIR) + "/tasks");
+}
+
+void run(const std::string& name, double rate, DynamicsFormulation dynamics,
+         const Settings& settings, bool all_matrices) {
+  const Task task = task_at_rate(name, rate);
+  const std::vector<Matrix> matrices = capture(task, dynamics, settings.iterations);
+  // The first matrix, and the last (a later iterate), unless all are asked for.
+  std::vector<std::size_t> chosen;
+  for (std::size_t i = 0; i < matrices.size(); ++i)
+    if (all_matrices || i == 0 || i + 1 == matrices.size()) chosen.push_back(i);
+  for (std::size_t i : chosen) {
+    const Matrix& m = matrices[i];
+    const Timing t = time_matrix(m, settings.repetitions);
+    const int knots = task.problem.num_knots;
+    std::printf(
+        "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %7.1f %8.1f %7d %7d%s %9.1e %9.1e %6.1f\n",
+        name.c_str(), dynamics_formulation_name(dynamics).data(), knots, i, m.layout.stage.size(),
+        t.mumps_ms, t.torq_factor_ms, t.torq_ms, t.mumps_ms / t.torq_ms, 1000 * t.torq_ms / knots,
+        t.mumps_negative, t.torq_negative, t.torq_certified ? " " : "*", t.mumps_residual,
+        t.torq_residual, t.mumps_factor_entries / 1e6);
+    std::fflush(stdout);
+  }
+}
+
+}  // namespace
+}  // namespace torq
+
+int main(int argc, char** argv) {
+  using namespace torq;
+  retain_freed_memory();
+  Settings settings;
+  std::vector<std::string> tasks;
+  for (int i = 1; i < argc; ++i) {
+    const std::string argument = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "torq_kkt_bench: " << argument << ": expected a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (argument == "--repetitions") {
+      settings.repetitions = std::max(1, std::atoi(value().c_str()));
+    } else if (argument == "--iterations") {
+      settings.iterations = std::max(1, std::atoi(value().c_str()));
+    } else if (argument == "--task") {
+      tasks.push_back(value());
+    } else if (argument == "--no-sweep") {
+      settings.sweep = false;
+    } else {
+      std::cerr << "usage: torq_kkt_bench [--repetitions N] [--iterations N] [--task NAME]... "
+                   "[--no-sweep]\n";
+      return argument == "--help" ? 0 : 2;
+    }
+  }
+  if (!tasks.empty()) settings.tasks = tasks;
+  std::printf("machine:  %s, %u logical CPU(s)\nflags:    %s\n", cpu_model().c_str(),
+              std::thread::hardware_concurrency(), TORQ_BUILD_FLAGS);
+  std::printf(
+      "times:    factorization + one solve, ms, minimum of %d interleaved repetitions; torq "
+      "includes its iterative refinement\n",
+      settings.repetitions);
+  std::printf("inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where a stage's "
+              "reduced Hessian is not positive definite)\n\n");
+  std::printf("%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s\n", "task",
+              "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio", "us/knot", "neg M", "neg T",
+              "res M", "res T", "fill M");
+  for (const std::string& name : settings.tasks)
+    for (DynamicsFormulation dynamics : {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})
+      run(name, 0, dynamics, settings, false);
+  if (settings.sweep) {
+    std::printf("\nANYmal jump, 2 s at 25 to 400 Hz (the first matrix of each solve)\n");
+    for (DynamicsFormulation dynamics : {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})
+      for (double rate : {25.0, 50.0, 100.0, 200.0, 400.0}) {
+        Settings one = settings;
+        one.iterations = 1;
+        run("anymal_jump", rate, dynamics, one, false);
+      }
+  }
+  std::printf("\nfill M: entries of MUMPS's factor, millions.\n");
+  return 0;
+}

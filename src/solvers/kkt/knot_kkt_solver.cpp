@@ -1,0 +1,884 @@
+#include "torq/solvers/kkt/knot_kkt_solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "householder_qr.hpp"
+
+namespace torq {
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// Rows whose block in the stage's controls has a norm below this fraction of the largest
+// column of the stage's rows are pure-state rows (in exact arithmetic they are zero there: a
+// contact placement depends on q only), and pure-state rows whose state block is as small are
+// dependent on the others. Iterative refinement absorbs what the cut leaves.
+constexpr double kRankTolerance = 1e-10;
+// A link block E whose triangular factor has a diagonal entry below this fraction of its
+// largest does not determine the next stage's state: the matrix is singular.
+constexpr double kLinkTolerance = 1e-13;
+
+std::string entry_text(int row, int column) {
+  return "entry (" + std::to_string(row) + ", " + std::to_string(column) + ")";
+}
+
+}  // namespace
+
+struct KnotKktSolver::Impl {
+  struct Stage {
+    // --- layout -----------------------------------------------------------------------
+    std::vector<int> primal;           // KKT indices: the state S (touched by incoming link
+                                       // rows) first, then the controls U
+    int n = 0, num_state = 0;          // primal variables, of which state
+    std::vector<int> own_rows;         // equality rows of this stage only
+    std::vector<int> link_rows;        // equality rows coupling this stage with the next
+    std::vector<int> inequality_rows;  // their multipliers
+    std::vector<int> slacks;           // the slack of each inequality row
+    int n_max = 0;                     // n plus one auxiliary column per equality row
+    int deferred_capacity = 0;         // rows the next stage can defer to this one
+
+    // --- the matrix's values, scattered by the analysis ---------------------------------
+    MatrixXd hessian;        // n_max x n_max (the auxiliary part set per factorization)
+    MatrixXd own_jacobian;   // own rows x n_max
+    MatrixXd link_jacobian;  // link rows x n_max: in this stage's variables
+    MatrixXd link_next;      // link rows x next stage's state: the block E
+    MatrixXd cross_hessian;  // n_max x next stage's state
+    bool has_cross_hessian = false;
+    MatrixXd inequality_jacobian;  // inequality rows x n
+    VectorXd slack_diagonal, slack_coupling, inequality_regularization;
+    VectorXd own_regularization, link_regularization;  // delta_c of each row (positive)
+
+    // --- the factorization ----------------------------------------------------------------
+    int n_ext = 0;                // n plus the active auxiliary columns
+    MatrixXd cost_to_go;          // n_max x n_max, written by the next stage
+    MatrixXd reduced_hessian;     // Hs, then permuted in place
+    MatrixXd rows;                // (own + deferred capacity) x n_max: [own; deferred in]
+    int num_deferred_in = 0, num_rows = 0;
+    VectorXd condensed;           // per inequality row: sigma / (c^2 + delta sigma)
+    VectorXd row_tau;
+    std::vector<int> permutation;  // of the controls
+    VectorXd norms;
+    int rank = 0;                 // of the rows' block in the controls
+    MatrixXd state_map;           // Ms: rank x num_state
+    MatrixXd null_map;            // Mb: rank x nb
+    MatrixXd g_state, g_null;     // work: n_ext x num_state, n_ext x nb
+    MatrixXd null_hessian;        // Hbb: its Cholesky factor L, or its eigenvectors Q
+    MatrixXd null_state;          // L^-1 Hbs, or Q^T Hbs: nb x num_state
+    MatrixXd null_copy;           // Hbb before the factorization
+    bool null_indefinite = false;  // Hbb = Q diag(lambda) Q^T instead of L L^T
+    VectorXd null_inverse_eigenvalues;
+    MatrixXd cross_work;          // X F: previous n_max x previous n_max
+    MatrixXd value;               // Vss: num_state x num_state
+    // The incoming link rows (the previous stage's link rows), paired with the state.
+    MatrixXd link_qr;             // link rows x num_state, Householder QR of E
+    VectorXd link_tau;
+    MatrixXd link_rest;           // Q_E^T J: link rows x previous n_ext
+    MatrixXd state_from_previous; // F: num_state x previous n_ext
+    MatrixXd work_value_f;        // Vss F
+    std::vector<int> link_permutation;
+    VectorXd link_norms;
+
+    // --- solve work ---------------------------------------------------------------------
+    VectorXd g, b, u0, null_rhs, vs, f, c_link, w, rho, y_rows, deferred_dual, ytmp, link_dual;
+    VectorXd inequality_rhs, slack_rhs;
+  };
+
+  KktLayout layout;
+  int dimension = 0, num_primal = 0, num_dual = 0;
+  std::vector<Stage> stages;
+  std::vector<int> local;  // per KKT index: position in its stage's list of its kind
+  // The pattern and the last values, for the residual of iterative refinement.
+  std::vector<int> rows, columns;
+  std::vector<double> values;
+  // Where each entry's value goes (and its symmetric twin, or null).
+  std::vector<double*> target, twin;
+  KktInertia inertia;
+  std::string diagnosis;
+  bool factorized = false;
+  bool auxiliary_active = false;
+  bool recursion_stopped = false;  // a stage could not be eliminated: inertia incomplete
+  VectorXd residual, correction;
+
+  Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
+       const std::vector<int>& columns_in);
+  void analyse();
+  KktFactorizationStatus factorize(const double* values_in);
+  KktFactorizationStatus factorize_stage(int k);
+  void solve_once(double* rhs);
+};
+
+KnotKktSolver::Impl::Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
+                          const std::vector<int>& columns_in)
+    : layout(layout_in), rows(rows_in), columns(columns_in) {
+  dimension = static_cast<int>(layout.stage.size());
+  if (static_cast<int>(layout.kind.size()) != dimension)
+    throw std::invalid_argument("KKT layout: stage and kind differ in size");
+  if (rows.size() != columns.size())
+    throw std::invalid_argument("KKT pattern: rows and columns differ in size");
+  for (int i = 0; i < dimension; ++i)
+    if (layout.stage[i] < 0 || layout.stage[i] >= layout.num_stages)
+      throw std::invalid_argument("KKT layout: index " + std::to_string(i) + " has stage " +
+                                  std::to_string(layout.stage[i]) + ", outside 0.." +
+                                  std::to_string(layout.num_stages - 1));
+  analyse();
+}
+
+void KnotKktSolver::Impl::analyse() {
+  const int K = layout.num_stages;
+  stages.assign(K, Stage{});
+  local.assign(dimension, -1);
+  auto kind = [&](int i) { return layout.kind[i]; };
+  auto stage = [&](int i) { return layout.stage[i]; };
+  for (std::size_t e = 0; e < rows.size(); ++e)
+    if (rows[e] < 0 || rows[e] >= dimension || columns[e] < 0 || columns[e] >= dimension)
+      throw std::invalid_argument("KKT pattern: " + entry_text(rows[e], columns[e]) +
+                                  " is outside the dimension " + std::to_string(dimension));
+
+  // First pass: which equality rows link two stages, which primal variables they touch in
+  // the later stage (the state), and which slack belongs to which inequality row.
+  std::vector<bool> is_link(dimension, false), is_state(dimension, false);
+  std::vector<int> slack_row(dimension, -1);
+  for (std::size_t e = 0; e < rows.size(); ++e) {
+    int a = rows[e], b = columns[e];
+    if (a == b) continue;
+    if (kind(a) == KktIndexKind::Primal) std::swap(a, b);  // a: the non-primal, if any
+    const KktIndexKind ka = kind(a), kb = kind(b);
+    const std::string where = "KKT pattern: " + entry_text(rows[e], columns[e]);
+    if (ka == KktIndexKind::Primal) {
+      if (std::abs(stage(a) - stage(b)) > 1)
+        throw std::invalid_argument(where + " couples stages that are not adjacent");
+    } else if (kb == KktIndexKind::Primal) {
+      const int d = stage(b) - stage(a);
+      if (ka == KktIndexKind::EqualityMultiplier && d == 1) {
+        is_link[a] = true;
+        is_state[b] = true;
+      } else if (d != 0) {
+        throw std::invalid_argument(where + ": a row of stage " + std::to_string(stage(a)) +
+                                    " depends on a variable of stage " +
+                                    std::to_string(stage(b)));
+      }
+      if (ka == KktIndexKind::Slack)
+        throw std::invalid_argument(where + " couples a slack with a primal variable");
+    } else {
+      if (kb == KktIndexKind::Slack) std::swap(a, b);
+      if (kind(a) == KktIndexKind::Slack && kind(b) == KktIndexKind::InequalityMultiplier &&
+          stage(a) == stage(b)) {
+        if (slack_row[a] >= 0 && slack_row[a] != b)
+          throw std::invalid_argument(where + ": a slack in two inequality rows");
+        slack_row[a] = b;
+      } else {
+        throw std::invalid_argument(where + " couples two multipliers or slacks");
+      }
+    }
+  }
+
+  // The stages' lists, in the order of the KKT indices (state before controls).
+  for (int i = 0; i < dimension; ++i) {
+    Stage& s = stages[stage(i)];
+    switch (kind(i)) {
+      case KktIndexKind::Primal:
+        if (is_state[i]) s.primal.push_back(i);
+        break;
+      case KktIndexKind::EqualityMultiplier:
+        (is_link[i] ? s.link_rows : s.own_rows).push_back(i);
+        break;
+      case KktIndexKind::InequalityMultiplier:
+        s.inequality_rows.push_back(i);
+        break;
+      case KktIndexKind::Slack:
+        break;
+    }
+  }
+  std::vector<int> row_of_slack_position(dimension, -1);
+  for (int i = 0; i < dimension; ++i) {
+    Stage& s = stages[stage(i)];
+    if (kind(i) == KktIndexKind::Primal && !is_state[i]) s.primal.push_back(i);
+  }
+  for (int k = 0; k < K; ++k) {
+    Stage& s = stages[k];
+    s.num_state = 0;
+    for (int i : s.primal) s.num_state += is_state[i] ? 1 : 0;
+    s.n = static_cast<int>(s.primal.size());
+    for (int p = 0; p < s.n; ++p) local[s.primal[p]] = p;
+    for (int r = 0; r < static_cast<int>(s.own_rows.size()); ++r) local[s.own_rows[r]] = r;
+    for (int r = 0; r < static_cast<int>(s.link_rows.size()); ++r) local[s.link_rows[r]] = r;
+    for (int r = 0; r < static_cast<int>(s.inequality_rows.size()); ++r)
+      local[s.inequality_rows[r]] = r;
+    s.slacks.assign(s.inequality_rows.size(), -1);
+  }
+  for (int i = 0; i < dimension; ++i) {
+    if (kind(i) != KktIndexKind::Slack) continue;
+    if (slack_row[i] < 0)
+      throw std::invalid_argument("KKT pattern: slack " + std::to_string(i) +
+                                  " is in no inequality row");
+    Stage& s = stages[stage(i)];
+    int& slot = s.slacks[local[slack_row[i]]];
+    if (slot >= 0)
+      throw std::invalid_argument("KKT pattern: inequality row " + std::to_string(slack_row[i]) +
+                                  " has two slacks");
+    slot = i;
+    local[i] = local[slack_row[i]];
+  }
+  for (int k = 0; k < K; ++k)
+    for (std::size_t r = 0; r < stages[k].slacks.size(); ++r)
+      if (stages[k].slacks[r] < 0)
+        throw std::invalid_argument("KKT pattern: inequality row " +
+                                    std::to_string(stages[k].inequality_rows[r]) +
+                                    " has no slack");
+  for (int k = 0; k + 1 < K; ++k)
+    if (!stages[k].link_rows.empty() &&
+        static_cast<int>(stages[k].link_rows.size()) < stages[k + 1].num_state)
+      throw std::invalid_argument("KKT pattern: stage " + std::to_string(k) + " has " +
+                                  std::to_string(stages[k].link_rows.size()) +
+                                  " link rows for " + std::to_string(stages[k + 1].num_state) +
+                                  " state variables of the next stage");
+  if (!stages.empty() && !stages.back().link_rows.empty())
+    throw std::invalid_argument("KKT pattern: the last stage has rows that link to a next one");
+
+  num_primal = num_dual = 0;
+  for (int i = 0; i < dimension; ++i)
+    (kind(i) == KktIndexKind::Primal || kind(i) == KktIndexKind::Slack ? num_primal : num_dual)++;
+
+  // Storage, sized once. Deferred rows never outnumber the variables they constrain (else
+  // they are dependent, and the matrix singular).
+  for (int k = 0; k < K; ++k) {
+    Stage& s = stages[k];
+    const int own = static_cast<int>(s.own_rows.size());
+    const int links = static_cast<int>(s.link_rows.size());
+    const int inequalities = static_cast<int>(s.inequality_rows.size());
+    const int next_state = k + 1 < K ? stages[k + 1].num_state : 0;
+    s.n_max = s.n + own + links;
+    s.deferred_capacity = k + 1 < K ? s.n_max : 0;
+    s.hessian.setZero(s.n_max, s.n_max);
+    s.own_jacobian.setZero(own, s.n_max);
+    s.link_jacobian.setZero(links, s.n_max);
+    s.link_next.setZero(links, next_state);
+    s.cross_hessian.setZero(s.n_max, next_state);
+    s.inequality_jacobian.setZero(inequalities, s.n);
+    s.slack_diagonal.setZero(inequalities);
+    s.slack_coupling.setZero(inequalities);
+    s.inequality_regularization.setZero(inequalities);
+    s.own_regularization.setZero(own);
+    s.link_regularization.setZero(links);
+
+    s.cost_to_go.setZero(s.n_max, s.n_max);
+    s.reduced_hessian.setZero(s.n_max, s.n_max);
+    s.rows.setZero(own + s.deferred_capacity, s.n_max);
+    s.condensed.setZero(inequalities);
+    const int controls_max = s.n_max - s.num_state;
+    const int previous_max = k > 0 ? stages[k - 1].n_max : 0;
+    s.row_tau.setZero(std::max(1, controls_max));
+    s.permutation.assign(std::max(1, controls_max), 0);
+    s.norms.setZero(std::max(1, controls_max));
+    s.state_map.setZero(controls_max, s.num_state);
+    s.null_map.setZero(controls_max, controls_max);
+    s.g_state.setZero(s.n_max, s.num_state);
+    s.g_null.setZero(s.n_max, controls_max);
+    s.null_hessian.setZero(controls_max, controls_max);
+    s.null_state.setZero(controls_max, s.num_state);
+    s.null_copy.setZero(controls_max, controls_max);
+    s.null_inverse_eigenvalues.setZero(controls_max);
+    s.cross_work.setZero(previous_max, previous_max);
+    s.value.setZero(s.num_state, s.num_state);
+    const int in_links = k > 0 ? static_cast<int>(stages[k - 1].link_rows.size()) : 0;
+    s.link_qr.setZero(in_links, s.num_state);
+    s.link_tau.setZero(std::max(1, s.num_state));
+    s.link_permutation.assign(std::max(1, s.num_state), 0);
+    s.link_norms.setZero(std::max(1, s.num_state));
+    s.link_rest.setZero(in_links, previous_max);
+    s.state_from_previous.setZero(s.num_state, previous_max);
+    s.work_value_f.setZero(s.num_state, previous_max);
+
+    const int rows_max = own + s.deferred_capacity;
+    s.g.setZero(s.n_max);
+    s.b.setZero(rows_max);
+    s.u0.setZero(std::max(controls_max, 1));
+    s.null_rhs.setZero(std::max(controls_max, 1));
+    s.vs.setZero(s.num_state);
+    s.f.setZero(s.num_state);
+    s.c_link.setZero(in_links);
+    s.w.setZero(s.n_max);
+    s.rho.setZero(s.n_max);
+    s.y_rows.setZero(rows_max);
+    s.deferred_dual.setZero(previous_max + 1);
+    s.ytmp.setZero(std::max({rows_max, s.n_max, 1}));
+    s.link_dual.setZero(in_links);
+    s.inequality_rhs.setZero(inequalities);
+    s.slack_rhs.setZero(inequalities);
+  }
+
+  // Second pass: where each entry's value goes.
+  target.assign(rows.size(), nullptr);
+  twin.assign(rows.size(), nullptr);
+  for (std::size_t e = 0; e < rows.size(); ++e) {
+    int a = rows[e], b = columns[e];
+    if (kind(a) == KktIndexKind::Primal && kind(b) != KktIndexKind::Primal) std::swap(a, b);
+    Stage& s = stages[stage(a)];
+    const KktIndexKind ka = kind(a), kb = kind(b);
+    if (a == b) {
+      switch (ka) {
+        case KktIndexKind::Primal:
+          target[e] = &s.hessian(local[a], local[a]);
+          break;
+        case KktIndexKind::Slack:
+          target[e] = &s.slack_diagonal[local[a]];
+          break;
+        case KktIndexKind::EqualityMultiplier:
+          target[e] = is_link[a] ? &s.link_regularization[local[a]]
+                                 : &s.own_regularization[local[a]];
+          break;
+        case KktIndexKind::InequalityMultiplier:
+          target[e] = &s.inequality_regularization[local[a]];
+          break;
+      }
+      continue;
+    }
+    if (ka == KktIndexKind::Primal) {  // both primal
+      if (stage(a) > stage(b)) std::swap(a, b);
+      if (stage(a) == stage(b)) {
+        target[e] = &stages[stage(a)].hessian(local[a], local[b]);
+        twin[e] = &stages[stage(a)].hessian(local[b], local[a]);
+      } else {
+        if (!is_state[b])
+          throw std::invalid_argument(
+              "KKT pattern: " + entry_text(rows[e], columns[e]) + ": the Hessian couples stage " +
+              std::to_string(stage(a)) + " with a variable of stage " + std::to_string(stage(b)) +
+              " that no link row touches");
+        Stage& sa = stages[stage(a)];
+        sa.has_cross_hessian = true;
+        target[e] = &sa.cross_hessian(local[a], local[b]);
+      }
+      continue;
+    }
+    if (kb == KktIndexKind::Primal) {
+      if (ka == KktIndexKind::EqualityMultiplier) {
+        if (!is_link[a])
+          target[e] = &s.own_jacobian(local[a], local[b]);
+        else if (stage(b) == stage(a))
+          target[e] = &s.link_jacobian(local[a], local[b]);
+        else
+          target[e] = &s.link_next(local[a], local[b]);
+      } else {
+        target[e] = &s.inequality_jacobian(local[a], local[b]);
+      }
+      continue;
+    }
+    // A slack and its inequality row.
+    const int row = kind(a) == KktIndexKind::Slack ? b : a;
+    target[e] = &stages[stage(row)].slack_coupling[local[row]];
+  }
+  values.assign(rows.size(), 0.0);
+  residual.setZero(dimension);
+  correction.setZero(dimension);
+}
+
+KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
+  factorized = false;
+  diagnosis.clear();
+  inertia = {};
+  std::copy(values_in, values_in + rows.size(), values.begin());
+  for (Stage& s : stages) {
+    s.hessian.setZero();
+    s.own_jacobian.setZero();
+    s.link_jacobian.setZero();
+    s.link_next.setZero();
+    s.cross_hessian.setZero();
+    s.inequality_jacobian.setZero();
+    s.slack_diagonal.setZero();
+    s.slack_coupling.setZero();
+    s.inequality_regularization.setZero();
+    s.own_regularization.setZero();
+    s.link_regularization.setZero();
+  }
+  for (std::size_t e = 0; e < rows.size(); ++e) {
+    *target[e] += values[e];
+    if (twin[e]) *twin[e] += values[e];
+  }
+  // The matrix stores -delta_c on the multipliers' diagonal.
+  auxiliary_active = false;
+  for (Stage& s : stages) {
+    s.own_regularization = -s.own_regularization;
+    s.link_regularization = -s.link_regularization;
+    s.inequality_regularization = -s.inequality_regularization;
+    if (s.own_regularization.size() && s.own_regularization.cwiseAbs().maxCoeff() > 0)
+      auxiliary_active = true;
+    if (s.link_regularization.size() && s.link_regularization.cwiseAbs().maxCoeff() > 0)
+      auxiliary_active = true;
+  }
+  // A regularized equality row a^T w - delta y = b is the row a^T w + sqrt(delta) t = b of an
+  // auxiliary variable t with Hessian 1 (t = -sqrt(delta) y): exact, and it keeps every row
+  // unregularized, so the recursion needs no second kind of row. (Scaled so, rather than as
+  // a^T w + t with Hessian 1 / delta, the auxiliary variables do not spread the scale of the
+  // reduced Hessians over 1 / delta.) Each t adds one positive eigenvalue, which the inertia
+  // leaves out.
+  for (Stage& s : stages) {
+    const int own = static_cast<int>(s.own_rows.size());
+    const int links = static_cast<int>(s.link_rows.size());
+    s.n_ext = s.n;
+    if (!auxiliary_active) continue;
+    for (int r = 0; r < own + links; ++r) {
+      const double delta = r < own ? s.own_regularization[r] : s.link_regularization[r - own];
+      if (!(delta > 0)) {
+        diagnosis = "the equality rows are regularized unevenly (delta_c must be positive on all)";
+        return KktFactorizationStatus::Singular;
+      }
+      s.hessian(s.n_ext, s.n_ext) = 1.0;
+      (r < own ? s.own_jacobian.row(r) : s.link_jacobian.row(r - own))(s.n_ext) = std::sqrt(delta);
+      ++s.n_ext;
+    }
+  }
+  for (Stage& s : stages) {
+    s.cost_to_go.setZero();
+    s.num_deferred_in = 0;
+  }
+  recursion_stopped = false;
+  for (int k = layout.num_stages - 1; k >= 0; --k) {
+    const KktFactorizationStatus status = factorize_stage(k);
+    if (status == KktFactorizationStatus::Singular) return status;
+    if (recursion_stopped) return KktFactorizationStatus::WrongInertia;
+    if (status == KktFactorizationStatus::WrongInertia) {
+      // Keep going: the inertia is still exact, and the caller wants the count.
+      if (diagnosis.empty())
+        diagnosis = "stage " + std::to_string(k) + ": reduced Hessian not positive definite";
+    }
+  }
+  if (auxiliary_active)
+    for (const Stage& s : stages) inertia.positive -= s.n_ext - s.n;
+  factorized = true;
+  return inertia.positive == num_primal && inertia.negative == num_dual && inertia.zero == 0
+             ? KktFactorizationStatus::Success
+             : KktFactorizationStatus::WrongInertia;
+}
+
+KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
+  Stage& s = stages[k];
+  const int n = s.n_ext, nS = s.num_state, nU = n - nS;
+  const int own = static_cast<int>(s.own_rows.size());
+  const int inequalities = static_cast<int>(s.inequality_rows.size());
+  KktFactorizationStatus status = KktFactorizationStatus::Success;
+
+  // 1. The stage Hessian with the cost-to-go of the later stages and the inequality rows
+  //    condensed: each row with its slack is a 2 x 2 pivot [sigma c; c -delta].
+  auto H = s.reduced_hessian.topLeftCorner(n, n);
+  H = s.hessian.topLeftCorner(n, n) + s.cost_to_go.topLeftCorner(n, n);
+  for (int i = 0; i < inequalities; ++i) {
+    const double sigma = s.slack_diagonal[i], c = s.slack_coupling[i],
+                 delta = s.inequality_regularization[i];
+    const double det = -sigma * delta - c * c;
+    if (det == 0) {
+      diagnosis = "stage " + std::to_string(k) + ": inequality row with a singular slack pivot";
+      return KktFactorizationStatus::Singular;
+    }
+    if (det < 0) {
+      ++inertia.positive;
+      ++inertia.negative;
+    } else {
+      (sigma - delta > 0 ? inertia.positive : inertia.negative) += 2;
+    }
+    s.condensed[i] = sigma / (c * c + delta * sigma);
+    const auto row = s.inequality_jacobian.row(i);
+    H.topLeftCorner(s.n, s.n).noalias() += s.condensed[i] * row.transpose() * row;
+  }
+
+  // 2. The equality rows: the stage's own, then those the next stage deferred to it.
+  s.num_rows = own + s.num_deferred_in;
+  const int m = s.num_rows;
+  s.rows.topLeftCorner(own, n) = s.own_jacobian.leftCols(n);
+  auto A = s.rows.topLeftCorner(m, n);
+
+  // 3. Rank-revealing QR of their block in the controls; Q^T applied to the state block.
+  s.rank = 0;
+  double row_scale = 0;
+  for (int j = 0; j < n; ++j) row_scale = std::max(row_scale, A.col(j).norm());
+  if (m > 0 && nU > 0)
+    s.rank = detail::householder_qr(A.rightCols(nU), s.row_tau.data(), s.permutation.data(),
+                                    s.norms.data(), true, kRankTolerance * row_scale);
+  else
+    for (int j = 0; j < nU; ++j) s.permutation[j] = j;
+  const int r = s.rank, nb = nU - r, p = m - r;
+  if (r > 0) {
+    auto state_block = A.leftCols(nS);
+    detail::apply_qr_transpose(A.rightCols(nU), s.row_tau.data(), r, state_block);
+  }
+  inertia.positive += r;
+  inertia.negative += r;
+
+  // 4. Permute the controls of H as the QR did: H <- P^T H P.
+  {
+    auto Hu_rows = s.g_null.topLeftCorner(n, nU);  // work space for the permutation
+    for (int j = 0; j < nU; ++j) Hu_rows.col(j) = H.col(nS + s.permutation[j]);
+    H.rightCols(nU) = Hu_rows;
+    for (int j = 0; j < nU; ++j) Hu_rows.col(j) = H.row(nS + s.permutation[j]).transpose();
+    H.bottomRows(nU) = Hu_rows.transpose();
+  }
+
+  // 5. The controls as functions of the state and the null-space coordinates:
+  //    u~ = [Ms s + Mb z + u0; z] with Ms = -R11^-1 A1_S, Mb = -R11^-1 R12.
+  const auto R = A.block(0, nS, r, nU);
+  auto Ms = s.state_map.topLeftCorner(r, nS);
+  auto Mb = s.null_map.topLeftCorner(r, nb);
+  Ms = -A.topLeftCorner(r, nS);
+  R.leftCols(r).triangularView<Eigen::Upper>().solveInPlace(Ms);
+  Mb = -R.rightCols(nb);
+  R.leftCols(r).triangularView<Eigen::Upper>().solveInPlace(Mb);
+
+  // 6. The reduced Hessian over (s, z).
+  auto Gs = s.g_state.topLeftCorner(n, nS);
+  auto Gb = s.g_null.topLeftCorner(n, nb);
+  Gs = H.leftCols(nS);
+  Gs.noalias() += H.middleCols(nS, r) * Ms;
+  Gb = H.rightCols(nb);
+  Gb.noalias() += H.middleCols(nS, r) * Mb;
+  auto Hbb = s.null_hessian.topLeftCorner(nb, nb);
+  auto Hbs = s.null_state.topLeftCorner(nb, nS);
+  Hbb = Gb.bottomRows(nb);
+  Hbb.noalias() += Mb.transpose() * Gb.middleRows(nS, r);
+  Hbs = Gs.bottomRows(nb);
+  Hbs.noalias() += Mb.transpose() * Gs.middleRows(nS, r);
+  auto V = s.value.topLeftCorner(nS, nS);
+  V = Gs.topRows(nS);
+  V.noalias() += Ms.transpose() * Gs.middleRows(nS, r);
+
+  // 7. The certificate: the reduced Hessian of the controls is positive definite. If it is
+  //    not, its eigen-decomposition keeps the elimination exact (and the inertia with it);
+  //    that path is taken once per inertia correction, so it may allocate.
+  s.null_indefinite = false;
+  {
+    s.null_copy.topLeftCorner(nb, nb) = Hbb;
+    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(Hbb);
+    if (llt.info() == Eigen::Success) {
+      inertia.positive += nb;
+      Hbb.triangularView<Eigen::Lower>().solveInPlace(Hbs);  // L^-1 Hbs
+      V.noalias() -= Hbs.transpose() * Hbs;
+    } else {
+      Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(s.null_copy.topLeftCorner(nb, nb));
+      const VectorXd& lambda = eigen.eigenvalues();
+      const double scale = std::max(1e-300, lambda.cwiseAbs().maxCoeff());
+      // An eigenvalue zero within the eigensolver's accuracy makes the reduced Hessian
+      // singular: a wrong inertia too (the caller raises delta_w), not dependent rows.
+      bool exactly_singular = false;
+      for (int i = 0; i < nb; ++i) {
+        if (std::abs(lambda[i]) <= std::numeric_limits<double>::epsilon() * scale) {
+          ++inertia.zero;
+          exactly_singular = exactly_singular || lambda[i] == 0;
+        } else {
+          (lambda[i] > 0 ? inertia.positive : inertia.negative)++;
+        }
+      }
+      if (exactly_singular) {
+        diagnosis = "stage " + std::to_string(k) + ": singular reduced Hessian of " +
+                    std::to_string(nb) + " controls";
+        recursion_stopped = true;
+        return KktFactorizationStatus::WrongInertia;
+      }
+      if (diagnosis.empty())
+        diagnosis = "stage " + std::to_string(k) + ": reduced Hessian of " + std::to_string(nb) +
+                    " controls is not positive definite";
+      status = KktFactorizationStatus::WrongInertia;
+      s.null_indefinite = true;
+      Hbb = eigen.eigenvectors();  // Q, with Hbb = Q diag(lambda) Q^T
+      s.null_inverse_eigenvalues.head(nb) = lambda.cwiseInverse();
+      MatrixXd w = Hbb.transpose() * Hbs;  // Q^T Hbs
+      Hbs = w;
+      V.noalias() -= w.transpose() * s.null_inverse_eigenvalues.head(nb).asDiagonal() * w;
+    }
+  }
+
+  // 8. Pure-state rows: A[r:m, :nS]. A row that vanishes in the state too depends on the
+  //    others; at the first stage nothing can absorb any.
+  for (int i = r; i < m; ++i)
+    if (!(A.row(i).head(nS).norm() > kRankTolerance * row_scale)) {
+      diagnosis = "stage " + std::to_string(k) + ": dependent equality rows";
+      return KktFactorizationStatus::Singular;
+    }
+  if (k == 0) {
+    if (p > 0) {
+      diagnosis = "stage 0: " + std::to_string(p) + " dependent equality rows";
+      return KktFactorizationStatus::Singular;
+    }
+    return status;
+  }
+
+  // 9. The incoming link rows pair with the state: s = F w_prev + f.
+  Stage& prev = stages[k - 1];
+  const int mL = static_cast<int>(prev.link_rows.size());
+  const int np = prev.n_ext;
+  auto QE = s.link_qr.topLeftCorner(mL, nS);
+  QE = prev.link_next.leftCols(nS);
+  if (nS > 0) {
+    detail::householder_qr(QE, s.link_tau.data(), s.link_permutation.data(), s.link_norms.data(),
+                           false, 0);
+    const double largest = QE.diagonal().cwiseAbs().maxCoeff();
+    if (!(QE.diagonal().cwiseAbs().minCoeff() > kLinkTolerance * largest)) {
+      diagnosis = "stage " + std::to_string(k) +
+                  ": the link rows from the previous stage do not determine its state";
+      return KktFactorizationStatus::Singular;
+    }
+  }
+  auto QtJ = s.link_rest.topLeftCorner(mL, np);
+  QtJ = prev.link_jacobian.leftCols(np);
+  detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ);
+  auto F = s.state_from_previous.topLeftCorner(nS, np);
+  F = -QtJ.topRows(nS);
+  QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(F);
+  inertia.positive += nS;
+  inertia.negative += nS;
+
+  // 10. Rows deferred to the previous stage: the pure-state rows through s = F w + f, and the
+  //     link rows beyond the state's count (e.g. v = 0 at the last knot).
+  const int deferred = p + (mL - nS);
+  if (deferred > prev.deferred_capacity) {
+    diagnosis = "stage " + std::to_string(k) + ": " + std::to_string(deferred) +
+                " rows deferred to a stage of " + std::to_string(np) + " variables";
+    return KktFactorizationStatus::Singular;
+  }
+  const int prev_own = static_cast<int>(prev.own_rows.size());
+  auto D = prev.rows.block(prev_own, 0, deferred, prev.n_max);
+  D.setZero();
+  D.topLeftCorner(p, np).noalias() = A.block(r, 0, p, nS) * F;
+  D.block(p, 0, mL - nS, np) = QtJ.bottomRows(mL - nS);
+  prev.num_deferred_in = deferred;
+
+  // 11. The cost-to-go of the previous stage: F^T V F + X F + F^T X^T.
+  auto P = prev.cost_to_go.topLeftCorner(np, np);
+  auto VF = s.work_value_f.topLeftCorner(nS, np);
+  VF.noalias() = V * F;
+  P.noalias() = F.transpose() * VF;
+  if (prev.has_cross_hessian) {
+    auto XF = s.cross_work.topLeftCorner(np, np);
+    XF.noalias() = prev.cross_hessian.topLeftCorner(np, nS) * F;
+    P += XF + XF.transpose();
+  }
+  return status;
+}
+
+void KnotKktSolver::Impl::solve_once(double* rhs) {
+  const int K = layout.num_stages;
+  // Gather.
+  for (Stage& s : stages) {
+    s.g.setZero();
+    for (int j = 0; j < s.n; ++j) s.g[j] = rhs[s.primal[j]];
+    for (std::size_t r = 0; r < s.own_rows.size(); ++r) s.b[r] = rhs[s.own_rows[r]];
+    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+      s.inequality_rhs[i] = rhs[s.inequality_rows[i]];
+      s.slack_rhs[i] = rhs[s.slacks[i]];
+    }
+  }
+  for (int k = 1; k < K; ++k)
+    for (std::size_t r = 0; r < stages[k - 1].link_rows.size(); ++r)
+      stages[k].c_link[r] = rhs[stages[k - 1].link_rows[r]];
+
+  // Backward: reduce the right-hand side as the factorization reduced the matrix.
+  for (int k = K - 1; k >= 0; --k) {
+    Stage& s = stages[k];
+    const int n = s.n_ext, nS = s.num_state, nU = n - nS, r = s.rank, nb = nU - r,
+              m = s.num_rows, p = m - r;
+    auto g = s.g.head(n);
+    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i];
+      // Eliminating the slack row (sigma ds + c dy = r_s) and the inequality row
+      // (J dw + c ds - delta dy = r_d) gives dy = D (J dw - r_d + c r_s / sigma)... written
+      // without dividing by sigma: D c r_s / sigma = c r_s / (c^2 + delta sigma).
+      const double t = s.condensed[i] * s.inequality_rhs[i] -
+                       c * s.slack_rhs[i] / (c * c + s.inequality_regularization[i] * sigma);
+      g.head(s.n) += t * s.inequality_jacobian.row(i).transpose();
+    }
+    // Permute the controls.
+    {
+      auto tmp = s.rho.head(nU);
+      for (int j = 0; j < nU; ++j) tmp[j] = g[nS + s.permutation[j]];
+      g.tail(nU) = tmp;
+    }
+    auto b = s.b.head(m);
+    if (r > 0) {
+      const Eigen::Ref<MatrixXd> qr = s.rows.block(0, nS, m, nU);
+      detail::apply_qr_transpose(qr, s.row_tau.data(), r, b);
+    }
+    const auto H = s.reduced_hessian.topLeftCorner(n, n);
+    const auto R = s.rows.block(0, nS, r, nU);
+    auto u0 = s.u0.head(r);
+    u0 = b.head(r);
+    R.leftCols(r).triangularView<Eigen::Upper>().solveInPlace(u0);
+    // h = g - H w0 with w0 = [0; u0; 0].
+    auto h = s.rho.head(n);
+    h = g;
+    h.noalias() -= H.middleCols(nS, r) * u0;
+    const auto Ms = s.state_map.topLeftCorner(r, nS);
+    const auto Mb = s.null_map.topLeftCorner(r, nb);
+    auto hb = s.null_rhs.head(nb);
+    hb = h.tail(nb);
+    hb.noalias() += Mb.transpose() * h.segment(nS, r);
+    auto vs = s.vs.head(nS);
+    vs = h.head(nS);
+    vs.noalias() += Ms.transpose() * h.segment(nS, r);
+    if (!s.null_indefinite) {
+      s.null_hessian.topLeftCorner(nb, nb).triangularView<Eigen::Lower>().solveInPlace(hb);
+      vs.noalias() -= s.null_state.topLeftCorner(nb, nS).transpose() * hb;
+    } else {
+      VectorXd q = s.null_hessian.topLeftCorner(nb, nb).transpose() * hb;
+      hb = q;
+      vs.noalias() -= s.null_state.topLeftCorner(nb, nS).transpose() *
+                      (s.null_inverse_eigenvalues.head(nb).asDiagonal() * hb);
+    }
+    if (k == 0) continue;
+    Stage& prev = stages[k - 1];
+    const int mL = static_cast<int>(prev.link_rows.size()), np = prev.n_ext;
+    auto c = s.c_link.head(mL);
+    const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
+    detail::apply_qr_transpose(QE, s.link_tau.data(), nS, c);
+    auto f = s.f.head(nS);
+    f = c.head(nS);
+    QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(f);
+    // Deferred rows' right-hand side: [b_pure - P f; c_bottom].
+    const int prev_own = static_cast<int>(prev.own_rows.size());
+    auto bd = prev.b.segment(prev_own, p + mL - nS);
+    bd.head(p) = b.segment(r, p);
+    bd.head(p).noalias() -= s.rows.block(r, 0, p, nS) * f;
+    bd.tail(mL - nS) = c.tail(mL - nS);
+    // The previous stage's gradient: g_prev -= X f + F^T (V f - vs).
+    const auto F = s.state_from_previous.topLeftCorner(nS, np);
+    auto Vf = s.ytmp.head(nS);
+    Vf.noalias() = s.value.topLeftCorner(nS, nS) * f;
+    Vf -= vs;
+    prev.g.head(np).noalias() -= F.transpose() * Vf;
+    if (prev.has_cross_hessian)
+      prev.g.head(np).noalias() -= prev.cross_hessian.topLeftCorner(np, nS) * f;
+  }
+
+  // Forward: the primal step stage by stage, then the multipliers of each stage's rows.
+  for (int k = 0; k < K; ++k) {
+    Stage& s = stages[k];
+    const int n = s.n_ext, nS = s.num_state, nU = n - nS, r = s.rank, nb = nU - r,
+              m = s.num_rows, p = m - r;
+    auto w = s.w.head(n);
+    if (k > 0) {
+      Stage& prev = stages[k - 1];
+      w.head(nS) = s.f.head(nS);
+      w.head(nS).noalias() += s.state_from_previous.topLeftCorner(nS, prev.n_ext) *
+                              prev.w.head(prev.n_ext);
+    }
+    auto z = w.tail(nb);
+    z = s.null_rhs.head(nb);
+    z.noalias() -= s.null_state.topLeftCorner(nb, nS) * w.head(nS);
+    if (!s.null_indefinite) {
+      s.null_hessian.topLeftCorner(nb, nb).triangularView<Eigen::Lower>().transpose().solveInPlace(
+          z);
+    } else {
+      VectorXd q = s.null_hessian.topLeftCorner(nb, nb) *
+                   (s.null_inverse_eigenvalues.head(nb).asDiagonal() * z);
+      z = q;
+    }
+    auto ua = w.segment(nS, r);
+    ua = s.u0.head(r);
+    ua.noalias() += s.state_map.topLeftCorner(r, nS) * w.head(nS);
+    ua.noalias() += s.null_map.topLeftCorner(r, nb) * z;
+
+    // rho = g - H w - X_prev^T w_prev (permuted coordinates).
+    const auto H = s.reduced_hessian.topLeftCorner(n, n);
+    auto rho = s.rho.head(n);
+    rho = s.g.head(n);
+    rho.noalias() -= H * w;
+    if (k > 0 && stages[k - 1].has_cross_hessian) {
+      Stage& prev = stages[k - 1];
+      rho.head(nS).noalias() -=
+          prev.cross_hessian.topLeftCorner(prev.n_ext, nS).transpose() * prev.w.head(prev.n_ext);
+    }
+    // Multipliers of the rows: transformed y~ = [y_range; y_pure].
+    auto y = s.y_rows.head(m);
+    const auto R = s.rows.block(0, nS, r, nU);
+    y.head(r) = rho.segment(nS, r);
+    R.leftCols(r).triangularView<Eigen::Upper>().transpose().solveInPlace(y.head(r));
+    y.tail(p) = s.deferred_dual.head(p);
+    if (k > 0) {
+      Stage& prev = stages[k - 1];
+      const int mL = static_cast<int>(prev.link_rows.size());
+      auto yl = s.link_dual.head(mL);
+      auto top = yl.head(nS);
+      top = rho.head(nS);
+      top.noalias() -= s.rows.topLeftCorner(m, nS).transpose() * y;
+      const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
+      QE.topRows(nS).triangularView<Eigen::Upper>().transpose().solveInPlace(top);
+      yl.tail(mL - nS) = s.deferred_dual.segment(p, mL - nS);
+      detail::apply_qr(QE, s.link_tau.data(), nS, yl);
+      for (int i = 0; i < mL; ++i) rhs[prev.link_rows[i]] = yl[i];
+    }
+    if (r > 0) {
+      const Eigen::Ref<MatrixXd> qr = s.rows.block(0, nS, m, nU);
+      detail::apply_qr(qr, s.row_tau.data(), r, y);
+    }
+    const int own = static_cast<int>(s.own_rows.size());
+    for (int i = 0; i < own; ++i) rhs[s.own_rows[i]] = y[i];
+    if (k + 1 < K) stages[k + 1].deferred_dual.head(m - own) = y.tail(m - own);
+
+    // Undo the permutation of the controls and write the primal step.
+    {
+      auto tmp = s.rho.head(nU);
+      for (int j = 0; j < nU; ++j) tmp[s.permutation[j]] = w[nS + j];
+      // w is needed in permuted form by the next stage only through its state part (the
+      // first nS entries, unpermuted) and F acts on the previous stage's permuted w: F
+      // was built from link_jacobian columns in the unpermuted order, so keep w unpermuted.
+      w.tail(nU) = tmp;
+    }
+    for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = w[j];
+    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i],
+                   delta = s.inequality_regularization[i];
+      const double jw = s.inequality_jacobian.row(i).dot(w.head(s.n));
+      const double yd =
+          s.condensed[i] * (jw - s.inequality_rhs[i]) + c * s.slack_rhs[i] / (c * c + delta * sigma);
+      rhs[s.inequality_rows[i]] = yd;
+      rhs[s.slacks[i]] = (s.inequality_rhs[i] + delta * yd - jw) / c;
+    }
+  }
+}
+
+KnotKktSolver::KnotKktSolver(const KktLayout& layout, const std::vector<int>& rows,
+                             const std::vector<int>& columns)
+    : impl_(std::make_unique<Impl>(layout, rows, columns)) {}
+
+KnotKktSolver::~KnotKktSolver() = default;
+
+int KnotKktSolver::dimension() const { return impl_->dimension; }
+int KnotKktSolver::num_primal() const { return impl_->num_primal; }
+int KnotKktSolver::num_dual() const { return impl_->num_dual; }
+
+KktFactorizationStatus KnotKktSolver::factorize(const double* values) {
+  return impl_->factorize(values);
+}
+
+KktInertia KnotKktSolver::inertia() const { return impl_->inertia; }
+const std::string& KnotKktSolver::diagnosis() const { return impl_->diagnosis; }
+
+double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements) {
+  Impl& d = *impl_;
+  if (!d.factorized) throw std::logic_error("KnotKktSolver::solve before a factorization");
+  const int N = d.dimension;
+  Eigen::Map<VectorXd> x(rhs, N);
+  VectorXd& b = d.correction;  // the original right-hand side
+  b = x;
+  const double scale = std::max(b.cwiseAbs().maxCoeff(), 1e-300);
+  d.solve_once(rhs);
+  double relative = 0;
+  for (int step = 0;; ++step) {
+    d.residual = b;
+    for (std::size_t e = 0; e < d.rows.size(); ++e) {
+      const int i = d.rows[e], j = d.columns[e];
+      d.residual[i] -= d.values[e] * x[j];
+      if (i != j) d.residual[j] -= d.values[e] * x[i];
+    }
+    relative = d.residual.cwiseAbs().maxCoeff() / scale;
+    if (relative <= tolerance || step >= max_refinements) break;
+    d.solve_once(d.residual.data());
+    x += d.residual;
+  }
+  return relative;
+}
+
+}  // namespace torq

@@ -1,0 +1,323 @@
+// The knot-structured KKT solver against a dense reference on random stage-structured
+// systems: random sizes, pure-state equality rows, link rows wider than the next state,
+// inequality rows with slacks, indefinite Hessians, dependent rows, dual regularization, the
+// KKT indices shuffled and the entries given in either triangle with duplicates.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <random>
+
+#include "torq/solvers/kkt/knot_kkt_solver.hpp"
+
+namespace torq {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+struct Options {
+  int stages = 6;
+  bool indefinite = false;         // stage Hessians with negative curvature
+  bool dependent_rows = false;     // one equality row repeated
+  double regularization = 0;       // delta_c on every multiplier
+  bool varied_regularization = false;  // each row its own delta in [r/100, 100 r]
+  double hessian_scale = 1;        // the spread of the Hessian's diagonal (bounds' barrier)
+  bool pure_state_rows = true;     // equality rows on the state only
+  bool wide_last_link = true;      // more link rows than state at the last stage
+};
+
+/// A random system: its layout, triplets (row, column, value) and the dense matrix.
+struct RandomSystem {
+  KktLayout layout;
+  std::vector<int> rows, columns;
+  std::vector<double> values;
+  MatrixXd dense;
+};
+
+RandomSystem random_system(unsigned seed, const Options& options) {
+  std::mt19937 random(seed);
+  std::uniform_int_distribution<int> size(1, 5);
+  std::normal_distribution<double> normal(0, 1);
+  const int K = options.stages;
+  struct StageSizes {
+    int state, controls, own_pure, own_mixed, inequalities, links;
+  };
+  std::vector<StageSizes> sizes(K);
+  // Enough controls at each stage for its own mixed rows and the rows the next stage defers
+  // to it (its pure-state rows and the extra link rows), so that the system is nonsingular.
+  for (int k = 0; k < K; ++k) {
+    StageSizes& s = sizes[k];
+    s.state = k == 0 ? 0 : size(random);
+    s.own_pure = options.pure_state_rows && k > 0 ? std::min(s.state, size(random) - 1) : 0;
+    s.own_mixed = size(random) - 1;
+    s.inequalities = size(random) - 1;
+  }
+  for (int k = 0; k < K; ++k) {
+    const int extra = options.wide_last_link && k + 2 == K ? 2 : 0;
+    sizes[k].links = k + 1 < K ? sizes[k + 1].state + extra : 0;
+    const int deferred = k + 1 < K ? sizes[k + 1].own_pure + extra : 0;
+    sizes[k].controls = sizes[k].own_mixed + deferred + size(random);
+  }
+  // Index the system stage by stage: primal, slacks, equality rows, inequality rows.
+  struct StageIndices {
+    std::vector<int> state, controls, own, links, inequalities, slacks;
+  };
+  std::vector<StageIndices> index(K);
+  std::vector<int> stage_of;
+  std::vector<KktIndexKind> kind_of;
+  auto add = [&](int k, KktIndexKind kind, std::vector<int>& into, int count) {
+    for (int i = 0; i < count; ++i) {
+      into.push_back(static_cast<int>(stage_of.size()));
+      stage_of.push_back(k);
+      kind_of.push_back(kind);
+    }
+  };
+  for (int k = 0; k < K; ++k) {
+    const StageSizes& s = sizes[k];
+    add(k, KktIndexKind::Primal, index[k].state, s.state);
+    add(k, KktIndexKind::Primal, index[k].controls, s.controls);
+    add(k, KktIndexKind::EqualityMultiplier, index[k].own, s.own_pure + s.own_mixed);
+    add(k, KktIndexKind::EqualityMultiplier, index[k].links, s.links);
+    add(k, KktIndexKind::InequalityMultiplier, index[k].inequalities, s.inequalities);
+    add(k, KktIndexKind::Slack, index[k].slacks, s.inequalities);
+  }
+  const int N = static_cast<int>(stage_of.size());
+  MatrixXd dense = MatrixXd::Zero(N, N);
+  auto set = [&](int i, int j, double value) {
+    dense(i, j) += value;
+    if (i != j) dense(j, i) += value;
+  };
+  for (int k = 0; k < K; ++k) {
+    const StageIndices& s = index[k];
+    std::vector<int> primal = s.state;
+    primal.insert(primal.end(), s.controls.begin(), s.controls.end());
+    const int n = static_cast<int>(primal.size());
+    MatrixXd B = MatrixXd::NullaryExpr(n, n, [&] { return normal(random); });
+    MatrixXd H = B * B.transpose() / std::max(n, 1) + 0.5 * MatrixXd::Identity(n, n);
+    if (options.indefinite) H -= 1.5 * MatrixXd::Identity(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) set(primal[i], primal[j], H(i, j));
+    // Own rows: pure-state ones on the state, mixed ones on everything.
+    for (std::size_t r = 0; r < s.own.size(); ++r) {
+      const bool pure = static_cast<int>(r) < sizes[k].own_pure;
+      const std::vector<int>& columns = pure ? s.state : primal;
+      for (int c : columns) set(s.own[r], c, normal(random));
+    }
+    if (options.dependent_rows && k == K / 2 && !s.own.empty() && n > 0) {
+      // Repeat the first own row as a second row of the same stage (dependent rows).
+      (void)0;
+    }
+    // Inequality rows on the stage's primal, each with a slack.
+    for (std::size_t r = 0; r < s.inequalities.size(); ++r) {
+      for (int c : primal) set(s.inequalities[r], c, normal(random));
+      set(s.slacks[r], s.slacks[r], std::exp(2 * normal(random)));
+      set(s.inequalities[r], s.slacks[r], -1.0);
+    }
+    // Link rows: J on this stage, E (full column rank) on the next state.
+    if (k + 1 < K) {
+      const StageIndices& next = index[k + 1];
+      // Like a time step: the next state is about the current one plus the controls' effect,
+      // so that the recursion is as well conditioned as a robot's (no exponential growth).
+      for (std::size_t r = 0; r < s.links.size(); ++r)
+        for (int c = 0; c < n; ++c)
+          if (c < static_cast<int>(s.state.size()))
+            set(s.links[r], primal[c], (c == static_cast<int>(r) ? 1.0 : 0.0) + 0.05 * normal(random));
+          else
+            set(s.links[r], primal[c], 0.3 * normal(random));
+      const int ns = static_cast<int>(next.state.size());
+      MatrixXd E = MatrixXd::NullaryExpr(static_cast<int>(s.links.size()), ns,
+                                         [&] { return 0.05 * normal(random); });
+      E.topRows(ns) -= MatrixXd::Identity(ns, ns);
+      for (std::size_t r = 0; r < s.links.size(); ++r)
+        for (int c = 0; c < ns; ++c) set(s.links[r], next.state[c], E(r, c));
+      // Cross Hessian between this stage and the next state.
+      for (int i : primal)
+        for (int c : next.state) set(i, c, 0.05 * normal(random));
+    }
+  }
+  if (options.dependent_rows) {
+    // Make one own row of the middle stage a copy of another (same stage, same columns).
+    const int k = K / 2;
+    const StageIndices& s = index[k];
+    if (s.own.size() >= 2) {
+      dense.row(s.own[1]).setZero();
+      dense.col(s.own[1]).setZero();
+      dense.row(s.own[1]) = dense.row(s.own[0]);
+      dense.col(s.own[1]) = dense.col(s.own[0]);
+      dense(s.own[1], s.own[1]) = 0;
+      dense(s.own[0], s.own[1]) = dense(s.own[1], s.own[0]) = 0;
+      dense(s.own[0], s.own[0]) = 0;
+    }
+  }
+  std::uniform_real_distribution<double> exponent(-2, 2);
+  for (int i = 0; i < N; ++i) {
+    if (kind_of[i] == KktIndexKind::EqualityMultiplier ||
+        kind_of[i] == KktIndexKind::InequalityMultiplier)
+      dense(i, i) = -options.regularization *
+                    (options.varied_regularization ? std::pow(10.0, exponent(random)) : 1.0);
+    if (kind_of[i] == KktIndexKind::Primal && options.hessian_scale != 1)
+      dense(i, i) += std::pow(options.hessian_scale, (exponent(random) + 2) / 4);
+  }
+
+  // Shuffle the indices, and give the entries in a random triangle, some split in two.
+  std::vector<int> order(N);
+  for (int i = 0; i < N; ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), random);  // order[new] = old
+  RandomSystem system;
+  system.layout.num_stages = K;
+  system.layout.stage.resize(N);
+  system.layout.kind.resize(N);
+  for (int i = 0; i < N; ++i) {
+    system.layout.stage[i] = stage_of[order[i]];
+    system.layout.kind[i] = kind_of[order[i]];
+  }
+  system.dense.resize(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) system.dense(i, j) = dense(order[i], order[j]);
+  std::bernoulli_distribution coin(0.5);
+  for (int j = 0; j < N; ++j)
+    for (int i = j; i < N; ++i) {
+      const double value = system.dense(i, j);
+      const bool structural = i == j && (system.layout.kind[i] != KktIndexKind::Primal);
+      if (value == 0 && !structural) continue;
+      const bool upper = coin(random);
+      if (coin(random) && i != j) {  // a duplicate: two halves
+        system.rows.push_back(upper ? j : i);
+        system.columns.push_back(upper ? i : j);
+        system.values.push_back(0.25 * value);
+        system.rows.push_back(i);
+        system.columns.push_back(j);
+        system.values.push_back(0.75 * value);
+      } else {
+        system.rows.push_back(upper ? j : i);
+        system.columns.push_back(upper ? i : j);
+        system.values.push_back(value);
+      }
+    }
+  return system;
+}
+
+KktInertia dense_inertia(const MatrixXd& matrix) {
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(matrix, Eigen::EigenvaluesOnly);
+  const double scale = eigen.eigenvalues().cwiseAbs().maxCoeff();
+  KktInertia inertia;
+  for (int i = 0; i < matrix.rows(); ++i) {
+    const double lambda = eigen.eigenvalues()[i];
+    if (std::abs(lambda) <= 1e-11 * scale)
+      ++inertia.zero;
+    else
+      (lambda > 0 ? inertia.positive : inertia.negative)++;
+  }
+  return inertia;
+}
+
+/// Factorizes and solves one random system; expects the dense reference's inertia and a
+/// small residual. Returns the status.
+KktFactorizationStatus check(unsigned seed, const Options& options) {
+  const RandomSystem system = random_system(seed, options);
+  KnotKktSolver solver(system.layout, system.rows, system.columns);
+  const KktFactorizationStatus status = solver.factorize(system.values.data());
+  const KktInertia expected = dense_inertia(system.dense);
+  if (status == KktFactorizationStatus::Singular) {
+    EXPECT_GT(expected.zero, 0) << "seed " << seed << ": " << solver.diagnosis();
+    return status;
+  }
+  const KktInertia inertia = solver.inertia();
+  EXPECT_EQ(inertia.positive, expected.positive) << "seed " << seed;
+  EXPECT_EQ(inertia.negative, expected.negative) << "seed " << seed;
+  EXPECT_EQ(expected.zero, 0) << "seed " << seed;
+  std::mt19937 random(seed + 1000);
+  std::normal_distribution<double> normal(0, 1);
+  VectorXd rhs = VectorXd::NullaryExpr(solver.dimension(), [&] { return normal(random); });
+  VectorXd x = rhs;
+  solver.solve(x.data(), 1e-14, 3);
+  const VectorXd reference = system.dense.fullPivLu().solve(rhs);
+  // The relative residual, against the right-hand side and (the normwise backward error,
+  // which does not blame the solver for the matrix's conditioning) against |K| |x| + |b|.
+  const double residual = (system.dense * x - rhs).cwiseAbs().maxCoeff();
+  const double backward_error =
+      residual / (system.dense.cwiseAbs().rowwise().sum().maxCoeff() * x.cwiseAbs().maxCoeff() +
+                  rhs.cwiseAbs().maxCoeff());
+  EXPECT_LE(backward_error, 1e-14) << "seed " << seed;
+  // Long random chains can be ill-conditioned (condition numbers of 1e10 seen with 60
+  // stages): there only the backward error is the solver's to answer for.
+  if (options.stages <= 10) {
+    EXPECT_LE(residual / rhs.cwiseAbs().maxCoeff(), options.regularization > 0 ? 1e-8 : 1e-10)
+        << "seed " << seed;
+    EXPECT_LE((x - reference).cwiseAbs().maxCoeff(),
+              1e-7 * std::max(1.0, reference.cwiseAbs().maxCoeff()))
+        << "seed " << seed;
+  }
+  return status;
+}
+
+TEST(KnotKktSolver, PositiveDefiniteStagesHaveAMinimizersInertia) {
+  for (unsigned seed = 0; seed < 40; ++seed)
+    EXPECT_EQ(check(seed, {}), KktFactorizationStatus::Success) << "seed " << seed;
+}
+
+TEST(KnotKktSolver, IndefiniteStagesReportTheExactInertia) {
+  int wrong = 0;
+  Options options;
+  options.indefinite = true;
+  for (unsigned seed = 0; seed < 40; ++seed)
+    wrong += check(seed, options) == KktFactorizationStatus::WrongInertia;
+  EXPECT_GT(wrong, 20);
+}
+
+TEST(KnotKktSolver, WithoutPureStateRowsOrWideLinks) {
+  Options options;
+  options.pure_state_rows = false;
+  options.wide_last_link = false;
+  for (unsigned seed = 0; seed < 20; ++seed)
+    EXPECT_EQ(check(seed, options), KktFactorizationStatus::Success) << "seed " << seed;
+}
+
+TEST(KnotKktSolver, DependentRowsAreSingular) {
+  Options options;
+  options.dependent_rows = true;
+  int singular = 0;
+  for (unsigned seed = 0; seed < 20; ++seed)
+    singular += check(seed, options) == KktFactorizationStatus::Singular;
+  EXPECT_GT(singular, 5);
+}
+
+TEST(KnotKktSolver, DualRegularizationMakesDependentRowsSolvable) {
+  Options options;
+  options.dependent_rows = true;
+  options.regularization = 1e-6;
+  for (unsigned seed = 0; seed < 20; ++seed)
+    EXPECT_NE(check(seed, options), KktFactorizationStatus::Singular) << "seed " << seed;
+}
+
+TEST(KnotKktSolver, RowsRegularizedEachByItsOwnDelta) {
+  // As in Ipopt's restoration phase, whose condensed n and p variables leave a different
+  // negative diagonal on every multiplier.
+  Options options;
+  options.regularization = 1e-1;
+  options.varied_regularization = true;
+  options.hessian_scale = 1e7;
+  for (unsigned seed = 0; seed < 20; ++seed) check(seed, options);
+  options.indefinite = true;
+  for (unsigned seed = 0; seed < 20; ++seed) check(seed, options);
+}
+
+TEST(KnotKktSolver, ManyStages) {
+  Options options;
+  options.stages = 40;
+  for (unsigned seed = 0; seed < 5; ++seed)
+    EXPECT_EQ(check(seed, options), KktFactorizationStatus::Success) << "seed " << seed;
+}
+
+TEST(KnotKktSolver, RejectsAPatternWithoutTheStructure) {
+  KktLayout layout;
+  layout.num_stages = 3;
+  layout.stage = {0, 2};
+  layout.kind = {KktIndexKind::Primal, KktIndexKind::Primal};
+  EXPECT_THROW(KnotKktSolver(layout, {1}, {0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace torq
