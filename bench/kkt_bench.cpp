@@ -4,7 +4,8 @@
 // flat). Each matrix is factorized and solved by both, interleaved, repeated; the minimum
 // time of each is printed with the inertia both report and both relative residuals.
 //
-//   torq_kkt_bench [--repetitions N] [--task NAME]... [--iterations N] [--no-sweep]
+//   torq_kkt_bench [--repetitions N] [--task NAME]... [--iterations N] [--rate HZ]
+//                  [--all-matrices] [--torq-only] [--dump DIR] [--no-sweep]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -37,6 +38,10 @@ struct Settings {
   int iterations = 8;  // Ipopt iterations whose matrices are captured
   std::vector<std::string> tasks = {"iiwa_circle", "anymal_jump", "talos_jump"};
   bool sweep = true;
+  double rate = 0;  // knots per second instead of the task file's (0: the file's)
+  bool all_matrices = false;  // every captured matrix, not the first and the last
+  bool torq_only = false;     // skip MUMPS (for profiling torq's solver)
+  std::string dump_directory;  // write each matrix there as text, for offline analysis
 };
 
 struct Matrix {
@@ -90,7 +95,7 @@ struct Timing {
   long mumps_factor_entries = 0;
 };
 
-Timing time_matrix(const Matrix& m, int repetitions) {
+Timing time_matrix(const Matrix& m, int repetitions, bool torq_only) {
   const int n = static_cast<int>(m.layout.stage.size());
   test::MumpsFactorization mumps(n, m.rows, m.columns);
   KnotKktSolver torq(m.layout, m.rows, m.columns);
@@ -100,7 +105,7 @@ Timing time_matrix(const Matrix& m, int repetitions) {
   std::vector<double> x;
   for (int r = 0; r < repetitions; ++r) {
     auto start = std::chrono::steady_clock::now();
-    if (!std::getenv("TORQ_KKT_BENCH_ONLY_TORQ")) mumps.factorize(m.values.data());
+    if (!torq_only) mumps.factorize(m.values.data());
     x = b;
     mumps.solve(x.data());
     t.mumps_ms = std::min(
@@ -156,7 +161,18 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
     if (all_matrices || i == 0 || i + 1 == matrices.size()) chosen.push_back(i);
   for (std::size_t i : chosen) {
     const Matrix& m = matrices[i];
-    const Timing t = time_matrix(m, settings.repetitions);
+    if (!settings.dump_directory.empty()) {
+      std::ofstream out(settings.dump_directory + "/" + name + "_" +
+                            std::string(dynamics_formulation_name(dynamics)) + "_" +
+                            std::to_string(i) + ".txt");
+      out.precision(17);
+      out << m.layout.stage.size() << " " << m.rows.size() << "\n";
+      for (std::size_t j = 0; j < m.layout.stage.size(); ++j)
+        out << m.layout.stage[j] << " " << static_cast<int>(m.layout.kind[j]) << "\n";
+      for (std::size_t e = 0; e < m.rows.size(); ++e)
+        out << m.rows[e] << " " << m.columns[e] << " " << m.values[e] << "\n";
+    }
+    const Timing t = time_matrix(m, settings.repetitions, settings.torq_only);
     const int knots = task.problem.num_knots;
     std::printf(
         "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %7.1f %8.1f %7d %7d%s %9.1e %9.1e %6.1f\n",
@@ -191,11 +207,19 @@ int main(int argc, char** argv) {
       settings.iterations = std::max(1, std::atoi(value().c_str()));
     } else if (argument == "--task") {
       tasks.push_back(value());
+    } else if (argument == "--rate") {
+      settings.rate = std::atof(value().c_str());
+    } else if (argument == "--all-matrices") {
+      settings.all_matrices = true;
+    } else if (argument == "--torq-only") {
+      settings.torq_only = true;
+    } else if (argument == "--dump") {
+      settings.dump_directory = value();
     } else if (argument == "--no-sweep") {
       settings.sweep = false;
     } else {
       std::cerr << "usage: torq_kkt_bench [--repetitions N] [--iterations N] [--task NAME]... "
-                   "[--no-sweep]\n";
+                   "[--rate HZ] [--all-matrices] [--torq-only] [--dump DIR] [--no-sweep]\n";
       return argument == "--help" ? 0 : 2;
     }
   }
@@ -213,7 +237,7 @@ int main(int argc, char** argv) {
               "res M", "res T", "fill M");
   for (const std::string& name : settings.tasks)
     for (DynamicsFormulation dynamics : {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})
-      run(name, 0, dynamics, settings, false);
+      run(name, settings.rate, dynamics, settings, settings.all_matrices);
   if (settings.sweep) {
     std::printf("\nANYmal jump, 2 s at 25 to 400 Hz (the first matrix of each solve)\n");
     for (DynamicsFormulation dynamics : {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})

@@ -37,6 +37,14 @@ target_link_libraries(torq_mujoco_tests PRIVATE torq_test_support mujoco::mujoco
 target_compile_definitions(torq_mujoco_tests PRIVATE TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(torq_mujoco_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
+# The knot-structured KKT solver is checked against MUMPS (Debian's sequential build) on the
+# matrices of real iterates.
+find_library(TORQ_DMUMPS_SEQ_LIBRARY dmumps_seq REQUIRED)
+if(TARGET torq_tasks_tests)
+  target_include_directories(torq_tasks_tests PRIVATE /usr/include/mumps_seq)
+  target_link_libraries(torq_tasks_tests PRIVATE ${TORQ_DMUMPS_SEQ_LIBRARY})
+endif()
+
 if(TARGET torq_apps_tests)
   target_link_libraries(torq_apps_tests PRIVATE nlohmann_json::nlohmann_json)
 endif()

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -38,6 +39,9 @@ struct KnotKktSolver::Impl {
                                        // rows) first, then the controls U
     int n = 0, num_state = 0;          // primal variables, of which state
     std::vector<int> own_rows;         // equality rows of this stage only
+    std::vector<int> active_own;       // per factorization: the unregularized ones (kept as rows)
+    std::vector<int> condensed_own;    // and the regularized ones (condensed into the Hessian)
+    Eigen::VectorXd condensed_rhs;     // their right-hand side, kept for the multipliers
     std::vector<int> link_rows;        // equality rows coupling this stage with the next
     std::vector<int> inequality_rows;  // their multipliers
     std::vector<int> slacks;           // the slack of each inequality row
@@ -66,8 +70,13 @@ struct KnotKktSolver::Impl {
     std::vector<int> permutation;  // of the controls
     VectorXd norms;
     int rank = 0;                 // of the rows' block in the controls
-    MatrixXd state_map;           // Ms: rank x num_state
-    MatrixXd null_map;            // Mb: rank x nb
+    MatrixXd range_qr;            // QR of R1^T (controls x rank): T in its upper triangle
+    VectorXd range_tau, range_norms;
+    std::vector<int> range_permutation;
+    MatrixXd range_basis;         // Y = [Yr Z]: controls x controls, orthonormal
+    MatrixXd range_work;          // T^-T A1_S: rank x num_state
+    MatrixXd state_map;           // Ms = -Yr T^-T A1_S: controls x num_state
+    MatrixXd null_map;            // Z: controls x nb
     MatrixXd g_state, g_null;     // work: n_ext x num_state, n_ext x nb
     MatrixXd null_hessian;        // Hbb: its Cholesky factor L, or its eigenvectors Q
     MatrixXd null_state;          // L^-1 Hbs, or Q^T Hbs: nb x num_state
@@ -266,6 +275,9 @@ void KnotKktSolver::Impl::analyse() {
     s.slack_coupling.setZero(inequalities);
     s.inequality_regularization.setZero(inequalities);
     s.own_regularization.setZero(own);
+    s.active_own.reserve(own);
+    s.condensed_own.reserve(own);
+    s.condensed_rhs.setZero(own);
     s.link_regularization.setZero(links);
 
     s.cost_to_go.setZero(s.n_max, s.n_max);
@@ -277,6 +289,12 @@ void KnotKktSolver::Impl::analyse() {
     s.row_tau.setZero(std::max(1, controls_max));
     s.permutation.assign(std::max(1, controls_max), 0);
     s.norms.setZero(std::max(1, controls_max));
+    s.range_qr.setZero(controls_max, controls_max);
+    s.range_tau.setZero(std::max(1, controls_max));
+    s.range_norms.setZero(std::max(1, controls_max));
+    s.range_permutation.assign(std::max(1, controls_max), 0);
+    s.range_basis.setZero(controls_max, controls_max);
+    s.range_work.setZero(controls_max, s.num_state);
     s.state_map.setZero(controls_max, s.num_state);
     s.null_map.setZero(controls_max, controls_max);
     s.g_state.setZero(s.n_max, s.num_state);
@@ -401,36 +419,42 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
     *target[e] += values[e];
     if (twin[e]) *twin[e] += values[e];
   }
-  // The matrix stores -delta_c on the multipliers' diagonal.
+  // The matrix stores -delta on the multipliers' diagonal: Ipopt's dual regularization
+  // delta_c, or in its restoration phase a different value on every row (its condensed n and
+  // p variables).
+  // - A regularized row of one stage, a^T w - delta y = b, is condensed into the stage's
+  //   Hessian (H += a a^T / delta; a negative pivot), like an inequality row: it then needs no
+  //   rank decision, which a regularized row could not be given reliably.
+  // - A regularized link row is the row a^T w + sqrt(delta) t = b of an auxiliary control t
+  //   of its stage with Hessian 1 (t = -sqrt(delta) y), so that it still pairs with the next
+  //   stage's state. Scaled so (rather than with Hessian 1 / delta), t does not spread the
+  //   scale of the reduced Hessians. Each t adds a positive eigenvalue, left out of the
+  //   inertia.
   auxiliary_active = false;
   for (Stage& s : stages) {
     s.own_regularization = -s.own_regularization;
     s.link_regularization = -s.link_regularization;
     s.inequality_regularization = -s.inequality_regularization;
-    if (s.own_regularization.size() && s.own_regularization.cwiseAbs().maxCoeff() > 0)
-      auxiliary_active = true;
-    if (s.link_regularization.size() && s.link_regularization.cwiseAbs().maxCoeff() > 0)
-      auxiliary_active = true;
-  }
-  // A regularized equality row a^T w - delta y = b is the row a^T w + sqrt(delta) t = b of an
-  // auxiliary variable t with Hessian 1 (t = -sqrt(delta) y): exact, and it keeps every row
-  // unregularized, so the recursion needs no second kind of row. (Scaled so, rather than as
-  // a^T w + t with Hessian 1 / delta, the auxiliary variables do not spread the scale of the
-  // reduced Hessians over 1 / delta.) Each t adds one positive eigenvalue, which the inertia
-  // leaves out.
-  for (Stage& s : stages) {
-    const int own = static_cast<int>(s.own_rows.size());
-    const int links = static_cast<int>(s.link_rows.size());
-    s.n_ext = s.n;
-    if (!auxiliary_active) continue;
-    for (int r = 0; r < own + links; ++r) {
-      const double delta = r < own ? s.own_regularization[r] : s.link_regularization[r - own];
-      if (!(delta > 0)) {
-        diagnosis = "the equality rows are regularized unevenly (delta_c must be positive on all)";
+    s.active_own.clear();
+    s.condensed_own.clear();
+    for (int r = 0; r < static_cast<int>(s.own_rows.size()); ++r) {
+      if (s.own_regularization[r] < 0) {
+        diagnosis = "an equality row with a positive diagonal entry";
         return KktFactorizationStatus::Singular;
       }
+      (s.own_regularization[r] > 0 ? s.condensed_own : s.active_own).push_back(r);
+    }
+    s.n_ext = s.n;
+    for (int r = 0; r < static_cast<int>(s.link_rows.size()); ++r) {
+      const double delta = s.link_regularization[r];
+      if (delta < 0) {
+        diagnosis = "an equality row with a positive diagonal entry";
+        return KktFactorizationStatus::Singular;
+      }
+      if (delta == 0) continue;
+      auxiliary_active = true;
       s.hessian(s.n_ext, s.n_ext) = 1.0;
-      (r < own ? s.own_jacobian.row(r) : s.link_jacobian.row(r - own))(s.n_ext) = std::sqrt(delta);
+      s.link_jacobian(r, s.n_ext) = std::sqrt(delta);
       ++s.n_ext;
     }
   }
@@ -460,7 +484,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
 KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   Stage& s = stages[k];
   const int n = s.n_ext, nS = s.num_state, nU = n - nS;
-  const int own = static_cast<int>(s.own_rows.size());
+  const int own = static_cast<int>(s.active_own.size());
   const int inequalities = static_cast<int>(s.inequality_rows.size());
   KktFactorizationStatus status = KktFactorizationStatus::Success;
 
@@ -486,11 +510,16 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
     const auto row = s.inequality_jacobian.row(i);
     H.topLeftCorner(s.n, s.n).noalias() += s.condensed[i] * row.transpose() * row;
   }
+  for (int r : s.condensed_own) {
+    const auto row = s.own_jacobian.row(r).head(s.n);
+    H.topLeftCorner(s.n, s.n).noalias() += (1.0 / s.own_regularization[r]) * row.transpose() * row;
+    ++inertia.negative;
+  }
 
   // 2. The equality rows: the stage's own, then those the next stage deferred to it.
   s.num_rows = own + s.num_deferred_in;
   const int m = s.num_rows;
-  s.rows.topLeftCorner(own, n) = s.own_jacobian.leftCols(n);
+  for (int i = 0; i < own; ++i) s.rows.row(i).head(n) = s.own_jacobian.row(s.active_own[i]).head(n);
   auto A = s.rows.topLeftCorner(m, n);
 
   // 3. Rank-revealing QR of their block in the controls; Q^T applied to the state block.
@@ -519,32 +548,46 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
     H.bottomRows(nU) = Hu_rows.transpose();
   }
 
-  // 5. The controls as functions of the state and the null-space coordinates:
-  //    u~ = [Ms s + Mb z + u0; z] with Ms = -R11^-1 A1_S, Mb = -R11^-1 R12.
-  const auto R = A.block(0, nS, r, nU);
-  auto Ms = s.state_map.topLeftCorner(r, nS);
-  auto Mb = s.null_map.topLeftCorner(r, nb);
-  Ms = -A.topLeftCorner(r, nS);
-  R.leftCols(r).triangularView<Eigen::Upper>().solveInPlace(Ms);
-  Mb = -R.rightCols(nb);
-  R.leftCols(r).triangularView<Eigen::Upper>().solveInPlace(Mb);
+  // 5. The controls as functions of the state and null-space coordinates z, in an
+  //    orthonormal basis: with R1 = R[:r, :] = [T^T 0] Y^T (a QR of R1^T),
+  //    u~ = Yr T^-T (b1 - A1_S s) + Z z,  Z = Y[:, r:]. An orthonormal Z keeps the reduced
+  //    Hessian Z^T H Z as well conditioned as H on the null space (the barrier terms of
+  //    active bounds reach 1e10 and more), where Z = [-R11^-1 R12; I] would amplify them.
+  {
+    auto Yqr = s.range_qr.topLeftCorner(nU, r);
+    Yqr = A.block(0, nS, r, nU).transpose().triangularView<Eigen::Lower>();
+    if (r > 0)
+      detail::householder_qr(Yqr, s.range_tau.data(), s.range_permutation.data(),
+                             s.range_norms.data(), false, 0);
+    auto Y = s.range_basis.topLeftCorner(nU, nU);
+    Y.setIdentity();
+    detail::apply_qr(Eigen::Ref<MatrixXd>(Yqr), s.range_tau.data(), r, Y);
+  }
+  const auto T = s.range_qr.topLeftCorner(r, r).triangularView<Eigen::Upper>();
+  const auto Yr = s.range_basis.topLeftCorner(nU, r);
+  auto Ms = s.state_map.topLeftCorner(nU, nS);
+  auto Mb = s.null_map.topLeftCorner(nU, nb);
+  {
+    auto TA = s.range_work.topLeftCorner(r, nS);  // T^-T A1_S
+    TA = A.topLeftCorner(r, nS);
+    T.transpose().solveInPlace(TA);
+    Ms.noalias() = -Yr * TA;
+  }
+  Mb = s.range_basis.block(0, r, nU, nb);
 
   // 6. The reduced Hessian over (s, z).
   auto Gs = s.g_state.topLeftCorner(n, nS);
   auto Gb = s.g_null.topLeftCorner(n, nb);
   Gs = H.leftCols(nS);
-  Gs.noalias() += H.middleCols(nS, r) * Ms;
-  Gb = H.rightCols(nb);
-  Gb.noalias() += H.middleCols(nS, r) * Mb;
+  Gs.noalias() += H.rightCols(nU) * Ms;
+  Gb.noalias() = H.rightCols(nU) * Mb;
   auto Hbb = s.null_hessian.topLeftCorner(nb, nb);
   auto Hbs = s.null_state.topLeftCorner(nb, nS);
-  Hbb = Gb.bottomRows(nb);
-  Hbb.noalias() += Mb.transpose() * Gb.middleRows(nS, r);
-  Hbs = Gs.bottomRows(nb);
-  Hbs.noalias() += Mb.transpose() * Gs.middleRows(nS, r);
+  Hbb.noalias() = Mb.transpose() * Gb.bottomRows(nU);
+  Hbs.noalias() = Mb.transpose() * Gs.bottomRows(nU);
   auto V = s.value.topLeftCorner(nS, nS);
   V = Gs.topRows(nS);
-  V.noalias() += Ms.transpose() * Gs.middleRows(nS, r);
+  V.noalias() += Ms.transpose() * Gs.bottomRows(nU);
 
   // 7. The certificate: the reduced Hessian of the controls is positive definite. If it is
   //    not, its eigen-decomposition keeps the elimination exact (and the inertia with it);
@@ -639,11 +682,10 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
                 " rows deferred to a stage of " + std::to_string(np) + " variables";
     return KktFactorizationStatus::Singular;
   }
-  const int prev_own = static_cast<int>(prev.own_rows.size());
-  auto D = prev.rows.block(prev_own, 0, deferred, prev.n_max);
-  D.setZero();
-  D.topLeftCorner(p, np).noalias() = A.block(r, 0, p, nS) * F;
-  D.block(p, 0, mL - nS, np) = QtJ.bottomRows(mL - nS);
+  const int prev_own = static_cast<int>(prev.active_own.size());
+  auto D = prev.rows.block(prev_own, 0, deferred, np);
+  D.topRows(p).noalias() = A.block(r, 0, p, nS) * F;
+  D.bottomRows(mL - nS) = QtJ.bottomRows(mL - nS);
   prev.num_deferred_in = deferred;
 
   // 11. The cost-to-go of the previous stage: F^T V F + X F + F^T X^T.
@@ -665,7 +707,13 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
   for (Stage& s : stages) {
     s.g.setZero();
     for (int j = 0; j < s.n; ++j) s.g[j] = rhs[s.primal[j]];
-    for (std::size_t r = 0; r < s.own_rows.size(); ++r) s.b[r] = rhs[s.own_rows[r]];
+    for (std::size_t i = 0; i < s.active_own.size(); ++i)
+      s.b[i] = rhs[s.own_rows[s.active_own[i]]];
+    for (int r : s.condensed_own) {  // a^T w - delta y = b_r: H w + a y = g gains a b_r / delta
+      s.condensed_rhs[r] = rhs[s.own_rows[r]];
+      s.g.head(s.n) += (s.condensed_rhs[r] / s.own_regularization[r]) *
+                       s.own_jacobian.row(r).head(s.n).transpose();
+    }
     for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
       s.inequality_rhs[i] = rhs[s.inequality_rows[i]];
       s.slack_rhs[i] = rhs[s.slacks[i]];
@@ -702,22 +750,24 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
       detail::apply_qr_transpose(qr, s.row_tau.data(), r, b);
     }
     const auto H = s.reduced_hessian.topLeftCorner(n, n);
-    const auto R = s.rows.block(0, nS, r, nU);
-    auto u0 = s.u0.head(r);
-    u0 = b.head(r);
-    R.leftCols(r).triangularView<Eigen::Upper>().solveInPlace(u0);
-    // h = g - H w0 with w0 = [0; u0; 0].
+    // u0 = Yr T^-T b1, and h = g - H w0 with w0 = [0; u0].
+    auto u0 = s.u0.head(nU);
+    {
+      auto t = s.ytmp.head(r);
+      t = b.head(r);
+      s.range_qr.topLeftCorner(r, r).triangularView<Eigen::Upper>().transpose().solveInPlace(t);
+      u0.noalias() = s.range_basis.topLeftCorner(nU, r) * t;
+    }
     auto h = s.rho.head(n);
     h = g;
-    h.noalias() -= H.middleCols(nS, r) * u0;
-    const auto Ms = s.state_map.topLeftCorner(r, nS);
-    const auto Mb = s.null_map.topLeftCorner(r, nb);
+    h.noalias() -= H.rightCols(nU) * u0;
+    const auto Ms = s.state_map.topLeftCorner(nU, nS);
+    const auto Mb = s.null_map.topLeftCorner(nU, nb);
     auto hb = s.null_rhs.head(nb);
-    hb = h.tail(nb);
-    hb.noalias() += Mb.transpose() * h.segment(nS, r);
+    hb.noalias() = Mb.transpose() * h.tail(nU);
     auto vs = s.vs.head(nS);
     vs = h.head(nS);
-    vs.noalias() += Ms.transpose() * h.segment(nS, r);
+    vs.noalias() += Ms.transpose() * h.tail(nU);
     if (!s.null_indefinite) {
       s.null_hessian.topLeftCorner(nb, nb).triangularView<Eigen::Lower>().solveInPlace(hb);
       vs.noalias() -= s.null_state.topLeftCorner(nb, nS).transpose() * hb;
@@ -737,7 +787,7 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     f = c.head(nS);
     QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(f);
     // Deferred rows' right-hand side: [b_pure - P f; c_bottom].
-    const int prev_own = static_cast<int>(prev.own_rows.size());
+    const int prev_own = static_cast<int>(prev.active_own.size());
     auto bd = prev.b.segment(prev_own, p + mL - nS);
     bd.head(p) = b.segment(r, p);
     bd.head(p).noalias() -= s.rows.block(r, 0, p, nS) * f;
@@ -775,10 +825,13 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
                    (s.null_inverse_eigenvalues.head(nb).asDiagonal() * z);
       z = q;
     }
-    auto ua = w.segment(nS, r);
-    ua = s.u0.head(r);
-    ua.noalias() += s.state_map.topLeftCorner(r, nS) * w.head(nS);
-    ua.noalias() += s.null_map.topLeftCorner(r, nb) * z;
+    // z was solved in place of w's last nb entries: move it out before writing the controls.
+    auto zc = s.null_rhs.head(nb);
+    zc = z;
+    auto u = w.tail(nU);
+    u = s.u0.head(nU);
+    u.noalias() += s.state_map.topLeftCorner(nU, nS) * w.head(nS);
+    u.noalias() += s.null_map.topLeftCorner(nU, nb) * zc;
 
     // rho = g - H w - X_prev^T w_prev (permuted coordinates).
     const auto H = s.reduced_hessian.topLeftCorner(n, n);
@@ -792,9 +845,9 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     }
     // Multipliers of the rows: transformed y~ = [y_range; y_pure].
     auto y = s.y_rows.head(m);
-    const auto R = s.rows.block(0, nS, r, nU);
-    y.head(r) = rho.segment(nS, r);
-    R.leftCols(r).triangularView<Eigen::Upper>().transpose().solveInPlace(y.head(r));
+    // R1^T y = rho_U with R1^T = Yr T: y = T^-1 Yr^T rho_U.
+    y.head(r).noalias() = s.range_basis.topLeftCorner(nU, r).transpose() * rho.tail(nU);
+    s.range_qr.topLeftCorner(r, r).triangularView<Eigen::Upper>().solveInPlace(y.head(r));
     y.tail(p) = s.deferred_dual.head(p);
     if (k > 0) {
       Stage& prev = stages[k - 1];
@@ -813,8 +866,8 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
       const Eigen::Ref<MatrixXd> qr = s.rows.block(0, nS, m, nU);
       detail::apply_qr(qr, s.row_tau.data(), r, y);
     }
-    const int own = static_cast<int>(s.own_rows.size());
-    for (int i = 0; i < own; ++i) rhs[s.own_rows[i]] = y[i];
+    const int own = static_cast<int>(s.active_own.size());
+    for (int i = 0; i < own; ++i) rhs[s.own_rows[s.active_own[i]]] = y[i];
     if (k + 1 < K) stages[k + 1].deferred_dual.head(m - own) = y.tail(m - own);
 
     // Undo the permutation of the controls and write the primal step.
@@ -827,6 +880,10 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
       w.tail(nU) = tmp;
     }
     for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = w[j];
+    for (int r : s.condensed_own)
+      rhs[s.own_rows[r]] =
+          (s.own_jacobian.row(r).head(s.n).dot(w.head(s.n)) - s.condensed_rhs[r]) /
+          s.own_regularization[r];
     for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
       const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i],
                    delta = s.inequality_regularization[i];

@@ -1,0 +1,158 @@
+// torq's knot-structured KKT solver inside Ipopt (--linear-solver torq) on the reference
+// tasks at coarse rates: the KKT matrices of real iterates against MUMPS on the same
+// matrices (inertia, residual, solution), and full solves that take the iterations MUMPS's
+// take and pass the same checks of the solution.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "support/mumps_factorization.hpp"
+#include "torq/common/text_file.hpp"
+#include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/tasks/task.hpp"
+
+namespace torq {
+namespace {
+
+Task coarse_task(const std::string& name, int rate) {
+  const std::filesystem::path path = std::filesystem::path(TORQ_SOURCE_DIR) / "tasks" /
+                                     (name + ".yaml");
+  const std::string text = read_text_file(path.string(), "task file");
+  const std::regex rate_line("^rate:[^\n]*$", std::regex::multiline);
+  return parse_task(std::regex_replace(text, rate_line, "rate: " + std::to_string(rate)),
+                    path.string(), path.parent_path().string());
+}
+
+struct CapturedMatrix {
+  KktLayout layout;
+  std::vector<int> rows, columns;
+  std::vector<double> values;
+};
+
+/// The KKT matrices of the first `iterations` iterations, as Ipopt gives them to torq's solver.
+std::vector<CapturedMatrix> capture(const Task& task, DynamicsFormulation dynamics,
+                                    int iterations) {
+  TrajectoryProblem problem = task.problem;
+  problem.dynamics = dynamics;
+  Transcription transcription(task.model(), problem);
+  IpoptOptions options = task.solver;
+  options.linear_solver = kTorqLinearSolver;
+  options.max_iterations = iterations;
+  std::vector<CapturedMatrix> matrices;
+  options.on_kkt_factorization = [&](const KktMatrixView& view) {
+    matrices.push_back({view.layout, view.rows, view.columns,
+                        std::vector<double>(view.values, view.values + view.rows.size())});
+  };
+  solve_with_ipopt(transcription, transcription.initial_guess(task.nominal_configuration),
+                   options);
+  return matrices;
+}
+
+double relative_residual(const CapturedMatrix& m, const Eigen::VectorXd& x,
+                         const Eigen::VectorXd& b) {
+  Eigen::VectorXd r = b;
+  for (std::size_t e = 0; e < m.rows.size(); ++e) {
+    const int i = m.rows[e], j = m.columns[e];
+    r[i] -= m.values[e] * x[j];
+    if (i != j) r[j] -= m.values[e] * x[i];
+  }
+  return r.cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+struct RealIterateCase {
+  const char* task;
+  int rate;
+  DynamicsFormulation dynamics;
+};
+
+class KnotLinearSolverOnRealIterates : public ::testing::TestWithParam<RealIterateCase> {};
+
+// The matrices of the first two iterations (before the multipliers make the Hessian
+// indefinite and the barrier terms spread over twenty orders of magnitude): MUMPS and torq
+// agree on the inertia, and torq's solution has a residual as small and equals MUMPS's.
+TEST_P(KnotLinearSolverOnRealIterates, AgreesWithMumps) {
+  const RealIterateCase& c = GetParam();
+  const std::vector<CapturedMatrix> matrices =
+      capture(coarse_task(c.task, c.rate), c.dynamics, 1);
+  ASSERT_GE(matrices.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const CapturedMatrix& m = matrices[i];
+    const int n = static_cast<int>(m.layout.stage.size());
+    test::MumpsFactorization mumps(n, m.rows, m.columns);
+    ASSERT_TRUE(mumps.factorize(m.values.data()));
+    KnotKktSolver torq(m.layout, m.rows, m.columns);
+    const KktFactorizationStatus status = torq.factorize(m.values.data());
+    ASSERT_NE(status, KktFactorizationStatus::Singular) << torq.diagnosis();
+    const int torq_negative =
+        status == KktFactorizationStatus::Success ? torq.num_dual() : torq.inertia().negative;
+    EXPECT_EQ(torq_negative, mumps.negative_eigenvalues()) << "matrix " << i;
+    Eigen::VectorXd b(n);
+    for (int j = 0; j < n; ++j) b[j] = std::sin(1.0 + j);
+    Eigen::VectorXd x_torq = b, x_mumps = b;
+    torq.solve(x_torq.data());
+    mumps.solve(x_mumps.data());
+    // These matrices are ill-conditioned (barrier terms): MUMPS's own residual, without
+    // refinement, is 1e-9 to 1e-6 on them. torq's must be as small, or below 1e-7.
+    EXPECT_LE(relative_residual(m, x_torq, b),
+              std::max(1e-7, relative_residual(m, x_mumps, b)))
+        << "matrix " << i;
+    EXPECT_LE((x_torq - x_mumps).cwiseAbs().maxCoeff(),
+              1e-5 * std::max(1.0, x_mumps.cwiseAbs().maxCoeff()))
+        << "matrix " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ReferenceTasks, KnotLinearSolverOnRealIterates,
+    ::testing::Values(RealIterateCase{"iiwa_circle", 30, DynamicsFormulation::Inverse},
+                      RealIterateCase{"iiwa_circle", 30, DynamicsFormulation::Forward},
+                      RealIterateCase{"anymal_jump", 20, DynamicsFormulation::Inverse},
+                      RealIterateCase{"anymal_jump", 20, DynamicsFormulation::Forward},
+                      RealIterateCase{"talos_jump", 20, DynamicsFormulation::Forward}),
+    [](const ::testing::TestParamInfo<RealIterateCase>& info) {
+      return std::string(info.param.task) + "_" +
+             std::string(dynamics_formulation_name(info.param.dynamics));
+    });
+
+class KnotLinearSolverFullSolve : public ::testing::TestWithParam<RealIterateCase> {};
+
+// Where torq's solver keeps its accuracy through the whole solve, Ipopt takes the same
+// iterations with it as with MUMPS and ends at a solution that meets the constraints.
+TEST_P(KnotLinearSolverFullSolve, TakesMumpsIterations) {
+  const RealIterateCase& c = GetParam();
+  const Task task = coarse_task(c.task, c.rate);
+  TrajectoryProblem problem = task.problem;
+  problem.dynamics = c.dynamics;
+  SolveResult results[2];
+  const char* solvers[2] = {"mumps", kTorqLinearSolver};
+  for (int s = 0; s < 2; ++s) {
+    Transcription transcription(task.model(), problem);
+    IpoptOptions options = task.solver;
+    options.linear_solver = solvers[s];
+    options.max_cpu_time_s = 120;
+    results[s] = solve_with_ipopt(
+        transcription, transcription.initial_guess(task.nominal_configuration), options);
+    ASSERT_TRUE(results[s].solved()) << solvers[s] << ": " << results[s].message;
+    EXPECT_LT(results[s].constraint_violation, 1e-6) << solvers[s];
+  }
+  EXPECT_EQ(results[1].iterations, results[0].iterations);
+  ASSERT_TRUE(results[1].factorizations.has_value());
+  EXPECT_GE(*results[1].factorizations, results[1].iterations);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ReferenceTasks, KnotLinearSolverFullSolve,
+    ::testing::Values(RealIterateCase{"iiwa_circle", 30, DynamicsFormulation::Inverse},
+                      RealIterateCase{"iiwa_circle", 30, DynamicsFormulation::Forward},
+                      RealIterateCase{"anymal_jump", 20, DynamicsFormulation::Inverse}),
+    [](const ::testing::TestParamInfo<RealIterateCase>& info) {
+      return std::string(info.param.task) + "_" +
+             std::string(dynamics_formulation_name(info.param.dynamics));
+    });
+
+}  // namespace
+}  // namespace torq
