@@ -7,6 +7,7 @@
 
 #include "torq/model/srdf.hpp"
 #include "torq/model/urdf.hpp"
+#include "torq/model/visual_shapes.hpp"
 
 namespace torq {
 
@@ -25,6 +26,8 @@ struct Robot {
   Model<double> model;
   /// Reference poses (SRDF group states) as configurations of `model`.
   std::map<std::string, VectorX<double>> reference_configurations;
+  /// The URDF links' visual shapes (for `torq view`), attached to the frames of those links.
+  std::vector<LinkVisual> visuals;
 };
 
 /// The names of the bundled robots.
