@@ -1,5 +1,7 @@
 #include "solution_file.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -15,6 +17,50 @@ Json rows(const std::vector<VectorX<double>>& vectors) {
   return array;
 }
 
+Json matrix_rows(const Matrix3<double>& m) { return to_json(MatrixX<double>(m)); }
+
+/// Limits as numbers, null where unbounded (JSON has no infinity).
+Json limits_json(const VectorX<double>& x) {
+  Json array = Json::array();
+  for (int i = 0; i < x.size(); ++i) array.push_back(number_or_null(x[i]));
+  return array;
+}
+
+/// The stances of a contact: where `torq view` draws friction pyramids.
+Json stances_json(const ContactSchedule& schedule) {
+  Json stances = Json::array();
+  for (const ContactStance& stance : schedule.stances) {
+    if (stance.knots.empty()) continue;
+    const auto [first, last] = std::minmax_element(stance.knots.begin(), stance.knots.end());
+    stances.push_back({{"first_knot", *first},
+                       {"last_knot", *last},
+                       {"position", to_json(VectorX<double>(stance.position))},
+                       {"rotation", matrix_rows(stance.rotation)}});
+  }
+  return stances;
+}
+
+/// The bounds the transcription used: the task's overrides, else the model's limits.
+Json limits_of(const TrajectoryProblem& problem, const Model<double>& model) {
+  const BoundOverrides& bounds = problem.bounds;
+  const VectorX<double> torque = model.effort_limit.tail(model.num_actuated());
+  return {{"lower_configuration",
+           limits_json(bounds.lower_configuration.value_or(model.lower_position_limit))},
+          {"upper_configuration",
+           limits_json(bounds.upper_configuration.value_or(model.upper_position_limit))},
+          {"velocity", limits_json(bounds.velocity_limit.value_or(model.velocity_limit))},
+          {"torque", limits_json(bounds.torque_limit.value_or(torque))}};
+}
+
+/// A URDF path as an absolute path, so the solution names its robot from any folder.
+std::string robot_model_reference(const std::string& model) {
+  for (const std::string& name : builtin_robot_names())
+    if (name == model) return model;
+  std::error_code error;
+  const std::filesystem::path absolute = std::filesystem::absolute(model, error);
+  return error ? model : absolute.lexically_normal().string();
+}
+
 }  // namespace
 
 std::string solution_json(const Task& task, const Transcription& transcription,
@@ -26,7 +72,7 @@ std::string solution_json(const Task& task, const Transcription& transcription,
   json["task"] = task.name;
   Json locked = Json::object();
   for (const auto& [joint, value] : model.locked_joints) locked[joint] = value;
-  json["robot"] = {{"model", task.robot_model},
+  json["robot"] = {{"model", robot_model_reference(task.robot_model)},
                    {"floating_base", model.floating_base},
                    {"locked_joints", locked}};
   json["joint_names"] = model.actuated_joint_names();
@@ -34,11 +80,29 @@ std::string solution_json(const Task& task, const Transcription& transcription,
   for (std::size_t c = 0; c < transcription.contacts().size(); ++c) {
     const Contact& contact = transcription.contacts()[c];
     const bool point = contact.type == ContactType::Point;
-    contacts.push_back({{"frame", model.frames[contact.frame].name},
-                        {"type", point ? "point" : "surface"},
-                        {"dim", contact.dimension()}});
+    Json entry = {{"frame", model.frames[contact.frame].name},
+                  {"type", point ? "point" : "surface"},
+                  {"dim", contact.dimension()}};
+    // The schedule with the same frame as this contact (the transcription keeps their order).
+    for (const ContactSchedule& schedule : task.problem.contacts)
+      if (schedule.frame == model.frames[contact.frame].name) {
+        entry["friction"] = schedule.friction_coefficient;
+        if (!point)
+          entry["sole"] = {2 * schedule.sole_half_length_x, 2 * schedule.sole_half_length_y};
+        entry["stances"] = stances_json(schedule);
+      }
+    contacts.push_back(entry);
   }
   json["contacts"] = contacts;
+  Json targets = Json::array();
+  for (const FrameTarget& target : task.problem.frame_targets) {
+    Json entry = {{"frame", target.frame}, {"knot", target.knot}};
+    if (target.position) entry["position"] = to_json(VectorX<double>(*target.position));
+    if (target.rotation) entry["rotation"] = matrix_rows(*target.rotation);
+    targets.push_back(entry);
+  }
+  json["targets"] = targets;
+  json["limits"] = limits_of(task.problem, model);
   json["dynamics"] = dynamics_formulation_name(transcription.dynamics());
   json["hessian"] = option_word_text(kHessianWords, hessian);
   const double h = task.problem.time_step;

@@ -167,6 +167,11 @@ TEST_F(SolveCommand, TinyTaskSolvesAndWritesTheSolutionFile) {
   EXPECT_EQ(solution["dynamics"], "inverse");
   EXPECT_EQ(solution["hessian"], "exact");
   EXPECT_DOUBLE_EQ(solution["time_step"].get<double>(), 0.02);
+  // For torq view: the bounds the solve used, and the task's targets (none here).
+  EXPECT_EQ(solution["targets"], json::array());
+  ASSERT_TRUE(solution["limits"].is_object());
+  EXPECT_EQ(solution["limits"]["lower_configuration"].size(), 1u);
+  EXPECT_EQ(solution["limits"]["torque"].size(), 1u);
 
   const std::size_t M = 11;
   ASSERT_EQ(solution["times"].size(), M);
