@@ -77,7 +77,7 @@ add_subdirectory(bench)
 # library does not depend on Ipopt.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 get_target_property(TORQ_CORE_SOURCES torq SOURCES)
-list(FILTER TORQ_CORE_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/(solvers|tasks)/")
+list(FILTER TORQ_CORE_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/(solvers|tasks|viewer)/")
 set_property(TARGET torq PROPERTY SOURCES ${TORQ_CORE_SOURCES})
 file(GLOB_RECURSE TORQ_IPOPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/solvers/*.cpp)
 add_library(torq_ipopt ${TORQ_IPOPT_SOURCES})
@@ -99,4 +99,67 @@ foreach(tests torq_tasks_tests torq_apps_tests)
   if(TARGET ${tests})
     target_link_libraries(${tests} PRIVATE torq_tasks)
   endif()
+endforeach()
+
+# --- the viewer (torq view) ---------------------------------------------------------------
+# The page's JavaScript lives in viewer/ with its npm packages pinned by package-lock.json.
+# The build copies it to the build tree, installs the packages there (npm ci, again only when
+# the lock file changes), bundles viewer/src into one script (esbuild) and embeds the page
+# template and the script in torq_viewer, so `torq view` needs nothing at run time.
+find_program(TORQ_NODE node REQUIRED)
+find_program(TORQ_NPM npm REQUIRED)
+set(TORQ_VIEWER_SOURCE_DIR ${CMAKE_SOURCE_DIR}/viewer)
+set(TORQ_VIEWER_BUILD_DIR ${CMAKE_BINARY_DIR}/viewer)
+set(TORQ_VIEWER_PACKAGES_STAMP ${TORQ_VIEWER_BUILD_DIR}/node_modules/.package-lock.json)
+file(MAKE_DIRECTORY ${TORQ_VIEWER_BUILD_DIR})  # the working directory of npm ci
+add_custom_command(
+  OUTPUT ${TORQ_VIEWER_PACKAGES_STAMP}
+  COMMAND ${CMAKE_COMMAND} -E copy ${TORQ_VIEWER_SOURCE_DIR}/package.json
+          ${TORQ_VIEWER_SOURCE_DIR}/package-lock.json ${TORQ_VIEWER_BUILD_DIR}
+  COMMAND ${TORQ_NPM} ci --no-audit --no-fund --loglevel=error
+  COMMAND ${CMAKE_COMMAND} -E touch ${TORQ_VIEWER_PACKAGES_STAMP}
+  WORKING_DIRECTORY ${TORQ_VIEWER_BUILD_DIR}
+  DEPENDS ${TORQ_VIEWER_SOURCE_DIR}/package.json ${TORQ_VIEWER_SOURCE_DIR}/package-lock.json
+  COMMENT "Installing the viewer's npm packages (npm ci)")
+file(GLOB TORQ_VIEWER_SCRIPTS CONFIGURE_DEPENDS ${TORQ_VIEWER_SOURCE_DIR}/src/*.js)
+set(TORQ_VIEWER_BUNDLE ${TORQ_VIEWER_BUILD_DIR}/dist/torq_viewer.js)
+# NODE_PATH lets esbuild find the packages of the build tree from the sources' folder.
+add_custom_command(
+  OUTPUT ${TORQ_VIEWER_BUNDLE}
+  COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${TORQ_VIEWER_BUILD_DIR}/node_modules
+          ${TORQ_VIEWER_BUILD_DIR}/node_modules/.bin/esbuild ${TORQ_VIEWER_SOURCE_DIR}/src/main.js
+          --bundle --minify --format=iife --target=es2020 --loader:.css=text --log-level=warning
+          --outfile=${TORQ_VIEWER_BUNDLE}
+  DEPENDS ${TORQ_VIEWER_PACKAGES_STAMP} ${TORQ_VIEWER_SCRIPTS}
+  COMMENT "Bundling the viewer's script (esbuild)")
+set(TORQ_EMBEDDED_VIEWER_CPP ${CMAKE_BINARY_DIR}/generated/embedded_viewer.cpp)
+add_custom_command(
+  OUTPUT ${TORQ_EMBEDDED_VIEWER_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${TORQ_EMBEDDED_VIEWER_CPP}
+          -DTEMPLATE=${TORQ_VIEWER_SOURCE_DIR}/page.html -DBUNDLE=${TORQ_VIEWER_BUNDLE}
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_viewer.cmake
+  DEPENDS ${TORQ_VIEWER_BUNDLE} ${TORQ_VIEWER_SOURCE_DIR}/page.html
+          ${CMAKE_SOURCE_DIR}/cmake/embed_viewer.cmake
+  COMMENT "Embedding the viewer's page and script")
+file(GLOB_RECURSE TORQ_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/viewer/*.cpp)
+add_library(torq_viewer ${TORQ_VIEWER_SOURCES} ${TORQ_EMBEDDED_VIEWER_CPP})
+target_link_libraries(torq_viewer PUBLIC torq)
+target_link_libraries(torq_cli PRIVATE torq_viewer)
+foreach(tests torq_viewer_tests torq_apps_tests)
+  if(TARGET ${tests})
+    target_link_libraries(${tests} PRIVATE torq_viewer)
+  endif()
+endforeach()
+
+# The page in a real browser (viewer/test): a coarse instance of each reference task solved,
+# viewed and opened in Debian's headless Chromium.
+foreach(case iiwa_circle:30 anymal_jump:20 talos_jump:20)
+  string(REPLACE ":" ";" case ${case})
+  list(GET case 0 task)
+  list(GET case 1 rate)
+  add_test(NAME viewer.page_in_chromium.${task}
+           COMMAND ${TORQ_NODE} ${TORQ_VIEWER_SOURCE_DIR}/test/view_page_test.mjs
+                   $<TARGET_FILE:torq_cli> ${CMAKE_SOURCE_DIR}/tasks ${CMAKE_BINARY_DIR}/viewer_test
+                   ${TORQ_VIEWER_BUILD_DIR}/node_modules ${task} ${rate})
+  set_tests_properties(viewer.page_in_chromium.${task} PROPERTIES TIMEOUT 900)
 endforeach()

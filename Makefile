@@ -6,7 +6,11 @@ CMAKE_FLAGS ?=
 APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxml2-dev \
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev \
   libqhull-dev coinor-libipopt-dev libyaml-cpp-dev \
-  libopenblas0-serial
+  libopenblas0-serial chromium fonts-dejavu-core
+# Node.js and npm build the viewer's page (viewer/, npm ci at build time). Installed from
+# Debian only when no node and npm are on the PATH: a Node.js from elsewhere that bundles
+# npm conflicts with Debian's npm package.
+NODE_PACKAGES := nodejs npm
 
 .PHONY: deps build test demo bench models clean
 
@@ -14,7 +18,8 @@ APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxm
 # quick when everything is already there.
 deps:
 	@missing=$$(for p in $(APT_PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done; \
+	  command -v node >/dev/null && command -v npm >/dev/null || echo $(NODE_PACKAGES)); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:" $$missing; \
 	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
@@ -33,7 +38,8 @@ test: deps
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
 # The main job: the ANYmal jump (FORMULATION.md) solved with forward and with inverse
-# dynamics defects, everything else equal, then the two side by side.
+# dynamics defects, everything else equal, then the two side by side, and the page of
+# torq view with both (its path is printed).
 DEMO_DIR ?= $(BUILD_DIR)/demo
 demo: deps
 	$(MAKE) build
@@ -43,7 +49,11 @@ demo: deps
 	    --out $(DEMO_DIR)/anymal_jump-$$dynamics || status=1; echo; done; \
 	echo "== the two formulations side by side"; \
 	$(BUILD_DIR)/bin/torq compare $(DEMO_DIR)/anymal_jump-inverse/solution.json \
-	  $(DEMO_DIR)/anymal_jump-forward/solution.json && exit $$status
+	  $(DEMO_DIR)/anymal_jump-forward/solution.json || status=1; \
+	echo; echo "== the report: both formulations in one page (open it in a browser)"; \
+	$(BUILD_DIR)/bin/torq view $(DEMO_DIR)/anymal_jump-inverse/solution.json \
+	  $(DEMO_DIR)/anymal_jump-forward/solution.json --out $(DEMO_DIR)/anymal_jump.html && \
+	exit $$status
 
 # Full solves of the reference tasks: 12 configurations, each repeated (over an hour in all).
 SOLVE_REPETITIONS ?= 3

@@ -11,6 +11,7 @@
 #include "solve_command.hpp"
 #include "torq/common/error.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "view_command.hpp"
 
 namespace {
 
@@ -29,6 +30,7 @@ void print_help(std::ostream& out) {
   torq::cli::print_model_command_summary(out);
   torq::cli::print_solve_command_summary(out);
   torq::cli::print_compare_command_summary(out);
+  torq::cli::print_view_command_summary(out);
   out << "\nRun 'torq model --help' or 'torq solve --help' for the commands and their "
          "options.\n\n"
          "exit codes: 0 success, 1 bad input (a file or a value), 2 bad command line,\n"
@@ -51,6 +53,7 @@ int run(std::vector<std::string> arguments) {
   if (command == "model") return torq::cli::run_model_command(std::move(arguments));
   if (command == "solve") return torq::cli::run_solve_command(std::move(arguments));
   if (command == "compare") return torq::cli::run_compare_command(std::move(arguments));
+  if (command == "view") return torq::cli::run_view_command(std::move(arguments));
   if (torq::cli::looks_like_option(command)) throw UsageError("unknown option '" + command + "'");
   throw UsageError("unknown command '" + command + "'");
 }

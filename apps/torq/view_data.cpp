@@ -1,0 +1,510 @@
+#include "view_data.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+
+#include "torq/algorithms/kinematics.hpp"
+#include "torq/common/error.hpp"
+#include "torq/model/robot_library.hpp"
+#include "torq/viewer/link_placements.hpp"
+
+namespace torq::cli {
+namespace {
+
+// Rounding keeps a 1000-knot page to a few megabytes: 10 micrometres and 1e-6 of a
+// quaternion are far below what a screen shows. Given as steps per unit: an integer divided
+// by a power of ten is the double nearest the decimal, which prints short.
+constexpr double kPositionResolution = 1e5;
+constexpr double kRotationResolution = 1e6;
+
+double rounded(double x, double steps) { return std::round(x * steps) / steps; }
+
+Json position_json(const Vector3<double>& p) {
+  return Json::array({rounded(p.x(), kPositionResolution), rounded(p.y(), kPositionResolution),
+                      rounded(p.z(), kPositionResolution)});
+}
+
+/// x, y, z, w: three.js's order.
+Json quaternion_json(const Matrix3<double>& rotation) {
+  const Eigen::Quaterniond q(rotation);
+  return Json::array({rounded(q.x(), kRotationResolution), rounded(q.y(), kRotationResolution),
+                      rounded(q.z(), kRotationResolution), rounded(q.w(), kRotationResolution)});
+}
+
+void append_pose(Json& row, const SE3<double>& placement) {
+  for (const Json& x : position_json(placement.translation)) row.push_back(x);
+  for (const Json& x : quaternion_json(placement.rotation)) row.push_back(x);
+}
+
+const Json& required(const Json& object, const JsonLocation& where, const char* key) {
+  if (!object.contains(key))
+    where.key(key).fail("missing (expected a solution file of torq solve)");
+  return object.at(key);
+}
+
+std::string optional_text(const Json& object, const JsonLocation& where, const char* key,
+                          const std::string& fallback) {
+  return object.contains(key) ? read_string(object.at(key), where.key(key)) : fallback;
+}
+
+/// A number the header shows; null (not finite) or absent shows as null.
+Json optional_number(const Json& object, const JsonLocation& where, const char* key) {
+  if (!object.contains(key) || object.at(key).is_null()) return nullptr;
+  if (!object.at(key).is_number())
+    where.key(key).fail("expected a number, got " + describe_json_value(object.at(key)));
+  return object.at(key);
+}
+
+/// `count` rows of `size` finite numbers each.
+std::vector<VectorX<double>> read_rows(const Json& solution, const JsonLocation& root,
+                                       const char* key, std::size_t count, int size,
+                                       const std::string& count_note) {
+  const JsonLocation where = root.key(key);
+  const Json& value = required(solution, root, key);
+  if (!value.is_array() || value.size() != count)
+    where.fail(
+        "expected " + std::to_string(count) + " rows (" + count_note + "), got " +
+        (value.is_array() ? std::to_string(value.size()) + " rows" : describe_json_value(value)));
+  std::vector<VectorX<double>> rows;
+  for (std::size_t i = 0; i < value.size(); ++i)
+    rows.push_back(read_finite_numbers(value[i], where.index(i), size));
+  return rows;
+}
+
+/// The solution's robot, loaded as the solve loaded it. A URDF path that does not exist as
+/// written is tried relative to the solution file (older solution files wrote it relative to
+/// the folder the solve ran in).
+Robot load_solution_robot(const Json& solution, const JsonLocation& root, const std::string& path) {
+  const JsonLocation where = root.key("robot");
+  const Json& robot = required(solution, root, "robot");
+  if (!robot.is_object()) where.fail("expected an object, got " + describe_json_value(robot));
+  std::string model = read_string(required(robot, where, "model"), where.key("model"));
+  RobotOptions options;
+  if (robot.contains("floating_base")) {
+    if (!robot.at("floating_base").is_boolean())
+      where.key("floating_base").fail("expected true or false");
+    options.floating_base = robot.at("floating_base").get<bool>();
+  }
+  if (robot.contains("locked_joints")) {
+    const Json& locked = robot.at("locked_joints");
+    if (!locked.is_object()) where.key("locked_joints").fail("expected an object of numbers");
+    for (const auto& [joint, value] : locked.items()) {
+      if (!value.is_number() || !std::isfinite(value.get<double>()))
+        where.key("locked_joints").key(joint).fail("expected a finite number");
+      options.locked_joints[joint] = value.get<double>();
+    }
+  }
+  std::error_code error;
+  const bool builtin = [&] {
+    for (const std::string& name : builtin_robot_names())
+      if (name == model) return true;
+    return false;
+  }();
+  if (!builtin && !std::filesystem::exists(model, error)) {
+    const auto beside = std::filesystem::path(path).parent_path() / model;
+    if (std::filesystem::exists(beside, error)) model = beside.string();
+  }
+  try {
+    return load_robot(model, options);
+  } catch (const InputError& e) {
+    where.key("model").fail(e.what());
+  }
+}
+
+Json shape_json(const VisualShape& shape) {
+  Json json;
+  switch (shape.type) {
+    case ShapeType::Box:
+      json["type"] = "box";
+      json["size"] = {shape.size.x(), shape.size.y(), shape.size.z()};
+      break;
+    case ShapeType::Cylinder:
+      json["type"] = "cylinder";
+      json["radius"] = shape.radius;
+      json["length"] = shape.length;
+      break;
+    case ShapeType::Sphere:
+      json["type"] = "sphere";
+      json["radius"] = shape.radius;
+      break;
+    case ShapeType::Mesh:
+      json["type"] = "mesh";
+      json["filename"] = shape.mesh_filename;
+      json["scale"] = {shape.mesh_scale.x(), shape.mesh_scale.y(), shape.mesh_scale.z()};
+      break;
+  }
+  json["position"] = position_json(shape.origin.translation);
+  json["quaternion"] = quaternion_json(shape.origin.rotation);
+  json["color"] = {shape.rgba[0], shape.rgba[1], shape.rgba[2], shape.rgba[3]};
+  return json;
+}
+
+/// Names of q's entries: the base's position and MRP, then the joints.
+std::vector<std::string> configuration_labels(const Model<double>& model) {
+  std::vector<std::string> labels;
+  if (model.floating_base)
+    labels = {"base x", "base y", "base z", "base psi_x", "base psi_y", "base psi_z"};
+  for (const std::string& joint : model.actuated_joint_names()) labels.push_back(joint);
+  return labels;
+}
+
+std::vector<std::string> velocity_labels(const Model<double>& model) {
+  std::vector<std::string> labels;
+  if (model.floating_base)
+    labels = {"base v_x", "base v_y", "base v_z", "base w_x", "base w_y", "base w_z"};
+  for (const std::string& joint : model.actuated_joint_names()) labels.push_back(joint);
+  return labels;
+}
+
+Json limit_json(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+/// `x` to 6 significant digits: what a plot can show, in a third of the text of 17.
+double plotted(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return std::strtod(text, nullptr);
+}
+
+Json rows_json(const std::vector<VectorX<double>>& rows) {
+  Json json = Json::array();
+  for (const VectorX<double>& row : rows) {
+    Json values = Json::array();
+    for (int i = 0; i < row.size(); ++i) values.push_back(plotted(row[i]));
+    json.push_back(values);
+  }
+  return json;
+}
+
+Json series_json(const std::string& title, const std::string& unit,
+                 const std::vector<std::string>& labels, const std::vector<VectorX<double>>& rows,
+                 const VectorX<double>& lower, const VectorX<double>& upper) {
+  Json lower_json = Json::array(), upper_json = Json::array();
+  for (int i = 0; i < lower.size(); ++i) lower_json.push_back(limit_json(lower[i]));
+  for (int i = 0; i < upper.size(); ++i) upper_json.push_back(limit_json(upper[i]));
+  return {{"title", title},      {"unit", unit},
+          {"labels", labels},    {"values", rows_json(rows)},
+          {"lower", lower_json}, {"upper", upper_json}};
+}
+
+/// The limits the solve used: the solution's `limits` (written by torq solve), else the
+/// model's.
+struct Limits {
+  VectorX<double> lower_q, upper_q, velocity, torque;
+};
+
+VectorX<double> read_limit_vector(const Json& limits, const JsonLocation& where, const char* key,
+                                  const VectorX<double>& fallback) {
+  if (!limits.contains(key)) return fallback;
+  const Json& value = limits.at(key);
+  const JsonLocation at = where.key(key);
+  if (!value.is_array() || static_cast<int>(value.size()) != fallback.size())
+    at.fail("expected " + std::to_string(fallback.size()) + " numbers or nulls");
+  VectorX<double> x(fallback.size());
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    if (value[i].is_null())
+      x[i] = std::numeric_limits<double>::infinity();
+    else if (value[i].is_number())
+      x[i] = value[i].get<double>();
+    else
+      at.index(i).fail("expected a number or null, got " + describe_json_value(value[i]));
+  }
+  return x;
+}
+
+Limits read_limits(const Json& solution, const JsonLocation& root, const Model<double>& model) {
+  Limits limits{model.lower_position_limit, model.upper_position_limit, model.velocity_limit,
+                model.effort_limit.tail(model.num_actuated())};
+  if (!solution.contains("limits")) return limits;
+  const Json& json = solution.at("limits");
+  const JsonLocation where = root.key("limits");
+  if (!json.is_object()) where.fail("expected an object");
+  limits.lower_q = -read_limit_vector(json, where, "lower_configuration", -limits.lower_q);
+  limits.upper_q = read_limit_vector(json, where, "upper_configuration", limits.upper_q);
+  limits.velocity = read_limit_vector(json, where, "velocity", limits.velocity);
+  limits.torque = read_limit_vector(json, where, "torque", limits.torque);
+  return limits;
+}
+
+struct ContactEntry {
+  std::string frame;
+  int frame_index = 0;
+  bool point = true;
+  int dimension = 3;
+  double friction = 0.7;
+  Json stances;  // as given by the solution, or null
+};
+
+std::vector<ContactEntry> read_contacts(const Json& solution, const JsonLocation& root,
+                                        const Model<double>& model) {
+  const JsonLocation where = root.key("contacts");
+  const Json& contacts = required(solution, root, "contacts");
+  if (!contacts.is_array()) where.fail("expected a list, got " + describe_json_value(contacts));
+  std::vector<ContactEntry> entries;
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const JsonLocation at = where.index(c);
+    const Json& contact = contacts[c];
+    if (!contact.is_object()) at.fail("expected an object {frame, type, dim}");
+    ContactEntry entry;
+    entry.frame = read_string(required(contact, at, "frame"), at.key("frame"));
+    entry.frame_index = model.find_frame(entry.frame);
+    if (entry.frame_index < 0)
+      at.key("frame").fail("unknown frame '" + entry.frame + "' of robot '" + model.name + "'");
+    const std::string type = read_string(required(contact, at, "type"), at.key("type"));
+    if (type != "point" && type != "surface")
+      at.key("type").fail("expected point or surface, got '" + type + "'");
+    entry.point = type == "point";
+    entry.dimension = entry.point ? 3 : 6;
+    if (contact.contains("friction")) {
+      const Json& mu = contact.at("friction");
+      if (!mu.is_number() || !(mu.get<double>() >= 0))
+        at.key("friction").fail("expected a number >= 0");
+      entry.friction = mu.get<double>();
+    }
+    if (contact.contains("stances")) entry.stances = contact.at("stances");
+    entries.push_back(std::move(entry));
+  }
+  return entries;
+}
+
+/// A stance as the page draws it: knots and the contact frame's placement.
+Json stance_json(int first, int last, const SE3<double>& placement) {
+  return {{"first_knot", first},
+          {"last_knot", last},
+          {"position", position_json(placement.translation)},
+          {"quaternion", quaternion_json(placement.rotation)}};
+}
+
+/// The stances a solution file gives ({first_knot, last_knot, position, rotation (3 rows)}),
+/// checked against the knots.
+Json read_stances(const Json& stances, const JsonLocation& where, int num_knots) {
+  if (!stances.is_array()) where.fail("expected a list of stances");
+  Json json = Json::array();
+  for (std::size_t s = 0; s < stances.size(); ++s) {
+    const JsonLocation at = where.index(s);
+    const Json& stance = stances[s];
+    if (!stance.is_object()) at.fail("expected an object {first_knot, last_knot, position}");
+    auto knot = [&](const char* key) {
+      const Json& k = required(stance, at, key);
+      if (!k.is_number_integer() || k.get<int>() < 0 || k.get<int>() >= num_knots)
+        at.key(key).fail("expected a knot in [0, " + std::to_string(num_knots - 1) + "]");
+      return k.get<int>();
+    };
+    const int first = knot("first_knot"), last = knot("last_knot");
+    SE3<double> placement;
+    placement.translation =
+        read_finite_numbers(required(stance, at, "position"), at.key("position"), 3);
+    if (stance.contains("rotation")) {
+      const Json& rows = stance.at("rotation");
+      if (!rows.is_array() || rows.size() != 3) at.key("rotation").fail("expected 3 rows");
+      for (int r = 0; r < 3; ++r)
+        placement.rotation.row(r) =
+            read_finite_numbers(rows[r], at.key("rotation").index(r), 3).transpose();
+    }
+    json.push_back(stance_json(first, last, placement));
+  }
+  return json;
+}
+
+/// Older solution files name no stances: the runs of knots with a non-zero force, placed
+/// where the frame is at the run's first knot.
+Json stances_from_forces(const std::vector<Vector3<double>>& forces,
+                         const std::vector<SE3<double>>& placements, double weight) {
+  Json json = Json::array();
+  const double threshold = 1e-3 * weight;
+  int start = -1;
+  for (int k = 0; k <= static_cast<int>(forces.size()); ++k) {
+    const bool loaded = k < static_cast<int>(forces.size()) && forces[k].norm() > threshold;
+    if (loaded && start < 0) start = k;
+    if (!loaded && start >= 0) {
+      json.push_back(stance_json(start, k - 1, placements[start]));
+      start = -1;
+    }
+  }
+  return json;
+}
+
+Json read_targets(const Json& solution, const JsonLocation& root, const Model<double>& model,
+                  int num_knots) {
+  Json targets = Json::array();
+  if (!solution.contains("targets")) return targets;
+  const JsonLocation where = root.key("targets");
+  const Json& list = solution.at("targets");
+  if (!list.is_array()) where.fail("expected a list");
+  // One entry per frame: the page draws each frame's targets as a set or a path.
+  std::vector<std::string> frames;
+  std::vector<Json> positions;
+  for (std::size_t t = 0; t < list.size(); ++t) {
+    const JsonLocation at = where.index(t);
+    const Json& target = list[t];
+    if (!target.is_object()) at.fail("expected an object {frame, knot, position}");
+    const std::string frame = read_string(required(target, at, "frame"), at.key("frame"));
+    if (!model.has_frame(frame))
+      at.key("frame").fail("unknown frame '" + frame + "' of robot '" + model.name + "'");
+    const Json& knot = required(target, at, "knot");
+    if (!knot.is_number_integer() || knot.get<int>() < 0 || knot.get<int>() >= num_knots)
+      at.key("knot").fail("expected a knot in [0, " + std::to_string(num_knots - 1) + "]");
+    if (!target.contains("position")) continue;  // an orientation alone: nothing to mark
+    const VectorX<double> p = read_finite_numbers(target.at("position"), at.key("position"), 3);
+    std::size_t i = 0;
+    while (i < frames.size() && frames[i] != frame) ++i;
+    if (i == frames.size()) {
+      frames.push_back(frame);
+      positions.push_back(Json::array());
+    }
+    positions[i].push_back(position_json(p));
+  }
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    targets.push_back({{"frame", frames[i]}, {"positions", positions[i]}});
+  return targets;
+}
+
+Json read_log(const Json& solution, const JsonLocation& root) {
+  Json iteration = Json::array(), objective = Json::array(), infeasibility = Json::array();
+  if (solution.contains("log")) {
+    const JsonLocation where = root.key("log");
+    const Json& log = solution.at("log");
+    if (!log.is_array()) where.fail("expected a list of iterations");
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      const JsonLocation at = where.index(i);
+      if (!log[i].is_object()) at.fail("expected an object {iter, objective, infeasibility}");
+      iteration.push_back(optional_number(log[i], at, "iter"));
+      objective.push_back(optional_number(log[i], at, "objective"));
+      infeasibility.push_back(optional_number(log[i], at, "infeasibility"));
+    }
+  }
+  return {{"iteration", iteration}, {"objective", objective}, {"infeasibility", infeasibility}};
+}
+
+}  // namespace
+
+Json view_data_of_solution(const std::string& path) {
+  const Json solution = read_json_file(path);
+  const JsonLocation root(path);
+  if (!solution.is_object()) root.fail("expected a solution object (solution.json)");
+
+  const Robot robot = load_solution_robot(solution, root, path);
+  const Model<double>& model = robot.model;
+
+  const JsonLocation times_at = root.key("times");
+  const VectorX<double> times = read_finite_numbers(required(solution, root, "times"), times_at);
+  const int M = static_cast<int>(times.size());
+  if (M < 2) times_at.fail("expected at least 2 knots, got " + std::to_string(M));
+  for (int k = 1; k < M; ++k)
+    if (!(times[k] > times[k - 1])) times_at.index(k).fail("expected increasing times");
+
+  if (solution.contains("joint_names")) {
+    const JsonLocation where = root.key("joint_names");
+    const Json& names = solution.at("joint_names");
+    if (names != Json(model.actuated_joint_names()))
+      where.fail("expected the actuated joints of robot '" + model.name + "' (" +
+                 std::to_string(model.num_actuated()) + " names, in model order)");
+  }
+  const std::vector<ContactEntry> contacts = read_contacts(solution, root, model);
+  int contact_dimension = 0;
+  for (const ContactEntry& contact : contacts) contact_dimension += contact.dimension;
+
+  const std::string knots_note = std::to_string(M) + " knots in times";
+  const std::string intervals_note = std::to_string(M - 1) + " intervals between the knots";
+  const auto q = read_rows(solution, root, "q", M, model.nq, knots_note);
+  const auto v = read_rows(solution, root, "v", M, model.nv, knots_note);
+  const auto tau = read_rows(solution, root, "tau", M - 1, model.num_actuated(), intervals_note);
+  const auto lambda = read_rows(solution, root, "lambda", M - 1, contact_dimension,
+                                intervals_note + ", contacts stacked");
+  const Limits limits = read_limits(solution, root, model);
+
+  Json data;
+  data["file"] = path;
+  data["task"] = optional_text(solution, root, "task", std::filesystem::path(path).stem());
+  data["robot"] = robot.builtin ? robot.source : model.name;
+  data["dynamics"] = optional_text(solution, root, "dynamics", "-");
+  data["hessian"] = optional_text(solution, root, "hessian", "-");
+  data["status"] = optional_text(solution, root, "status", "-");
+  data["iterations"] = optional_number(solution, root, "iterations");
+  data["solve_time_s"] = optional_number(solution, root, "solve_time_s");
+  data["objective"] = optional_number(solution, root, "objective");
+  data["constraint_violation"] = optional_number(solution, root, "constraint_violation");
+  data["times"] = to_json(times);
+  const double weight = model.total_mass() * -model.gravity.linear.z();
+  data["weight"] = weight;
+
+  // Links: shapes once, poses per knot (torq's forward kinematics).
+  Json links = Json::array();
+  for (const LinkVisual& link : robot.visuals) {
+    Json shapes = Json::array();
+    for (const VisualShape& shape : link.shapes) shapes.push_back(shape_json(shape));
+    links.push_back({{"name", link.link}, {"shapes", shapes}});
+  }
+  data["links"] = links;
+  const auto link_placements =
+      viewer::frame_placements_along(model, viewer::link_frames(model, robot.visuals), q);
+  Json poses = Json::array();
+  for (const auto& at_knot : link_placements) {
+    Json row = Json::array();
+    for (const SE3<double>& placement : at_knot) append_pose(row, placement);
+    poses.push_back(row);
+  }
+  data["poses"] = poses;
+
+  // Contacts: frame positions per knot, forces in world axes per interval, stances.
+  std::vector<int> contact_frames;
+  for (const ContactEntry& contact : contacts) contact_frames.push_back(contact.frame_index);
+  const auto contact_placements = viewer::frame_placements_along(model, contact_frames, q);
+  Json contacts_json = Json::array();
+  int offset = 0;
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const ContactEntry& contact = contacts[c];
+    std::vector<SE3<double>> placements;
+    Json positions = Json::array(), forces = Json::array();
+    std::vector<Vector3<double>> world_forces;
+    for (int k = 0; k < M; ++k) {
+      placements.push_back(contact_placements[k][c]);
+      positions.push_back(position_json(placements.back().translation));
+    }
+    for (int k = 0; k < M - 1; ++k) {
+      // FORMULATION.md: a point force is in world axes, a surface wrench in the frame's.
+      const Vector3<double> f = lambda[k].segment<3>(offset);
+      world_forces.push_back(contact.point ? f : Vector3<double>(placements[k].rotation * f));
+      forces.push_back(position_json(world_forces.back()));
+    }
+    offset += contact.dimension;
+    const JsonLocation stances_at = root.key("contacts").index(c).key("stances");
+    contacts_json.push_back({{"frame", contact.frame},
+                             {"type", contact.point ? "point" : "surface"},
+                             {"friction", contact.friction},
+                             {"positions", positions},
+                             {"forces", forces},
+                             {"stances", contact.stances.is_null()
+                                             ? stances_from_forces(world_forces, placements, weight)
+                                             : read_stances(contact.stances, stances_at, M)}});
+  }
+  data["contacts"] = contacts_json;
+  data["targets"] = read_targets(solution, root, model, M);
+
+  std::vector<std::string> contact_labels;
+  for (const ContactEntry& contact : contacts) {
+    const char* point_axes[] = {"f_x", "f_y", "f_z"};
+    const char* surface_axes[] = {"f_x", "f_y", "f_z", "m_x", "m_y", "m_z"};
+    for (int i = 0; i < contact.dimension; ++i)
+      contact_labels.push_back(contact.frame + " " +
+                               (contact.point ? point_axes : surface_axes)[i]);
+  }
+  const VectorX<double> none =
+      VectorX<double>::Constant(contact_dimension, std::numeric_limits<double>::infinity());
+  data["series"] = {
+      {"q", series_json("configuration q", "m, rad", configuration_labels(model), q, limits.lower_q,
+                        limits.upper_q)},
+      {"v", series_json("velocity v", "m/s, rad/s", velocity_labels(model), v, -limits.velocity,
+                        limits.velocity)},
+      {"tau", series_json("joint torque tau", "N m, N", model.actuated_joint_names(), tau,
+                          -limits.torque, limits.torque)},
+      {"lambda",
+       series_json("contact force lambda", "N, N m", contact_labels, lambda, -none, none)},
+  };
+  data["log"] = read_log(solution, root);
+  return data;
+}
+
+}  // namespace torq::cli
