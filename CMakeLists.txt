@@ -163,3 +163,8 @@ foreach(case iiwa_circle:30 anymal_jump:20 talos_jump:20)
                    ${TORQ_VIEWER_BUILD_DIR}/node_modules ${task} ${rate})
   set_tests_properties(viewer.page_in_chromium.${task} PROPERTIES TIMEOUT 900)
 endforeach()
+add_test(NAME viewer.meshes_in_chromium
+         COMMAND ${TORQ_NODE} ${TORQ_VIEWER_SOURCE_DIR}/test/mesh_page_test.mjs
+                 $<TARGET_FILE:torq_cli> ${CMAKE_BINARY_DIR}/viewer_test
+                 ${TORQ_VIEWER_BUILD_DIR}/node_modules)
+set_tests_properties(viewer.meshes_in_chromium PROPERTIES TIMEOUT 300)

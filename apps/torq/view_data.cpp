@@ -4,8 +4,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <limits>
+#include <sstream>
 
+#include "mesh_files.hpp"
 #include "torq/algorithms/kinematics.hpp"
 #include "torq/common/error.hpp"
 #include "torq/model/robot_library.hpp"
@@ -134,12 +138,33 @@ Json shape_json(const VisualShape& shape) {
       json["type"] = "mesh";
       json["filename"] = shape.mesh_filename;
       json["scale"] = {shape.mesh_scale.x(), shape.mesh_scale.y(), shape.mesh_scale.z()};
-      break;
+      break;  // the file's contents are added by embed_mesh
   }
   json["position"] = position_json(shape.origin.translation);
   json["quaternion"] = quaternion_json(shape.origin.rotation);
   json["color"] = {shape.rgba[0], shape.rgba[1], shape.rgba[2], shape.rgba[3]};
   return json;
+}
+
+/// Adds a mesh's file (format and base64 bytes) to its shape, or warns that the page will
+/// not draw it: a missing mesh costs a link's looks, not the whole page.
+void embed_mesh(Json& shape, const std::string& link, const Robot& robot,
+                const std::string& solution_path) {
+  const std::string filename = shape["filename"];
+  const std::optional<std::string> file =
+      robot.builtin ? std::nullopt : find_mesh_file(filename, robot.source);
+  const std::string format = file ? mesh_format(*file) : "";
+  std::ifstream in(file.value_or(""), std::ios::binary);
+  std::ostringstream bytes;
+  if (!format.empty() && in) bytes << in.rdbuf();
+  if (format.empty() || !in) {
+    std::cerr << "torq: warning: " << solution_path << ": link '" << link << "': mesh '" << filename
+              << "' " << (file ? "is neither STL nor Collada" : "not found beside the URDF")
+              << "; the page does not draw it\n";
+    return;
+  }
+  shape["format"] = format;
+  shape["data"] = base64(bytes.str());
 }
 
 /// Names of q's entries: the base's position and MRP, then the joints.
@@ -434,7 +459,10 @@ Json view_data_of_solution(const std::string& path) {
   Json links = Json::array();
   for (const LinkVisual& link : robot.visuals) {
     Json shapes = Json::array();
-    for (const VisualShape& shape : link.shapes) shapes.push_back(shape_json(shape));
+    for (const VisualShape& shape : link.shapes) {
+      shapes.push_back(shape_json(shape));
+      if (shape.type == ShapeType::Mesh) embed_mesh(shapes.back(), link.link, robot, path);
+    }
     links.push_back({{"name", link.link}, {"shapes", shapes}});
   }
   data["links"] = links;

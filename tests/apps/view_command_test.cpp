@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_runner.hpp"
@@ -164,6 +166,61 @@ TEST_F(ViewCommand, NamesFromFilesStayText) {
   EXPECT_EQ(html.find("<script>alert"), std::string::npos);
   EXPECT_EQ(html.find("<img"), std::string::npos);
   EXPECT_EQ(embedded_data(html)["solutions"][0]["task"], hostile);
+}
+
+/// A one-joint arm of a URDF in a package folder, its link drawn from an STL file found
+/// through package://, and a solution file of three knots for it.
+class MeshRobot : public ViewCommand {
+ protected:
+  std::string write_robot(const std::string& mesh_filename) {
+    std::filesystem::create_directories(dir_.file("arm_pkg/urdf"));
+    std::filesystem::create_directories(dir_.file("arm_pkg/meshes"));
+    // Bytes of every value, a NUL among them: the file is embedded as it is.
+    std::ofstream(dir_.file("arm_pkg/meshes/arm.stl"), std::ios::binary)
+        << std::string("solid x\0\xff\x80", 10);
+    const std::string urdf = dir_.write("arm_pkg/urdf/arm.urdf",
+                                        R"(<robot name="arm"><link name="base"/>
+  <link name="arm"><inertial><mass value="1"/>
+    <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <visual><geometry><mesh filename=")" + mesh_filename +
+                                            R"(" scale="2 2 2"/></geometry></visual></link>
+  <joint name="elbow" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)");
+    const json solution = {{"robot", {{"model", urdf}, {"floating_base", false}}},
+                           {"contacts", json::array()},
+                           {"times", {0.0, 0.1, 0.2}},
+                           {"q", {{0.0}, {0.1}, {0.2}}},
+                           {"v", {{0.0}, {1.0}, {0.0}}},
+                           {"tau", {{0.5}, {0.5}}},
+                           {"lambda", {json::array(), json::array()}}};
+    return dir_.write("solution.json", solution.dump());
+  }
+};
+
+TEST_F(MeshRobot, EmbedsAMeshFoundThroughItsPackage) {
+  const std::string path = write_robot("package://arm_pkg/meshes/arm.stl");
+  const test::CliResult result = run_torq({"view", path});
+  ASSERT_EQ(result.exit_code, 0) << result;
+  EXPECT_EQ(result.err, "");
+  const json shape = embedded_data(
+      test::read_file(dir_.file("view.html")))["solutions"][0]["links"][0]["shapes"][0];
+  EXPECT_EQ(shape["type"], "mesh");
+  EXPECT_EQ(shape["format"], "stl");
+  EXPECT_EQ(shape["data"], "c29saWQgeAD/gA==");  // base64 of the file's ten bytes
+  EXPECT_EQ(shape["scale"], json::array({2.0, 2.0, 2.0}));
+}
+
+TEST_F(MeshRobot, AMissingMeshIsAWarningAndTheRestIsDrawn) {
+  const std::string path = write_robot("package://arm_pkg/meshes/elbow.stl");
+  const test::CliResult result = run_torq({"view", path});
+  ASSERT_EQ(result.exit_code, 0) << result;
+  EXPECT_TRUE(Contains(result.err, "warning: " + path +
+                                       ": link 'arm': mesh "
+                                       "'package://arm_pkg/meshes/elbow.stl' not found"));
+  const json page = embedded_data(test::read_file(dir_.file("view.html")))["solutions"][0];
+  EXPECT_FALSE(page["links"][0]["shapes"][0].contains("data"));
+  EXPECT_EQ(page["poses"].size(), 3u);
 }
 
 /// Bad solution files: exit code 1, the file and the field named, no page written.

@@ -8,13 +8,11 @@
 //
 // usage: node view_page_test.mjs TORQ TASKS_DIR WORK_DIR NODE_MODULES TASK RATE
 import { execFileSync } from 'node:child_process';
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { launchBrowser, openPage } from './browser.mjs';
 
 const [torq, tasksDir, workRoot, nodeModules, task, rate] = process.argv.slice(2);
-const { chromium } = createRequire(path.join(nodeModules, 'x.js'))('playwright-core');
 
 const failures = [];
 function check(condition, what) {
@@ -42,43 +40,6 @@ function solve(work, extra, name) {
 function view(solutions, html) {
   execFileSync(torq, ['view', ...solutions, '--out', html], { stdio: ['ignore', 'ignore', 'inherit'] });
   return html;
-}
-
-// The flags of Debian's Chromium as root in a closed network (see the README); SwiftShader
-// gives WebGL without a GPU.
-const launchOptions = {
-  executablePath: '/usr/bin/chromium',
-  args: [
-    '--headless', '--no-sandbox', '--disable-gpu', '--use-angle=swiftshader',
-    '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync',
-  ],
-};
-
-async function openPage(browser, html, work) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
-  const page = await context.newPage();
-  const errors = [];
-  const requests = [];
-  page.on('console', (message) => {
-    if (message.type() === 'error') errors.push(message.text());
-  });
-  page.on('pageerror', (error) => errors.push(String(error)));
-  page.on('dialog', (dialog) => {
-    errors.push(`dialog: ${dialog.message()}`);
-    dialog.dismiss();
-  });
-  await page.route('**/*', (route) => {
-    const url = route.request().url();
-    if (url.startsWith('file:') || url.startsWith('data:') || url.startsWith('blob:')) return route.continue();
-    requests.push(url);
-    return route.abort();
-  });
-  const started = Date.now();
-  await page.goto(pathToFileURL(html).href);
-  await page.waitForFunction(() => window.torqViewer !== undefined, null, { timeout: 20000 });
-  const loadTime = (Date.now() - started) / 1000;
-  return { page, context, errors, requests, loadTime };
 }
 
 /// The knot at which the robot's links are farthest from where they start.
@@ -130,7 +91,7 @@ async function differingPixels(page, a, b) {
 }
 
 async function checkPage(browser, html, work, solutionCount) {
-  const { page, context, errors, requests } = await openPage(browser, html, work);
+  const { page, context, errors, requests } = await openPage(browser, html);
   const data = await page.evaluate(() => window.torqViewer.data);
   const solution = data.solutions[0];
   const knots = solution.times.length;
@@ -217,7 +178,7 @@ async function checkNamesAreText(browser, solutionPath, work) {
   const hostileSolution = path.join(work, 'hostile.json');
   fs.writeFileSync(hostileSolution, JSON.stringify(solution));
   const html = view([hostileSolution], path.join(work, 'hostile.html'));
-  const { page, context, errors } = await openPage(browser, html, work);
+  const { page, context, errors } = await openPage(browser, html);
   const result = await page.evaluate(() => ({
     ran: window.__ran,
     images: document.querySelectorAll('img').length,
@@ -252,7 +213,7 @@ async function checkLargeSolutionLoadsFast(browser, solutionPath, work, knots) {
   fs.writeFileSync(largePath, JSON.stringify(large));
   const html = view([largePath], path.join(work, 'large.html'));
   const readyMs = async (file) => {
-    const { page, context, errors } = await openPage(browser, file, work);
+    const { page, context, errors } = await openPage(browser, file);
     const ready = await page.evaluate(() => window.torqViewer.readyMs);
     await context.close();
     check(errors.length === 0, `no console errors in ${path.basename(file)}${errors.length ? `: ${errors.join(' | ')}` : ''}`);
@@ -275,7 +236,7 @@ async function main() {
   fs.mkdirSync(work, { recursive: true });
   const first = solve(work, ['--dynamics', 'inverse'], 'inverse');
   const second = solve(work, ['--dynamics', 'inverse', '--hessian', 'limited-memory'], 'limited-memory');
-  const browser = await chromium.launch(launchOptions);
+  const browser = await launchBrowser(nodeModules);
   try {
     await checkPage(browser, view([first], path.join(work, 'one.html')), work, 1);
     await checkPage(browser, view([first, second], path.join(work, 'two.html')), work, 2);
