@@ -5,7 +5,7 @@
 import * as THREE from 'three';
 import { knotAt } from './pose_track.js';
 
-const metresPerWeight = 0.5;
+const metresPerWeight = 1.0;
 const pyramidHeight = 0.12;
 const forceColour = 0xd84315;
 
