@@ -111,14 +111,15 @@ find_program(TORQ_NPM npm REQUIRED)
 set(TORQ_VIEWER_SOURCE_DIR ${CMAKE_SOURCE_DIR}/viewer)
 set(TORQ_VIEWER_BUILD_DIR ${CMAKE_BINARY_DIR}/viewer)
 set(TORQ_VIEWER_PACKAGES_STAMP ${TORQ_VIEWER_BUILD_DIR}/node_modules/.package-lock.json)
-file(MAKE_DIRECTORY ${TORQ_VIEWER_BUILD_DIR})  # the working directory of npm ci
+# The folder is made by the command itself, so that deleting it (to reinstall) needs no
+# new configure.
 add_custom_command(
   OUTPUT ${TORQ_VIEWER_PACKAGES_STAMP}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${TORQ_VIEWER_BUILD_DIR}
   COMMAND ${CMAKE_COMMAND} -E copy ${TORQ_VIEWER_SOURCE_DIR}/package.json
           ${TORQ_VIEWER_SOURCE_DIR}/package-lock.json ${TORQ_VIEWER_BUILD_DIR}
-  COMMAND ${TORQ_NPM} ci --no-audit --no-fund --loglevel=error
+  COMMAND ${TORQ_NPM} ci --prefix ${TORQ_VIEWER_BUILD_DIR} --no-audit --no-fund --loglevel=error
   COMMAND ${CMAKE_COMMAND} -E touch ${TORQ_VIEWER_PACKAGES_STAMP}
-  WORKING_DIRECTORY ${TORQ_VIEWER_BUILD_DIR}
   DEPENDS ${TORQ_VIEWER_SOURCE_DIR}/package.json ${TORQ_VIEWER_SOURCE_DIR}/package-lock.json
   COMMENT "Installing the viewer's npm packages (npm ci)")
 file(GLOB TORQ_VIEWER_SCRIPTS CONFIGURE_DEPENDS ${TORQ_VIEWER_SOURCE_DIR}/src/*.js)
