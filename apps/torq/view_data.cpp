@@ -167,22 +167,18 @@ void embed_mesh(Json& shape, const std::string& link, const Robot& robot,
   shape["data"] = base64(bytes.str());
 }
 
-/// Names of q's entries: the base's position and MRP, then the joints.
-std::vector<std::string> configuration_labels(const Model<double>& model) {
-  std::vector<std::string> labels;
-  if (model.floating_base)
-    labels = {"base x", "base y", "base z", "base psi_x", "base psi_y", "base psi_z"};
-  for (const std::string& joint : model.actuated_joint_names()) labels.push_back(joint);
-  return labels;
+/// Names of the entries of q or v: the base's six (`base`), then the joints.
+std::vector<std::string> coordinate_labels(const Model<double>& model,
+                                           std::vector<std::string> base) {
+  if (!model.floating_base) base.clear();
+  for (const std::string& joint : model.actuated_joint_names()) base.push_back(joint);
+  return base;
 }
 
-std::vector<std::string> velocity_labels(const Model<double>& model) {
-  std::vector<std::string> labels;
-  if (model.floating_base)
-    labels = {"base v_x", "base v_y", "base v_z", "base w_x", "base w_y", "base w_z"};
-  for (const std::string& joint : model.actuated_joint_names()) labels.push_back(joint);
-  return labels;
-}
+const std::vector<std::string> kConfigurationBase = {"base x",     "base y",     "base z",
+                                                     "base psi_x", "base psi_y", "base psi_z"};
+const std::vector<std::string> kVelocityBase = {"base v_x", "base v_y", "base v_z",
+                                                "base w_x", "base w_y", "base w_z"};
 
 Json limit_json(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
@@ -522,10 +518,10 @@ Json view_data_of_solution(const std::string& path) {
   const VectorX<double> none =
       VectorX<double>::Constant(contact_dimension, std::numeric_limits<double>::infinity());
   data["series"] = {
-      {"q", series_json("configuration q", "m, rad", configuration_labels(model), q, limits.lower_q,
-                        limits.upper_q)},
-      {"v", series_json("velocity v", "m/s, rad/s", velocity_labels(model), v, -limits.velocity,
-                        limits.velocity)},
+      {"q", series_json("configuration q", "m, rad", coordinate_labels(model, kConfigurationBase),
+                        q, limits.lower_q, limits.upper_q)},
+      {"v", series_json("velocity v", "m/s, rad/s", coordinate_labels(model, kVelocityBase), v,
+                        -limits.velocity, limits.velocity)},
       {"tau", series_json("joint torque tau", "N m, N", model.actuated_joint_names(), tau,
                           -limits.torque, limits.torque)},
       {"lambda",

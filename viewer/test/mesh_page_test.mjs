@@ -1,6 +1,7 @@
 // Meshes in the page of `torq view`, in Debian's headless Chromium: a URDF arm whose links
 // are an STL tetrahedron and a Collada triangle, found through package:// beside the URDF,
-// embedded by torq and drawn by the page, and moved by the scrub.
+// embedded by torq and drawn by the page, and moved by the scrub. Its robot, link and joint
+// names carry HTML and script, which the page must show as text and never run.
 //
 // usage: node mesh_page_test.mjs TORQ WORK_DIR NODE_MODULES
 import { execFileSync } from 'node:child_process';
@@ -46,15 +47,17 @@ const collada = `<?xml version="1.0" encoding="utf-8"?>
 </COLLADA>
 `;
 
+const hostile = '</script><img src=x onerror="window.__ran = 1">';
+const xmlEscaped = (text) => text.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;').replace(/"/g, '&quot;');
 const inertial = '<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>';
-const urdf = `<robot name="mesh_arm"><link name="base"/>
+const urdf = `<robot name="mesh_arm${xmlEscaped(hostile)}"><link name="base"/>
   <link name="arm">${inertial}<visual><geometry>
     <mesh filename="package://mesh_arm/meshes/tetrahedron.stl" scale="3 3 3"/></geometry></visual></link>
   <link name="hand">${inertial}<visual><geometry>
     <mesh filename="package://mesh_arm/meshes/triangle.dae"/></geometry></visual></link>
   <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/>
     <origin xyz="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-  <joint name="wrist" type="revolute"><parent link="arm"/><child link="hand"/>
+  <joint name="wrist${xmlEscaped(hostile)}" type="revolute"><parent link="arm"/><child link="hand"/>
     <origin xyz="0 0 0.3"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
 </robot>`;
 
@@ -112,6 +115,15 @@ async function main() {
     const off = Math.hypot(...hand.map((x, i) => x - expected[i]));
     check(off < 1e-4, `the scrub puts the hand at torq's pose (off by ${off.toExponential(1)} m)`);
     check(!start.equals(end), 'the drawn meshes move');
+    const names = await page.evaluate(() => ({
+      ran: window.__ran,
+      images: document.querySelectorAll('img').length,
+      text: document.body.textContent,
+      options: [...document.querySelectorAll('select.channel option')].map((o) => o.textContent),
+    }));
+    check(names.ran === undefined && names.images === 0, 'robot and joint names of HTML and script run nothing');
+    check(names.text.includes(`mesh_arm${hostile}`), 'the robot name shows as text in the header');
+    check(names.options.includes(`wrist${hostile}`), 'the joint name shows as text in the channel menus');
     check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join(' | ')}` : ''}`);
     check(requests.length === 0, 'no network requests');
   } finally {

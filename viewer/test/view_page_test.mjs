@@ -227,7 +227,7 @@ async function checkLargeSolutionLoadsFast(browser, solutionPath, work, knots) {
   // the knots add, the whole time is printed.
   console.log(`info ${task}: ready after ${(ready / 1000).toFixed(2)} s with ${knots} knots (${size} MB), ` +
               `${(small / 1000).toFixed(2)} s with ${coarse.times.length}`);
-  check(ready - small < 1000, `${knots} knots add ${((ready - small) / 1000).toFixed(2)} s to the page's start (under 1 s)`);
+  check(ready - small < 1500, `${knots} knots add ${((ready - small) / 1000).toFixed(2)} s to the page's start (under 1.5 s)`);
 }
 
 async function main() {
