@@ -163,6 +163,10 @@ foreach(case iiwa_circle:30 anymal_jump:20 talos_jump:20)
                    $<TARGET_FILE:torq_cli> ${CMAKE_SOURCE_DIR}/tasks ${CMAKE_BINARY_DIR}/viewer_test
                    ${TORQ_VIEWER_BUILD_DIR}/node_modules ${task} ${rate})
   set_tests_properties(viewer.page_in_chromium.${task} PROPERTIES TIMEOUT 900)
+  if(task STREQUAL "talos_jump")
+    # It times the page's start: alone, not beside another test's solves.
+    set_tests_properties(viewer.page_in_chromium.${task} PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endforeach()
 add_test(NAME viewer.meshes_in_chromium
          COMMAND ${TORQ_NODE} ${TORQ_VIEWER_SOURCE_DIR}/test/mesh_page_test.mjs

@@ -67,6 +67,7 @@ function main() {
     data,
     scene: scene ? scene.scene : null,
     renderer: scene ? scene.renderer : null,
+    camera: scene ? scene.camera : null,
     timeline,
     plots,
     robots,

@@ -11,7 +11,7 @@ export function createTimeline(container, times) {
   let time = start;
   let playing = false;
   let speed = 1;
-  let lastFrame = null;
+  let lastFrame = 0;  // performance.now() of the clock's last advance
 
   const play = document.createElement('button');
   play.id = 'play';
@@ -36,20 +36,25 @@ export function createTimeline(container, times) {
     for (const listener of listeners) listener(time);
   };
 
+  // The clock advances by the wall time since the last advance, so a slow frame rate shows
+  // fewer frames, not a slower motion.
+  const advance = (now) => {
+    // A frame's timestamp may precede the click that started the clock: never run back.
+    let next = time + (speed * Math.max(0, now - lastFrame)) / 1000;
+    if (next > end) next = start;  // loop
+    lastFrame = Math.max(lastFrame, now);
+    setTime(next);
+  };
   const tick = (now) => {
     if (!playing) return;
-    if (lastFrame !== null) {
-      let next = time + (speed * (now - lastFrame)) / 1000;
-      if (next > end) next = start;  // loop
-      setTime(next);
-    }
-    lastFrame = now;
+    advance(now);
     requestAnimationFrame(tick);
   };
   const setPlaying = (value) => {
+    if (playing && !value) advance(performance.now());  // stop where the clock is now
+    if (!playing && value) lastFrame = performance.now();
     playing = value;
     play.textContent = playing ? 'pause' : 'play';
-    lastFrame = null;
     if (playing) requestAnimationFrame(tick);
   };
 

@@ -3,8 +3,9 @@
 // Checks: no console error and no network request; every link of the robot in the scene;
 // the scrub moves the links to torq's poses; the robot drawn (pixels change when it is
 // hidden, and between t = 0 and the knot where it is farthest from its start); the plots
-// drawn with one point per knot; names from files shown as text, never run.
-// Screenshots are kept in the work folder as test artifacts.
+// drawn with one point per knot; play at a chosen speed, pause, and a drag that orbits the
+// camera; names from files shown as text, never run; and (TALOS) a
+// 1000-knot page ready less than 1.5 s after a 25-knot one. Screenshots are kept in the work folder as test artifacts.
 //
 // usage: node view_page_test.mjs TORQ TASKS_DIR WORK_DIR NODE_MODULES TASK RATE
 import { execFileSync } from 'node:child_process';
@@ -164,6 +165,34 @@ async function checkPage(browser, html, work, solutionCount) {
   for (const p of plots.convergence)
     check(p.points === iterations && p.ink > 1000, `plot of ${p.key}: ${p.points} iterations, ${iterations} expected`);
 
+  // Play runs the clock at the chosen speed, pause stops it; a drag orbits the camera.
+  await page.selectOption('#speed', '0.5');
+  await page.evaluate(() => window.torqViewer.timeline.setTime(window.torqViewer.timeline.start));
+  const started = await page.evaluate(() => {
+    document.getElementById('play').click();
+    return performance.now();
+  });
+  await page.waitForTimeout(800);
+  const { played, elapsed } = await page.evaluate((t0) => {
+    document.getElementById('play').click();
+    return { played: window.torqViewer.timeline.time(), elapsed: (performance.now() - t0) / 1000 };
+  }, started);
+  await page.waitForTimeout(300);
+  const paused = await page.evaluate(() => window.torqViewer.timeline.time());
+  // The clock runs on wall time from the click on play to the click on pause.
+  check(Math.abs(played - 0.5 * elapsed) < 0.02,
+        `play at 0.5x runs the clock (${played.toFixed(3)} s of trajectory in ${elapsed.toFixed(3)} s)`);
+  check(paused === played, 'pause stops it');
+  const cameraAt = () => page.evaluate(() => window.torqViewer.camera.position.toArray());
+  const before = await cameraAt();
+  const box = await canvas.boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 200, box.y + box.height / 2 + 50, { steps: 5 });
+  await page.mouse.up();
+  const after = await cameraAt();
+  check(Math.hypot(...after.map((x, i) => x - before[i])) > 0.1, 'a drag orbits the camera');
+
   await page.screenshot({ path: path.join(work, 'page.png'), fullPage: true });
   check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join(' | ')}` : ''}`);
   check(requests.length === 0, `no network requests${requests.length ? `: ${requests.join(' ')}` : ''}`);
@@ -219,8 +248,10 @@ async function checkLargeSolutionLoadsFast(browser, solutionPath, work, knots) {
     check(errors.length === 0, `no console errors in ${path.basename(file)}${errors.length ? `: ${errors.join(' | ')}` : ''}`);
     return ready;
   };
-  const small = await readyMs(path.join(work, 'one.html'));
-  const ready = await readyMs(html);
+  // Best of three of each: this machine's cores are shared, and one slow start says little.
+  const best = async (file) => Math.min(await readyMs(file), await readyMs(file), await readyMs(file));
+  const small = await best(path.join(work, 'one.html'));
+  const ready = await best(html);
   const size = (fs.statSync(html).size / 1e6).toFixed(1);
   // Headless Chromium draws WebGL in software (SwiftShader), whose start and first frame
   // alone take about a second on this 2-core machine whatever the size: the check is on what
