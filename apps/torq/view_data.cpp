@@ -527,6 +527,22 @@ Json view_data_of_solution(const std::string& path) {
       {"lambda",
        series_json("contact force lambda", "N, N m", contact_labels, lambda, -none, none)},
   };
+  // Channels plotted together: each contact's components, and a floating base's six.
+  auto group = [](const std::string& label, int first, int count) {
+    Json channels = Json::array();
+    for (int i = first; i < first + count; ++i) channels.push_back(i);
+    return Json{{"label", label}, {"channels", channels}};
+  };
+  Json contact_groups = Json::array(), base_groups = Json::array();
+  for (int c = 0, first = 0; c < static_cast<int>(contacts.size()); ++c) {
+    contact_groups.push_back(group(contacts[c].frame, first, contacts[c].dimension));
+    first += contacts[c].dimension;
+  }
+  if (model.floating_base) base_groups.push_back(group("base", 0, 6));
+  data["series"]["q"]["groups"] = base_groups;
+  data["series"]["v"]["groups"] = base_groups;
+  data["series"]["tau"]["groups"] = Json::array();
+  data["series"]["lambda"]["groups"] = contact_groups;
   data["log"] = read_log(solution, root);
   return data;
 }

@@ -139,6 +139,10 @@ TEST_F(ViewCommand, EmbedsTorqsForwardKinematicsOfEveryLinkAtEveryKnot) {
   EXPECT_EQ(page["series"]["tau"]["values"].size(), static_cast<std::size_t>(kKnots - 1));
   EXPECT_EQ(page["series"]["q"]["labels"].size(), static_cast<std::size_t>(model.nq));
   EXPECT_EQ(page["log"]["infeasibility"], json::array({1.0, 1e-3}));
+  // Plotted together: each foot's force components, and the base's six coordinates.
+  EXPECT_EQ(page["series"]["lambda"]["groups"][1],
+            json({{"label", "RF_FOOT"}, {"channels", {3, 4, 5}}}));
+  EXPECT_EQ(page["series"]["q"]["groups"][0]["channels"], json({0, 1, 2, 3, 4, 5}));
   EXPECT_EQ(page["task"], "made_up_hop");
 }
 

@@ -1,6 +1,7 @@
-// Plots against time of q, v, tau and lambda, one channel (joint or contact component) at a
-// time with its limits, or all channels at once; and the solver's convergence per iteration
-// on log scales. Several solutions are overlaid: the first solid, the others dashed.
+// Plots against time of q, v, tau and lambda: one channel (a joint or a contact component)
+// with its limits, a group (one contact's components, the floating base's six) or all; and
+// the solver's convergence per iteration on log scales. Several solutions are overlaid: the
+// first solid, the others dashed.
 import uPlot from 'uplot';
 import uPlotStyle from 'uplot/dist/uPlot.min.css';
 import { solutionLabel } from './header.js';
@@ -62,6 +63,8 @@ function trajectoryPlot(container, solutions, key, getTime) {
   const select = document.createElement('select');
   select.className = 'channel';
   select.add(new Option('all', 'all'));
+  // A group (a contact's components, a floating base) is plotted like "all", for its channels.
+  (first.groups || []).forEach((group, g) => select.add(new Option(`${group.label} (all)`, `group:${g}`)));
   first.labels.forEach((label, i) => select.add(new Option(label, String(i))));
   select.value = first.labels.length > 0 ? '0' : 'all';
   heading.append(select);
@@ -73,10 +76,14 @@ function trajectoryPlot(container, solutions, key, getTime) {
     const times = solutions[0].times.slice(0, knots);
     const data = [times];
     const series = [{ label: 't (s)' }];
-    if (select.value === 'all') {
-      first.labels.forEach((label, i) => {
+    const several = select.value === 'all' || select.value.startsWith('group:');
+    if (several) {
+      const channels = select.value === 'all'
+        ? first.labels.map((_, i) => i)
+        : first.groups[Number(select.value.slice('group:'.length))].channels;
+      channels.forEach((i, n) => {
         data.push(column(first.values, i));
-        series.push({ label, stroke: palette[i % palette.length], width: 1 });
+        series.push({ label: first.labels[i], stroke: palette[n % palette.length], width: 1 });
       });
     } else {
       const channel = Number(select.value);
@@ -106,7 +113,7 @@ function trajectoryPlot(container, solutions, key, getTime) {
         series,
         scales: { x: { time: false } },
         axes: [{ label: 't (s)' }, { label: first.unit }],
-        legend: { show: select.value !== 'all' },
+        legend: { show: select.value !== 'all' },  // a legend of every joint is too long
         hooks: { draw: [timeCursor(getTime)] },
       },
       data,

@@ -165,6 +165,18 @@ async function checkPage(browser, html, work, solutionCount) {
   for (const p of plots.convergence)
     check(p.points === iterations && p.ink > 1000, `plot of ${p.key}: ${p.points} iterations, ${iterations} expected`);
 
+  // A contact chosen in the force plot's menu plots all its components.
+  if (solution.contacts.length > 0) {
+    const shown = await page.evaluate(() => {
+      const select = document.querySelectorAll('select.channel')[3];
+      select.value = 'group:0';
+      select.dispatchEvent(new Event('change'));
+      return window.torqViewer.plots.trajectories[3].uplot.series.length - 1;
+    });
+    const expected = solution.contacts[0].type === 'point' ? 3 : 6;
+    check(shown === expected, `the first contact's ${expected} force components plotted together (${shown})`);
+  }
+
   // Play runs the clock at the chosen speed, pause stops it; a drag orbits the camera.
   await page.selectOption('#speed', '0.5');
   await page.evaluate(() => window.torqViewer.timeline.setTime(window.torqViewer.timeline.start));
