@@ -1,6 +1,7 @@
 // The page of `torq view` in a real browser (Debian's headless Chromium, driven by
 // playwright-core): a coarse instance of a reference task is solved, viewed, and opened.
-// Checks: no console error and no network request; every link of the robot in the scene;
+// Checks: no console error and no network request; every link of the robot in the scene,
+// the task's targets and a friction pyramid per stance (from torq solve's solution file);
 // the scrub moves the links to torq's poses; the robot drawn (pixels change when it is
 // hidden, and between t = 0 and the knot where it is farthest from its start); the plots
 // drawn with one point per knot; play at a chosen speed, pause, and a drag that orbits the
@@ -108,6 +109,19 @@ async function checkPage(browser, html, work, solutionCount) {
     const ghosts = await page.evaluate(() => window.torqViewer.robots.length);
     check(ghosts === solutionCount, 'a ghost robot per further solution');
   }
+
+  // What torq solve wrote of the task: its targets, and a friction pyramid per stance.
+  const overlays = await page.evaluate(() => {
+    const { scene } = window.torqViewer;
+    let pyramids = 0;
+    scene.getObjectByName('contacts').traverse((o) => { if (o.name.startsWith('pyramid:')) pyramids += 1; });
+    return { targets: scene.getObjectByName('targets').children.length, pyramids };
+  });
+  const stances = solution.contacts.reduce((n, c) => n + c.stances.length, 0);
+  check(overlays.pyramids === stances && (task !== 'anymal_jump' || stances === 8),
+        `a friction pyramid per stance (${overlays.pyramids} of ${stances})`);
+  check((solution.targets.length > 0) === (overlays.targets > 0) && (task !== 'iiwa_circle' || overlays.targets > 0),
+        `the task's targets drawn (${overlays.targets} objects)`);
 
   const canvas = page.locator('#scene canvas');
   const atStart = await canvas.screenshot({ path: path.join(work, 'start.png') });
