@@ -290,6 +290,13 @@ std::vector<ContactEntry> read_contacts(const Json& solution, const JsonLocation
   return entries;
 }
 
+/// The size of lambda: the contacts' dimensions stacked.
+int stacked_dimension(const std::vector<ContactEntry>& contacts) {
+  int dimension = 0;
+  for (const ContactEntry& contact : contacts) dimension += contact.dimension;
+  return dimension;
+}
+
 /// A stance as the page draws it: knots and the contact frame's placement.
 Json stance_json(int first, int last, const SE3<double>& placement) {
   return {{"first_knot", first},
@@ -330,9 +337,10 @@ Json read_stances(const Json& stances, const JsonLocation& where, int num_knots)
 }
 
 /// Older solution files name no stances: the runs of knots with a non-zero force, placed
-/// where the frame is at the run's first knot.
+/// where the frame is at the run's first knot (a point contact's pyramid stands on the
+/// ground, world-aligned; a surface's is in its frame).
 Json stances_from_forces(const std::vector<Vector3<double>>& forces,
-                         const std::vector<SE3<double>>& placements, double weight) {
+                         const std::vector<SE3<double>>& placements, bool point, double weight) {
   Json json = Json::array();
   const double threshold = 1e-3 * weight;
   int start = -1;
@@ -340,7 +348,9 @@ Json stances_from_forces(const std::vector<Vector3<double>>& forces,
     const bool loaded = k < static_cast<int>(forces.size()) && forces[k].norm() > threshold;
     if (loaded && start < 0) start = k;
     if (!loaded && start >= 0) {
-      json.push_back(stance_json(start, k - 1, placements[start]));
+      SE3<double> placement = placements[start];
+      if (point) placement.rotation.setIdentity();
+      json.push_back(stance_json(start, k - 1, placement));
       start = -1;
     }
   }
@@ -399,6 +409,119 @@ Json read_log(const Json& solution, const JsonLocation& root) {
   return {{"iteration", iteration}, {"objective", objective}, {"infeasibility", infeasibility}};
 }
 
+/// The links' shapes, and their world placements at every knot by torq's forward
+/// kinematics: `links` and `poses` (per knot, x y z qx qy qz qw of each link).
+void add_links(Json& data, const Robot& robot, const std::vector<VectorX<double>>& q,
+               const std::string& path) {
+  const Model<double>& model = robot.model;
+  Json links = Json::array();
+  for (const LinkVisual& link : robot.visuals) {
+    Json shapes = Json::array();
+    for (const VisualShape& shape : link.shapes) {
+      shapes.push_back(shape_json(shape));
+      if (shape.type == ShapeType::Mesh) embed_mesh(shapes.back(), link.link, robot, path);
+    }
+    links.push_back({{"name", link.link}, {"shapes", shapes}});
+  }
+  data["links"] = links;
+  const auto link_placements =
+      viewer::frame_placements_along(model, viewer::link_frames(model, robot.visuals), q);
+  Json poses = Json::array();
+  for (const auto& at_knot : link_placements) {
+    Json row = Json::array();
+    for (const SE3<double>& placement : at_knot) append_pose(row, placement);
+    poses.push_back(row);
+  }
+  data["poses"] = poses;
+}
+
+/// Each contact's frame position at every knot, its force in world axes on every interval,
+/// and its stances.
+Json contacts_data(const std::vector<ContactEntry>& contacts, const Model<double>& model,
+                   const std::vector<VectorX<double>>& q,
+                   const std::vector<VectorX<double>>& lambda, double weight,
+                   const JsonLocation& root) {
+  const int M = static_cast<int>(q.size());
+  std::vector<int> contact_frames;
+  for (const ContactEntry& contact : contacts) contact_frames.push_back(contact.frame_index);
+  const auto contact_placements = viewer::frame_placements_along(model, contact_frames, q);
+  Json contacts_json = Json::array();
+  int offset = 0;
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const ContactEntry& contact = contacts[c];
+    std::vector<SE3<double>> placements;
+    Json positions = Json::array(), forces = Json::array();
+    std::vector<Vector3<double>> world_forces;
+    for (int k = 0; k < M; ++k) {
+      placements.push_back(contact_placements[k][c]);
+      positions.push_back(position_json(placements.back().translation));
+    }
+    for (int k = 0; k < M - 1; ++k) {
+      // FORMULATION.md: a point force is in world axes, a surface wrench in the frame's.
+      const Vector3<double> f = lambda[k].segment<3>(offset);
+      world_forces.push_back(contact.point ? f : Vector3<double>(placements[k].rotation * f));
+      forces.push_back(position_json(world_forces.back()));
+    }
+    offset += contact.dimension;
+    const JsonLocation stances_at = root.key("contacts").index(c).key("stances");
+    contacts_json.push_back(
+        {{"frame", contact.frame},
+         {"type", contact.point ? "point" : "surface"},
+         {"friction", contact.friction},
+         {"positions", positions},
+         {"forces", forces},
+         {"stances", contact.stances.is_null()
+                         ? stances_from_forces(world_forces, placements, contact.point, weight)
+                         : read_stances(contact.stances, stances_at, M)}});
+  }
+  return contacts_json;
+}
+
+/// q, v, tau and lambda as the plots take them: labels, values, limits, groups.
+Json series_data(const Model<double>& model, const std::vector<ContactEntry>& contacts,
+                 const std::vector<VectorX<double>>& q, const std::vector<VectorX<double>>& v,
+                 const std::vector<VectorX<double>>& tau,
+                 const std::vector<VectorX<double>>& lambda, const Limits& limits) {
+  const int contact_dimension = stacked_dimension(contacts);
+  std::vector<std::string> contact_labels;
+  for (const ContactEntry& contact : contacts) {
+    const char* point_axes[] = {"f_x", "f_y", "f_z"};
+    const char* surface_axes[] = {"f_x", "f_y", "f_z", "m_x", "m_y", "m_z"};
+    for (int i = 0; i < contact.dimension; ++i)
+      contact_labels.push_back(contact.frame + " " +
+                               (contact.point ? point_axes : surface_axes)[i]);
+  }
+  const VectorX<double> none =
+      VectorX<double>::Constant(contact_dimension, std::numeric_limits<double>::infinity());
+  Json series = {
+      {"q", series_json("configuration q", "m, rad", coordinate_labels(model, kConfigurationBase),
+                        q, limits.lower_q, limits.upper_q)},
+      {"v", series_json("velocity v", "m/s, rad/s", coordinate_labels(model, kVelocityBase), v,
+                        -limits.velocity, limits.velocity)},
+      {"tau", series_json("joint torque tau", "N m, N", model.actuated_joint_names(), tau,
+                          -limits.torque, limits.torque)},
+      {"lambda",
+       series_json("contact force lambda", "N, N m", contact_labels, lambda, -none, none)},
+  };
+  // Channels plotted together: each contact's components, and a floating base's six.
+  auto group = [](const std::string& label, int first, int count) {
+    Json channels = Json::array();
+    for (int i = first; i < first + count; ++i) channels.push_back(i);
+    return Json{{"label", label}, {"channels", channels}};
+  };
+  Json contact_groups = Json::array(), base_groups = Json::array();
+  for (int c = 0, first = 0; c < static_cast<int>(contacts.size()); ++c) {
+    contact_groups.push_back(group(contacts[c].frame, first, contacts[c].dimension));
+    first += contacts[c].dimension;
+  }
+  if (model.floating_base) base_groups.push_back(group("base", 0, 6));
+  series["q"]["groups"] = base_groups;
+  series["v"]["groups"] = base_groups;
+  series["tau"]["groups"] = Json::array();
+  series["lambda"]["groups"] = contact_groups;
+  return series;
+}
+
 }  // namespace
 
 Json view_data_of_solution(const std::string& path) {
@@ -424,8 +547,7 @@ Json view_data_of_solution(const std::string& path) {
                  std::to_string(model.num_actuated()) + " names, in model order)");
   }
   const std::vector<ContactEntry> contacts = read_contacts(solution, root, model);
-  int contact_dimension = 0;
-  for (const ContactEntry& contact : contacts) contact_dimension += contact.dimension;
+  const int contact_dimension = stacked_dimension(contacts);
 
   const std::string knots_note = std::to_string(M) + " knots in times";
   const std::string intervals_note = std::to_string(M - 1) + " intervals between the knots";
@@ -451,98 +573,10 @@ Json view_data_of_solution(const std::string& path) {
   const double weight = model.total_mass() * -model.gravity.linear.z();
   data["weight"] = weight;
 
-  // Links: shapes once, poses per knot (torq's forward kinematics).
-  Json links = Json::array();
-  for (const LinkVisual& link : robot.visuals) {
-    Json shapes = Json::array();
-    for (const VisualShape& shape : link.shapes) {
-      shapes.push_back(shape_json(shape));
-      if (shape.type == ShapeType::Mesh) embed_mesh(shapes.back(), link.link, robot, path);
-    }
-    links.push_back({{"name", link.link}, {"shapes", shapes}});
-  }
-  data["links"] = links;
-  const auto link_placements =
-      viewer::frame_placements_along(model, viewer::link_frames(model, robot.visuals), q);
-  Json poses = Json::array();
-  for (const auto& at_knot : link_placements) {
-    Json row = Json::array();
-    for (const SE3<double>& placement : at_knot) append_pose(row, placement);
-    poses.push_back(row);
-  }
-  data["poses"] = poses;
-
-  // Contacts: frame positions per knot, forces in world axes per interval, stances.
-  std::vector<int> contact_frames;
-  for (const ContactEntry& contact : contacts) contact_frames.push_back(contact.frame_index);
-  const auto contact_placements = viewer::frame_placements_along(model, contact_frames, q);
-  Json contacts_json = Json::array();
-  int offset = 0;
-  for (std::size_t c = 0; c < contacts.size(); ++c) {
-    const ContactEntry& contact = contacts[c];
-    std::vector<SE3<double>> placements;
-    Json positions = Json::array(), forces = Json::array();
-    std::vector<Vector3<double>> world_forces;
-    for (int k = 0; k < M; ++k) {
-      placements.push_back(contact_placements[k][c]);
-      positions.push_back(position_json(placements.back().translation));
-    }
-    for (int k = 0; k < M - 1; ++k) {
-      // FORMULATION.md: a point force is in world axes, a surface wrench in the frame's.
-      const Vector3<double> f = lambda[k].segment<3>(offset);
-      world_forces.push_back(contact.point ? f : Vector3<double>(placements[k].rotation * f));
-      forces.push_back(position_json(world_forces.back()));
-    }
-    offset += contact.dimension;
-    const JsonLocation stances_at = root.key("contacts").index(c).key("stances");
-    contacts_json.push_back({{"frame", contact.frame},
-                             {"type", contact.point ? "point" : "surface"},
-                             {"friction", contact.friction},
-                             {"positions", positions},
-                             {"forces", forces},
-                             {"stances", contact.stances.is_null()
-                                             ? stances_from_forces(world_forces, placements, weight)
-                                             : read_stances(contact.stances, stances_at, M)}});
-  }
-  data["contacts"] = contacts_json;
+  add_links(data, robot, q, path);
+  data["contacts"] = contacts_data(contacts, model, q, lambda, weight, root);
   data["targets"] = read_targets(solution, root, model, M);
-
-  std::vector<std::string> contact_labels;
-  for (const ContactEntry& contact : contacts) {
-    const char* point_axes[] = {"f_x", "f_y", "f_z"};
-    const char* surface_axes[] = {"f_x", "f_y", "f_z", "m_x", "m_y", "m_z"};
-    for (int i = 0; i < contact.dimension; ++i)
-      contact_labels.push_back(contact.frame + " " +
-                               (contact.point ? point_axes : surface_axes)[i]);
-  }
-  const VectorX<double> none =
-      VectorX<double>::Constant(contact_dimension, std::numeric_limits<double>::infinity());
-  data["series"] = {
-      {"q", series_json("configuration q", "m, rad", coordinate_labels(model, kConfigurationBase),
-                        q, limits.lower_q, limits.upper_q)},
-      {"v", series_json("velocity v", "m/s, rad/s", coordinate_labels(model, kVelocityBase), v,
-                        -limits.velocity, limits.velocity)},
-      {"tau", series_json("joint torque tau", "N m, N", model.actuated_joint_names(), tau,
-                          -limits.torque, limits.torque)},
-      {"lambda",
-       series_json("contact force lambda", "N, N m", contact_labels, lambda, -none, none)},
-  };
-  // Channels plotted together: each contact's components, and a floating base's six.
-  auto group = [](const std::string& label, int first, int count) {
-    Json channels = Json::array();
-    for (int i = first; i < first + count; ++i) channels.push_back(i);
-    return Json{{"label", label}, {"channels", channels}};
-  };
-  Json contact_groups = Json::array(), base_groups = Json::array();
-  for (int c = 0, first = 0; c < static_cast<int>(contacts.size()); ++c) {
-    contact_groups.push_back(group(contacts[c].frame, first, contacts[c].dimension));
-    first += contacts[c].dimension;
-  }
-  if (model.floating_base) base_groups.push_back(group("base", 0, 6));
-  data["series"]["q"]["groups"] = base_groups;
-  data["series"]["v"]["groups"] = base_groups;
-  data["series"]["tau"]["groups"] = Json::array();
-  data["series"]["lambda"]["groups"] = contact_groups;
+  data["series"] = series_data(model, contacts, q, v, tau, lambda, limits);
   data["log"] = read_log(solution, root);
   return data;
 }

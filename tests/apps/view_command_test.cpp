@@ -134,6 +134,8 @@ TEST_F(ViewCommand, EmbedsTorqsForwardKinematicsOfEveryLinkAtEveryKnot) {
   EXPECT_EQ(stances[0]["last_knot"], 2);
   EXPECT_EQ(stances[1]["first_knot"], 8);
   EXPECT_EQ(stances[1]["last_knot"], 9);
+  EXPECT_EQ(stances[0]["quaternion"], json::array({0.0, 0.0, 0.0, 1.0}))
+      << "a point contact's pyramid stands on the ground, whatever the foot frame's turn";
   EXPECT_EQ(page["contacts"][0]["forces"][0], json::array({10.0, -5.0, 100.0}));
   EXPECT_EQ(page["series"]["q"]["values"].size(), static_cast<std::size_t>(kKnots));
   EXPECT_EQ(page["series"]["tau"]["values"].size(), static_cast<std::size_t>(kKnots - 1));
