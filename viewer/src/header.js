@@ -8,8 +8,9 @@ const columns = [
   ['formulation', (s) => `${s.dynamics} dynamics`],
   ['solver', (s) => `Ipopt, ${s.hessian} Hessian`],
   ['status', (s) => s.status],
-  ['iterations', (s) => String(s.iterations)],
-  ['solve time', (s) => `${Number(s.solve_time_s).toFixed(3)} s`],
+  ['iterations', (s) => (s.iterations === null ? '-' : String(s.iterations))],
+  ['solve time', (s) => (s.solve_time_s === null ? '-' : `${Number(s.solve_time_s).toFixed(3)} s`)],
+  ['violation', (s) => (s.constraint_violation === null ? '-' : Number(s.constraint_violation).toExponential(1))],
   ['knots', (s) => String(s.times.length)],
   ['file', (s) => s.file],
 ];

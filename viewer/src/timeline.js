@@ -27,7 +27,10 @@ export function createTimeline(container, times) {
   const speedSelect = document.createElement('select');
   speedSelect.id = 'speed';
   for (const s of speeds) speedSelect.add(new Option(`${s}x`, String(s), s === 1, s === 1));
-  container.append(play, scrub, clock, speedSelect);
+  const hint = document.createElement('span');
+  hint.className = 'hint';
+  hint.textContent = 'drag: orbit, wheel: zoom, right drag: pan';
+  container.append(play, scrub, clock, speedSelect, hint);
 
   const setTime = (t) => {
     time = Math.min(end, Math.max(start, t));
