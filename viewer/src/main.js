@@ -60,7 +60,7 @@ function main() {
     if (scene) scene.render();
   };
   timeline.onChange(show);
-  show(0);
+  timeline.setTime(first.times[0]);  // draws everything once, and sets the clock's text
 
   // For tests and for the console: the scene and the timeline, read-only in spirit.
   window.torqViewer = {
@@ -84,7 +84,8 @@ function addGhostPlacement(container, robots, scene) {
   const select = document.createElement('select');
   for (const option of ['over', 'beside']) select.add(new Option(option, option));
   select.addEventListener('change', () => {
-    const width = robots[0].bounds().getSize(robots[0].group.position.clone()).y;
+    const box = robots[0].bounds();
+    const width = box.max.y - box.min.y;
     robots.slice(1).forEach((robot, i) => {
       robot.group.position.y = select.value === 'beside' ? (i + 1) * (width + 0.3) : 0;
     });

@@ -95,12 +95,11 @@ export function createRobot(solution, { ghost }) {
     links.forEach((node, i) => placeAt(node, solution.poses, 7 * i, at));
   };
 
-  /// The box around the robot at the start, to aim the camera.
-  const bounds = () => {
-    setTime(solution.times[0]);
-    group.updateMatrixWorld(true);
-    return new THREE.Box3().setFromObject(group);
-  };
+  // The box around the robot at the start, to aim the camera and to set a ghost beside it;
+  // taken once, so that asking for it moves nothing.
+  setTime(solution.times[0]);
+  group.updateMatrixWorld(true);
+  const startBounds = new THREE.Box3().setFromObject(group);
 
-  return { group, links, setTime, bounds };
+  return { group, links, setTime, bounds: () => startBounds.clone() };
 }
