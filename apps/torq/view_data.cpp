@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "mesh_files.hpp"
@@ -255,7 +256,8 @@ struct ContactEntry {
   bool point = true;
   int dimension = 3;
   double friction = 0.7;
-  Json stances;  // as given by the solution, or null
+  Json stances;                         // as given by the solution, or null
+  std::optional<Eigen::Vector2d> sole;  // a surface contact's lengths along its frame's x, y
 };
 
 std::vector<ContactEntry> read_contacts(const Json& solution, const JsonLocation& root,
@@ -285,6 +287,11 @@ std::vector<ContactEntry> read_contacts(const Json& solution, const JsonLocation
       entry.friction = mu.get<double>();
     }
     if (contact.contains("stances")) entry.stances = contact.at("stances");
+    if (contact.contains("sole") && !entry.point) {
+      const VectorX<double> sole = read_finite_numbers(contact.at("sole"), at.key("sole"), 2);
+      if (!(sole.minCoeff() > 0)) at.key("sole").fail("expected two lengths > 0");
+      entry.sole = sole;
+    }
     entries.push_back(std::move(entry));
   }
   return entries;
@@ -468,6 +475,7 @@ Json contacts_data(const std::vector<ContactEntry>& contacts, const Model<double
         {{"frame", contact.frame},
          {"type", contact.point ? "point" : "surface"},
          {"friction", contact.friction},
+         {"sole", contact.sole ? Json::array({contact.sole->x(), contact.sole->y()}) : Json()},
          {"positions", positions},
          {"forces", forces},
          {"stances", contact.stances.is_null()

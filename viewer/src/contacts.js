@@ -1,13 +1,16 @@
 // Contact forces as arrows from the contact points, scaled by magnitude (an arrow as long as
-// `metresPerWeight` carries the robot's weight), and the friction pyramid of each stance,
-// shown while the stance lasts. torq gives the points, the forces in world axes and the
-// stance placements; only the drawing is done here.
+// `metresPerWeight` carries the robot's weight), and the friction pyramid of each stance
+// (with a surface contact's sole), shown while the stance lasts. torq gives the points, the
+// forces in world axes and the stance placements; only the drawing is done here.
 import * as THREE from 'three';
 import { knotAt } from './pose_track.js';
 
 const metresPerWeight = 1.0;
 const pyramidHeight = 0.12;
 const forceColour = 0xd84315;
+const soleMaterial = new THREE.MeshBasicMaterial({
+  color: 0x1565c0, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false,
+});
 
 /// A pyramid with its apex at the origin opening along +z, whose edges have slope mu:
 /// the set |f_x| <= mu f_z, |f_y| <= mu f_z of FORMULATION.md, scaled to a height.
@@ -35,6 +38,12 @@ export function createContacts(solution) {
       mesh.name = `pyramid:${contact.frame}`;
       mesh.position.fromArray(stance.position);
       mesh.quaternion.fromArray(stance.quaternion);
+      // A surface contact's sole: the rectangle its centre of pressure must stay in.
+      if (contact.sole) {
+        const sole = new THREE.Mesh(new THREE.PlaneGeometry(contact.sole[0], contact.sole[1]), soleMaterial);
+        sole.name = `sole:${contact.frame}`;
+        mesh.add(sole);
+      }
       group.add(mesh);
       return { mesh, stance };
     });

@@ -114,12 +114,19 @@ async function checkPage(browser, html, work, solutionCount) {
   const overlays = await page.evaluate(() => {
     const { scene } = window.torqViewer;
     let pyramids = 0;
-    scene.getObjectByName('contacts').traverse((o) => { if (o.name.startsWith('pyramid:')) pyramids += 1; });
-    return { targets: scene.getObjectByName('targets').children.length, pyramids };
+    let soles = 0;
+    scene.getObjectByName('contacts').traverse((o) => {
+      if (o.name.startsWith('pyramid:')) pyramids += 1;
+      if (o.name.startsWith('sole:')) soles += 1;
+    });
+    return { targets: scene.getObjectByName('targets').children.length, pyramids, soles };
   });
   const stances = solution.contacts.reduce((n, c) => n + c.stances.length, 0);
+  const surfaceStances = solution.contacts.reduce((n, c) => n + (c.type === 'surface' ? c.stances.length : 0), 0);
   check(overlays.pyramids === stances && (task !== 'anymal_jump' || stances === 8),
         `a friction pyramid per stance (${overlays.pyramids} of ${stances})`);
+  check(overlays.soles === surfaceStances && (task !== 'talos_jump' || surfaceStances === 4),
+        `a sole per stance of a surface contact (${overlays.soles} of ${surfaceStances})`);
   check((solution.targets.length > 0) === (overlays.targets > 0) && (task !== 'iiwa_circle' || overlays.targets > 0),
         `the task's targets drawn (${overlays.targets} objects)`);
 
