@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <limits>
 #include <random>
 
 #include "torq/solvers/kkt/knot_kkt_solver.hpp"
@@ -24,6 +25,7 @@ struct Options {
   double regularization = 0;       // delta_c on every multiplier
   bool varied_regularization = false;  // each row its own delta in [r/100, 100 r]
   double hessian_scale = 1;        // the spread of the Hessian's diagonal (bounds' barrier)
+  double control_authority = 0.3;  // size of the controls' entries in the link rows
   bool pure_state_rows = true;     // equality rows on the state only
   bool wide_last_link = true;      // more link rows than state at the last stage
 };
@@ -125,7 +127,7 @@ RandomSystem random_system(unsigned seed, const Options& options) {
           if (c < static_cast<int>(s.state.size()))
             set(s.links[r], primal[c], (c == static_cast<int>(r) ? 1.0 : 0.0) + 0.05 * normal(random));
           else
-            set(s.links[r], primal[c], 0.3 * normal(random));
+            set(s.links[r], primal[c], options.control_authority * normal(random));
       const int ns = static_cast<int>(next.state.size());
       MatrixXd E = MatrixXd::NullaryExpr(static_cast<int>(s.links.size()), ns,
                                          [&] { return 0.05 * normal(random); });
@@ -205,7 +207,7 @@ KktInertia dense_inertia(const MatrixXd& matrix) {
   KktInertia inertia;
   for (int i = 0; i < matrix.rows(); ++i) {
     const double lambda = eigen.eigenvalues()[i];
-    if (std::abs(lambda) <= 1e-11 * scale)
+    if (std::abs(lambda) <= 64 * std::numeric_limits<double>::epsilon() * matrix.rows() * scale)
       ++inertia.zero;
     else
       (lambda > 0 ? inertia.positive : inertia.negative)++;

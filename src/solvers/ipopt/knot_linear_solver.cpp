@@ -159,7 +159,7 @@ void solve(ipfint*, double*, ipfint*, ipfint*, ipfint*, double*, ipfint*, double
            ipfint*, ipfint*, double*) {
   KnotLinearSolverScope::Context* context = current;
   if (!context || !context->solver) return;
-  const double residual = context->solver->solve(rhs, 1e-14, 2);
+  const double residual = context->solver->solve(rhs, 1e-10, 10);
   if (std::getenv("TORQ_KKT_TRACE")) std::fprintf(stderr, "[kkt] solve residual %.2e\n", residual);
 }
 

@@ -19,39 +19,41 @@ using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
 int householder_qr(MatrixRef a, double* tau, int* permutation, double* norms, bool pivoting,
                    double tolerance);
 
-/// B <- Q^T B with the first `reflectors` Householder vectors of a factorized A.
+/// B <- H_k B for one Householder reflector H_k = I - tau v v^T, v = [1; a(k+1:, k)], acting
+/// on rows k.. of B: one matrix-vector product and one rank-1 update (a reflector whose
+/// vector is e_k, as every column of the forward dynamics' link block -I gives, only
+/// scales row k).
+template <typename Derived>
+void apply_reflector(const MatrixRef& a, double tau, int k, Eigen::MatrixBase<Derived>& b,
+                     double* work) {
+  if (tau == 0) return;
+  const int m = static_cast<int>(a.rows());
+  const auto v_tail = a.col(k).tail(m - k - 1);
+  if (v_tail.isZero(0)) {
+    b.row(k) *= (1 - tau);
+    return;
+  }
+  Eigen::Map<Eigen::RowVectorXd> w(work, b.cols());
+  w = b.row(k);
+  w.noalias() += v_tail.transpose() * b.bottomRows(m - k - 1);
+  w *= tau;
+  b.row(k) -= w;
+  b.bottomRows(m - k - 1).noalias() -= v_tail * w;
+}
+
+/// B <- Q^T B with the first `reflectors` Householder vectors of a factorized A. `work` has
+/// room for B's columns.
 template <typename Derived>
 void apply_qr_transpose(const MatrixRef& a, const double* tau, int reflectors,
-                        Eigen::MatrixBase<Derived>& b) {
-  const int m = static_cast<int>(a.rows());
-  for (int k = 0; k < reflectors; ++k) {
-    const int length = m - k;
-    if (length <= 1 && tau[k] == 0) continue;
-    auto v_tail = a.col(k).tail(length - 1);
-    for (int j = 0; j < b.cols(); ++j) {
-      double dot = b(k, j) + v_tail.dot(b.col(j).tail(length - 1));
-      dot *= tau[k];
-      b(k, j) -= dot;
-      b.col(j).tail(length - 1) -= dot * v_tail;
-    }
-  }
+                        Eigen::MatrixBase<Derived>& b, double* work) {
+  for (int k = 0; k < reflectors; ++k) apply_reflector(a, tau[k], k, b, work);
 }
 
 /// B <- Q B with the first `reflectors` Householder vectors of a factorized A.
 template <typename Derived>
-void apply_qr(const MatrixRef& a, const double* tau, int reflectors,
-              Eigen::MatrixBase<Derived>& b) {
-  const int m = static_cast<int>(a.rows());
-  for (int k = reflectors - 1; k >= 0; --k) {
-    const int length = m - k;
-    auto v_tail = a.col(k).tail(length - 1);
-    for (int j = 0; j < b.cols(); ++j) {
-      double dot = b(k, j) + v_tail.dot(b.col(j).tail(length - 1));
-      dot *= tau[k];
-      b(k, j) -= dot;
-      b.col(j).tail(length - 1) -= dot * v_tail;
-    }
-  }
+void apply_qr(const MatrixRef& a, const double* tau, int reflectors, Eigen::MatrixBase<Derived>& b,
+              double* work) {
+  for (int k = reflectors - 1; k >= 0; --k) apply_reflector(a, tau[k], k, b, work);
 }
 
 }  // namespace torq::detail

@@ -55,6 +55,9 @@ struct KnotKktSolver::Impl {
     MatrixXd link_next;      // link rows x next stage's state: the block E
     MatrixXd cross_hessian;  // n_max x next stage's state
     bool has_cross_hessian = false;
+    // The block of the cross Hessian that the pattern touches (rows and columns ranges):
+    // the inverse-dynamics defect couples q_k with v_{k+1} only.
+    int cross_row0 = 0, cross_rows = 0, cross_col0 = 0, cross_cols = 0;
     MatrixXd inequality_jacobian;  // inequality rows x n
     VectorXd slack_diagonal, slack_coupling, inequality_regularization;
     VectorXd own_regularization, link_regularization;  // delta_c of each row (positive)
@@ -113,6 +116,7 @@ struct KnotKktSolver::Impl {
   bool factorized = false;
   bool auxiliary_active = false;
   bool recursion_stopped = false;  // a stage could not be eliminated: inertia incomplete
+  std::vector<double> reflector_work;  // one row of the widest block a reflector acts on
   VectorXd residual, correction;
 
   Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
@@ -370,6 +374,17 @@ void KnotKktSolver::Impl::analyse() {
               std::to_string(stage(a)) + " with a variable of stage " + std::to_string(stage(b)) +
               " that no link row touches");
         Stage& sa = stages[stage(a)];
+        if (!sa.has_cross_hessian) {
+          sa.cross_row0 = local[a];
+          sa.cross_col0 = local[b];
+          sa.cross_rows = sa.cross_cols = 1;
+        }
+        const int row_end = std::max(sa.cross_row0 + sa.cross_rows, local[a] + 1);
+        const int col_end = std::max(sa.cross_col0 + sa.cross_cols, local[b] + 1);
+        sa.cross_row0 = std::min(sa.cross_row0, local[a]);
+        sa.cross_col0 = std::min(sa.cross_col0, local[b]);
+        sa.cross_rows = row_end - sa.cross_row0;
+        sa.cross_cols = col_end - sa.cross_col0;
         sa.has_cross_hessian = true;
         target[e] = &sa.cross_hessian(local[a], local[b]);
       }
@@ -393,6 +408,9 @@ void KnotKktSolver::Impl::analyse() {
     target[e] = &stages[stage(row)].slack_coupling[local[row]];
   }
   values.assign(rows.size(), 0.0);
+  int widest = 1;
+  for (const Stage& s : stages) widest = std::max(widest, s.n_max);
+  reflector_work.assign(widest + 1, 0.0);
   residual.setZero(dimension);
   correction.setZero(dimension);
 }
@@ -402,19 +420,19 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   diagnosis.clear();
   inertia = {};
   std::copy(values_in, values_in + rows.size(), values.begin());
-  for (Stage& s : stages) {
-    s.hessian.setZero();
-    s.own_jacobian.setZero();
-    s.link_jacobian.setZero();
-    s.link_next.setZero();
-    s.cross_hessian.setZero();
-    s.inequality_jacobian.setZero();
-    s.slack_diagonal.setZero();
-    s.slack_coupling.setZero();
-    s.inequality_regularization.setZero();
-    s.own_regularization.setZero();
-    s.link_regularization.setZero();
+  // Only the pattern's entries are ever written: zero them, then sum the values (entries
+  // outside the pattern stay zero from the analysis). The auxiliary columns of regularized
+  // link rows are rewritten below; clear those of the last factorization first.
+  for (std::size_t e = 0; e < rows.size(); ++e) {
+    *target[e] = 0;
+    if (twin[e]) *twin[e] = 0;
   }
+  if (auxiliary_active)
+    for (Stage& s : stages) {
+      s.hessian.rightCols(s.n_max - s.n).setZero();
+      s.hessian.bottomRows(s.n_max - s.n).setZero();
+      s.link_jacobian.rightCols(s.n_max - s.n).setZero();
+    }
   for (std::size_t e = 0; e < rows.size(); ++e) {
     *target[e] += values[e];
     if (twin[e]) *twin[e] += values[e];
@@ -458,10 +476,9 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
       ++s.n_ext;
     }
   }
-  for (Stage& s : stages) {
-    s.cost_to_go.setZero();
-    s.num_deferred_in = 0;
-  }
+  // Every stage's cost-to-go is written by the next one; the last stage has none.
+  stages.back().cost_to_go.setZero();
+  for (Stage& s : stages) s.num_deferred_in = 0;
   recursion_stopped = false;
   for (int k = layout.num_stages - 1; k >= 0; --k) {
     const KktFactorizationStatus status = factorize_stage(k);
@@ -534,7 +551,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   const int r = s.rank, nb = nU - r, p = m - r;
   if (r > 0) {
     auto state_block = A.leftCols(nS);
-    detail::apply_qr_transpose(A.rightCols(nU), s.row_tau.data(), r, state_block);
+    detail::apply_qr_transpose(A.rightCols(nU), s.row_tau.data(), r, state_block, reflector_work.data());
   }
   inertia.positive += r;
   inertia.negative += r;
@@ -561,7 +578,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
                              s.range_norms.data(), false, 0);
     auto Y = s.range_basis.topLeftCorner(nU, nU);
     Y.setIdentity();
-    detail::apply_qr(Eigen::Ref<MatrixXd>(Yqr), s.range_tau.data(), r, Y);
+    detail::apply_qr(Eigen::Ref<MatrixXd>(Yqr), s.range_tau.data(), r, Y, reflector_work.data());
   }
   const auto T = s.range_qr.topLeftCorner(r, r).triangularView<Eigen::Upper>();
   const auto Yr = s.range_basis.topLeftCorner(nU, r);
@@ -667,7 +684,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   }
   auto QtJ = s.link_rest.topLeftCorner(mL, np);
   QtJ = prev.link_jacobian.leftCols(np);
-  detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ);
+  detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ, reflector_work.data());
   auto F = s.state_from_previous.topLeftCorner(nS, np);
   F = -QtJ.topRows(nS);
   QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(F);
@@ -695,8 +712,13 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   P.noalias() = F.transpose() * VF;
   if (prev.has_cross_hessian) {
     auto XF = s.cross_work.topLeftCorner(np, np);
-    XF.noalias() = prev.cross_hessian.topLeftCorner(np, nS) * F;
-    P += XF + XF.transpose();
+    // Only the touched block of X: P += X F + F^T X^T over its rows.
+    const int r0 = prev.cross_row0, nr = prev.cross_rows, c0 = prev.cross_col0,
+              nc = prev.cross_cols;
+    auto XFr = XF.topRows(nr);
+    XFr.noalias() = prev.cross_hessian.block(r0, c0, nr, nc) * F.middleRows(c0, nc);
+    P.middleRows(r0, nr) += XFr;
+    P.middleCols(r0, nr) += XFr.transpose();
   }
   return status;
 }
@@ -747,7 +769,7 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     auto b = s.b.head(m);
     if (r > 0) {
       const Eigen::Ref<MatrixXd> qr = s.rows.block(0, nS, m, nU);
-      detail::apply_qr_transpose(qr, s.row_tau.data(), r, b);
+      detail::apply_qr_transpose(qr, s.row_tau.data(), r, b, reflector_work.data());
     }
     const auto H = s.reduced_hessian.topLeftCorner(n, n);
     // u0 = Yr T^-T b1, and h = g - H w0 with w0 = [0; u0].
@@ -782,7 +804,7 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     const int mL = static_cast<int>(prev.link_rows.size()), np = prev.n_ext;
     auto c = s.c_link.head(mL);
     const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
-    detail::apply_qr_transpose(QE, s.link_tau.data(), nS, c);
+    detail::apply_qr_transpose(QE, s.link_tau.data(), nS, c, reflector_work.data());
     auto f = s.f.head(nS);
     f = c.head(nS);
     QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(f);
@@ -799,7 +821,10 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     Vf -= vs;
     prev.g.head(np).noalias() -= F.transpose() * Vf;
     if (prev.has_cross_hessian)
-      prev.g.head(np).noalias() -= prev.cross_hessian.topLeftCorner(np, nS) * f;
+      prev.g.segment(prev.cross_row0, prev.cross_rows).noalias() -=
+          prev.cross_hessian.block(prev.cross_row0, prev.cross_col0, prev.cross_rows,
+                                   prev.cross_cols) *
+          f.segment(prev.cross_col0, prev.cross_cols);
   }
 
   // Forward: the primal step stage by stage, then the multipliers of each stage's rows.
@@ -840,8 +865,11 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     rho.noalias() -= H * w;
     if (k > 0 && stages[k - 1].has_cross_hessian) {
       Stage& prev = stages[k - 1];
-      rho.head(nS).noalias() -=
-          prev.cross_hessian.topLeftCorner(prev.n_ext, nS).transpose() * prev.w.head(prev.n_ext);
+      rho.segment(prev.cross_col0, prev.cross_cols).noalias() -=
+          prev.cross_hessian
+              .block(prev.cross_row0, prev.cross_col0, prev.cross_rows, prev.cross_cols)
+              .transpose() *
+          prev.w.segment(prev.cross_row0, prev.cross_rows);
     }
     // Multipliers of the rows: transformed y~ = [y_range; y_pure].
     auto y = s.y_rows.head(m);
@@ -859,12 +887,12 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
       const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
       QE.topRows(nS).triangularView<Eigen::Upper>().transpose().solveInPlace(top);
       yl.tail(mL - nS) = s.deferred_dual.segment(p, mL - nS);
-      detail::apply_qr(QE, s.link_tau.data(), nS, yl);
+      detail::apply_qr(QE, s.link_tau.data(), nS, yl, reflector_work.data());
       for (int i = 0; i < mL; ++i) rhs[prev.link_rows[i]] = yl[i];
     }
     if (r > 0) {
       const Eigen::Ref<MatrixXd> qr = s.rows.block(0, nS, m, nU);
-      detail::apply_qr(qr, s.row_tau.data(), r, y);
+      detail::apply_qr(qr, s.row_tau.data(), r, y, reflector_work.data());
     }
     const int own = static_cast<int>(s.active_own.size());
     for (int i = 0; i < own; ++i) rhs[s.own_rows[s.active_own[i]]] = y[i];
