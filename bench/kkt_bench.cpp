@@ -38,9 +38,9 @@ struct Settings {
   int iterations = 8;  // Ipopt iterations whose matrices are captured
   std::vector<std::string> tasks = {"iiwa_circle", "anymal_jump", "talos_jump"};
   bool sweep = true;
-  double rate = 0;  // knots per second instead of the task file's (0: the file's)
-  bool all_matrices = false;  // every captured matrix, not the first and the last
-  bool torq_only = false;     // skip MUMPS (for profiling torq's solver)
+  double rate = 0;             // knots per second instead of the task file's (0: the file's)
+  bool all_matrices = false;   // every captured matrix, not the first and the last
+  bool torq_only = false;      // skip MUMPS (for profiling torq's solver)
   std::string dump_directory;  // write each matrix there as text, for offline analysis
 };
 
@@ -66,8 +66,7 @@ std::vector<Matrix> capture(const Task& task, DynamicsFormulation dynamics, int 
       matrices.push_back({view.layout, view.rows, view.columns,
                           std::vector<double>(view.values, view.values + view.rows.size())});
   };
-  solve_with_ipopt(transcription, transcription.initial_guess(task.nominal_configuration),
-                   options);
+  solve_with_ipopt(transcription, transcription.initial_guess(task.nominal_configuration), options);
   return matrices;
 }
 
@@ -108,23 +107,26 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only) {
     if (!torq_only) mumps.factorize(m.values.data());
     x = b;
     mumps.solve(x.data());
-    t.mumps_ms = std::min(
-        t.mumps_ms,
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    t.mumps_ms =
+        std::min(t.mumps_ms,
+                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                     .count());
     t.mumps_negative = mumps.negative_eigenvalues();
     t.mumps_factor_entries = mumps.factor_entries();
     t.mumps_residual = relative_residual(m, x, b);
 
     start = std::chrono::steady_clock::now();
     const KktFactorizationStatus status = torq.factorize(m.values.data());
-    t.torq_factor_ms = std::min(
-        t.torq_factor_ms,
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    t.torq_factor_ms =
+        std::min(t.torq_factor_ms,
+                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                     .count());
     x = b;
     if (status != KktFactorizationStatus::Singular) torq.solve(x.data());
-    t.torq_ms = std::min(
-        t.torq_ms,
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    t.torq_ms =
+        std::min(t.torq_ms,
+                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                     .count());
     t.torq_certified = status == KktFactorizationStatus::Success;
     t.torq_negative = t.torq_certified ? torq.num_dual() : torq.inertia().negative;
     t.torq_residual = status != KktFactorizationStatus::Singular ? relative_residual(m, x, b) : -1;
@@ -146,8 +148,8 @@ Task task_at_rate(const std::string& name, double rate) {
   std::ifstream file(path);
   std::stringstream text;
   text << file.rdbuf();
-  const std::string changed = std::regex_replace(
-      text.str(), std::regex("\\nrate: *[0-9.]+"), "\nrate: " + std::to_string(rate));
+  const std::string changed = std::regex_replace(text.str(), std::regex("\\nrate: *[0-9.]+"),
+                                                 "\nrate: " + std::to_string(rate));
   return parse_task(changed, path, std::string(TORQ_SOURCE_DIR) + "/tasks");
 }
 
@@ -163,8 +165,8 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
     const Matrix& m = matrices[i];
     if (!settings.dump_directory.empty()) {
       std::ofstream out(settings.dump_directory + "/" + name + "_" +
-                            std::string(dynamics_formulation_name(dynamics)) + "_" +
-                            std::to_string(i) + ".txt");
+                        std::string(dynamics_formulation_name(dynamics)) + "_" + std::to_string(i) +
+                        ".txt");
       out.precision(17);
       out << m.layout.stage.size() << " " << m.rows.size() << "\n";
       for (std::size_t j = 0; j < m.layout.stage.size(); ++j)
@@ -230,17 +232,20 @@ int main(int argc, char** argv) {
       "times:    factorization + one solve, ms, minimum of %d interleaved repetitions; torq "
       "includes its iterative refinement\n",
       settings.repetitions);
-  std::printf("inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where a stage's "
-              "reduced Hessian is not positive definite)\n\n");
+  std::printf(
+      "inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where a stage's "
+      "reduced Hessian is not positive definite)\n\n");
   std::printf("%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s\n", "task",
-              "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio", "us/knot", "neg M", "neg T",
-              "res M", "res T", "fill M");
+              "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio", "us/knot",
+              "neg M", "neg T", "res M", "res T", "fill M");
   for (const std::string& name : settings.tasks)
-    for (DynamicsFormulation dynamics : {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})
+    for (DynamicsFormulation dynamics :
+         {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})
       run(name, settings.rate, dynamics, settings, settings.all_matrices);
   if (settings.sweep) {
     std::printf("\nANYmal jump, 2 s at 25 to 400 Hz (the first matrix of each solve)\n");
-    for (DynamicsFormulation dynamics : {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})
+    for (DynamicsFormulation dynamics :
+         {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})
       for (double rate : {25.0, 50.0, 100.0, 200.0, 400.0}) {
         Settings one = settings;
         one.iterations = 1;

@@ -362,8 +362,9 @@ void Transcription::build_knot_layout() {
     knot_layout_.row_couples_next_knot[row] = last[row] > first[row];
   }
   for (std::size_t e = 0; e < hessian_rows_.size(); ++e)
-    detail::require(std::abs(vars.knot_of(hessian_rows_[e]) - vars.knot_of(hessian_columns_[e])) <= 1,
-                    "a Hessian entry couples knots that are not adjacent");
+    detail::require(
+        std::abs(vars.knot_of(hessian_rows_[e]) - vars.knot_of(hessian_columns_[e])) <= 1,
+        "a Hessian entry couples knots that are not adjacent");
 }
 
 VectorX<double> Transcription::initial_guess(const VectorX<double>& configuration) const {

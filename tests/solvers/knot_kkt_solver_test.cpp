@@ -2,6 +2,8 @@
 // systems: random sizes, pure-state equality rows, link rows wider than the next state,
 // inequality rows with slacks, indefinite Hessians, dependent rows, dual regularization, the
 // KKT indices shuffled and the entries given in either triangle with duplicates.
+#include "torq/solvers/kkt/knot_kkt_solver.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -9,8 +11,6 @@
 #include <algorithm>
 #include <limits>
 #include <random>
-
-#include "torq/solvers/kkt/knot_kkt_solver.hpp"
 
 namespace torq {
 namespace {
@@ -20,14 +20,14 @@ using Eigen::VectorXd;
 
 struct Options {
   int stages = 6;
-  bool indefinite = false;         // stage Hessians with negative curvature
-  bool dependent_rows = false;     // one equality row repeated
-  double regularization = 0;       // delta_c on every multiplier
+  bool indefinite = false;             // stage Hessians with negative curvature
+  bool dependent_rows = false;         // one equality row repeated
+  double regularization = 0;           // delta_c on every multiplier
   bool varied_regularization = false;  // each row its own delta in [r/100, 100 r]
-  double hessian_scale = 1;        // the spread of the Hessian's diagonal (bounds' barrier)
-  double control_authority = 0.3;  // size of the controls' entries in the link rows
-  bool pure_state_rows = true;     // equality rows on the state only
-  bool wide_last_link = true;      // more link rows than state at the last stage
+  double hessian_scale = 1;            // the spread of the Hessian's diagonal (bounds' barrier)
+  double control_authority = 0.3;      // size of the controls' entries in the link rows
+  bool pure_state_rows = true;         // equality rows on the state only
+  bool wide_last_link = true;          // more link rows than state at the last stage
 };
 
 /// A random system: its layout, triplets (row, column, value) and the dense matrix.
@@ -125,7 +125,8 @@ RandomSystem random_system(unsigned seed, const Options& options) {
       for (std::size_t r = 0; r < s.links.size(); ++r)
         for (int c = 0; c < n; ++c)
           if (c < static_cast<int>(s.state.size()))
-            set(s.links[r], primal[c], (c == static_cast<int>(r) ? 1.0 : 0.0) + 0.05 * normal(random));
+            set(s.links[r], primal[c],
+                (c == static_cast<int>(r) ? 1.0 : 0.0) + 0.05 * normal(random));
           else
             set(s.links[r], primal[c], options.control_authority * normal(random));
       const int ns = static_cast<int>(next.state.size());

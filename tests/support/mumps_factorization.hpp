@@ -27,11 +27,11 @@ class MumpsFactorization {
     dmumps_c(&id_);
     id_.icntl[0] = id_.icntl[1] = id_.icntl[2] = -1;  // no output
     id_.icntl[3] = 0;
-    id_.icntl[5] = 7;    // permutation to a zero-free diagonal: automatic
-    id_.icntl[6] = 7;    // ordering: automatic
-    id_.icntl[7] = 77;   // scaling: automatic
-    id_.icntl[9] = 0;    // no iterative refinement (Ipopt refines itself)
-    id_.icntl[12] = 1;   // no ScaLAPACK on the root
+    id_.icntl[5] = 7;   // permutation to a zero-free diagonal: automatic
+    id_.icntl[6] = 7;   // ordering: automatic
+    id_.icntl[7] = 77;  // scaling: automatic
+    id_.icntl[9] = 0;   // no iterative refinement (Ipopt refines itself)
+    id_.icntl[12] = 1;  // no ScaLAPACK on the root
     id_.icntl[13] = 1000;
     id_.cntl[0] = 1e-6;  // pivot tolerance
     id_.n = dimension;
@@ -42,7 +42,8 @@ class MumpsFactorization {
     id_.a = values_.data();
     id_.job = 1;
     dmumps_c(&id_);
-    if (id_.infog[0] < 0) throw std::runtime_error("MUMPS analysis: INFOG(1) = " + std::to_string(id_.infog[0]));
+    if (id_.infog[0] < 0)
+      throw std::runtime_error("MUMPS analysis: INFOG(1) = " + std::to_string(id_.infog[0]));
   }
   ~MumpsFactorization() {
     id_.job = -2;

@@ -19,8 +19,8 @@ namespace torq {
 namespace {
 
 Task coarse_task(const std::string& name, int rate) {
-  const std::filesystem::path path = std::filesystem::path(TORQ_SOURCE_DIR) / "tasks" /
-                                     (name + ".yaml");
+  const std::filesystem::path path =
+      std::filesystem::path(TORQ_SOURCE_DIR) / "tasks" / (name + ".yaml");
   const std::string text = read_text_file(path.string(), "task file");
   const std::regex rate_line("^rate:[^\n]*$", std::regex::multiline);
   return parse_task(std::regex_replace(text, rate_line, "rate: " + std::to_string(rate)),
@@ -47,8 +47,7 @@ std::vector<CapturedMatrix> capture(const Task& task, DynamicsFormulation dynami
     matrices.push_back({view.layout, view.rows, view.columns,
                         std::vector<double>(view.values, view.values + view.rows.size())});
   };
-  solve_with_ipopt(transcription, transcription.initial_guess(task.nominal_configuration),
-                   options);
+  solve_with_ipopt(transcription, transcription.initial_guess(task.nominal_configuration), options);
   return matrices;
 }
 
@@ -76,8 +75,7 @@ class KnotLinearSolverOnRealIterates : public ::testing::TestWithParam<RealItera
 // agree on the inertia, and torq's solution has a residual as small and equals MUMPS's.
 TEST_P(KnotLinearSolverOnRealIterates, AgreesWithMumps) {
   const RealIterateCase& c = GetParam();
-  const std::vector<CapturedMatrix> matrices =
-      capture(coarse_task(c.task, c.rate), c.dynamics, 1);
+  const std::vector<CapturedMatrix> matrices = capture(coarse_task(c.task, c.rate), c.dynamics, 1);
   ASSERT_GE(matrices.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     const CapturedMatrix& m = matrices[i];
@@ -97,8 +95,7 @@ TEST_P(KnotLinearSolverOnRealIterates, AgreesWithMumps) {
     mumps.solve(x_mumps.data());
     // These matrices are ill-conditioned (barrier terms): MUMPS's own residual, without
     // refinement, is 1e-9 to 1e-6 on them. torq's must be as small, or below 1e-7.
-    EXPECT_LE(relative_residual(m, x_torq, b),
-              std::max(1e-7, relative_residual(m, x_mumps, b)))
+    EXPECT_LE(relative_residual(m, x_torq, b), std::max(1e-7, relative_residual(m, x_mumps, b)))
         << "matrix " << i;
     EXPECT_LE((x_torq - x_mumps).cwiseAbs().maxCoeff(),
               1e-5 * std::max(1.0, x_mumps.cwiseAbs().maxCoeff()))
@@ -134,8 +131,8 @@ TEST_P(KnotLinearSolverFullSolve, TakesMumpsIterations) {
     IpoptOptions options = task.solver;
     options.linear_solver = solvers[s];
     options.max_cpu_time_s = 120;
-    results[s] = solve_with_ipopt(
-        transcription, transcription.initial_guess(task.nominal_configuration), options);
+    results[s] = solve_with_ipopt(transcription,
+                                  transcription.initial_guess(task.nominal_configuration), options);
     ASSERT_TRUE(results[s].solved()) << solvers[s] << ": " << results[s].message;
     EXPECT_LT(results[s].constraint_violation, 1e-6) << solvers[s];
   }

@@ -9,7 +9,7 @@ namespace torq {
 
 struct KnotLayout {
   int num_knots = 0;
-  std::vector<int> variable_knot;   // per decision variable
+  std::vector<int> variable_knot;    // per decision variable
   std::vector<bool> variable_fixed;  // its bounds are equal (a given initial q, v = 0 at the ends)
   std::vector<int> row_knot;         // per constraint row
   /// The row also depends on variables of knot row_knot + 1 (a dynamics defect).

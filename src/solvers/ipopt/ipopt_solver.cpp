@@ -217,7 +217,8 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
       new detail::TranscriptionNlp(transcription, initial_guess, result, options.on_iteration);
   const auto start = std::chrono::steady_clock::now();
   std::optional<detail::KnotLinearSolverScope> knot_solver;
-  if (options.linear_solver == kTorqLinearSolver) knot_solver.emplace(transcription, options.on_kkt_factorization);
+  if (options.linear_solver == kTorqLinearSolver)
+    knot_solver.emplace(transcription, options.on_kkt_factorization);
   const ApplicationReturnStatus status = application->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   result.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

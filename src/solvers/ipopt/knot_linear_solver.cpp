@@ -71,9 +71,8 @@ void initialize(ipfint* icntl, double* cntl) {
   for (int i = 0; i < 5; ++i) cntl[i] = 0;
 }
 
-void analyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint*, ipfint*,
-             ipfint*, ipfint*, ipfint* nsteps, ipfint*, ipfint*, double*, ipfint* info,
-             double* ops) {
+void analyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint*, ipfint*, ipfint*,
+             ipfint*, ipfint* nsteps, ipfint*, ipfint*, double*, ipfint* info, double* ops) {
   clear_info(info);
   *nsteps = 1;
   *ops = 0;
@@ -116,8 +115,7 @@ void analyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint
 }
 
 void factorize(ipfint*, ipfint* nz, const ipfint*, const ipfint*, double* a, ipfint*, ipfint*,
-               ipfint*, ipfint*, ipfint*, ipfint* maxfrt, ipfint*, ipfint*, double*,
-               ipfint* info) {
+               ipfint*, ipfint*, ipfint*, ipfint* maxfrt, ipfint*, ipfint*, double*, ipfint* info) {
   clear_info(info);
   *maxfrt = 1;
   KnotLinearSolverScope::Context* context = current;
@@ -146,13 +144,11 @@ void factorize(ipfint*, ipfint* nz, const ipfint*, const ipfint*, double* a, ipf
   }
   // With a positive definite reduced Hessian at every stage the inertia is a minimizer's;
   // otherwise the exact count, which differs from the multipliers' number.
-  info[kNegativeEigenvalues] = status == KktFactorizationStatus::Success
-                                   ? context->solver->num_dual()
-                                   : context->solver->inertia().negative +
-                                         (context->solver->inertia().negative ==
-                                                  context->solver->num_dual()
-                                              ? 1
-                                              : 0);
+  info[kNegativeEigenvalues] =
+      status == KktFactorizationStatus::Success
+          ? context->solver->num_dual()
+          : context->solver->inertia().negative +
+                (context->solver->inertia().negative == context->solver->num_dual() ? 1 : 0);
 }
 
 void solve(ipfint*, double*, ipfint*, ipfint*, ipfint*, double*, ipfint*, double* rhs, ipfint*,

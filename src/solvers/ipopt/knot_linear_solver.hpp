@@ -10,10 +10,9 @@
 // two variables per equality row and two per inequality row (n_c, p_c, n_d, p_d). The knot
 // of each index follows from the transcription's KnotLayout. While a solve runs, a scope of
 // this class is the MA27 routines' context (one per thread).
+#include <functional>
 #include <memory>
 #include <string>
-
-#include <functional>
 
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/solvers/kkt/knot_kkt_solver.hpp"

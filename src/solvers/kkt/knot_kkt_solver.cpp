@@ -63,37 +63,37 @@ struct KnotKktSolver::Impl {
     VectorXd own_regularization, link_regularization;  // delta_c of each row (positive)
 
     // --- the factorization ----------------------------------------------------------------
-    int n_ext = 0;                // n plus the active auxiliary columns
-    MatrixXd cost_to_go;          // n_max x n_max, written by the next stage
-    MatrixXd reduced_hessian;     // Hs, then permuted in place
-    MatrixXd rows;                // (own + deferred capacity) x n_max: [own; deferred in]
+    int n_ext = 0;             // n plus the active auxiliary columns
+    MatrixXd cost_to_go;       // n_max x n_max, written by the next stage
+    MatrixXd reduced_hessian;  // Hs, then permuted in place
+    MatrixXd rows;             // (own + deferred capacity) x n_max: [own; deferred in]
     int num_deferred_in = 0, num_rows = 0;
-    VectorXd condensed;           // per inequality row: sigma / (c^2 + delta sigma)
+    VectorXd condensed;  // per inequality row: sigma / (c^2 + delta sigma)
     VectorXd row_tau;
     std::vector<int> permutation;  // of the controls
     VectorXd norms;
-    int rank = 0;                 // of the rows' block in the controls
-    MatrixXd range_qr;            // QR of R1^T (controls x rank): T in its upper triangle
+    int rank = 0;       // of the rows' block in the controls
+    MatrixXd range_qr;  // QR of R1^T (controls x rank): T in its upper triangle
     VectorXd range_tau, range_norms;
     std::vector<int> range_permutation;
-    MatrixXd range_basis;         // Y = [Yr Z]: controls x controls, orthonormal
-    MatrixXd range_work;          // T^-T A1_S: rank x num_state
-    MatrixXd state_map;           // Ms = -Yr T^-T A1_S: controls x num_state
-    MatrixXd null_map;            // Z: controls x nb
-    MatrixXd g_state, g_null;     // work: n_ext x num_state, n_ext x nb
-    MatrixXd null_hessian;        // Hbb: its Cholesky factor L, or its eigenvectors Q
-    MatrixXd null_state;          // L^-1 Hbs, or Q^T Hbs: nb x num_state
-    MatrixXd null_copy;           // Hbb before the factorization
+    MatrixXd range_basis;          // Y = [Yr Z]: controls x controls, orthonormal
+    MatrixXd range_work;           // T^-T A1_S: rank x num_state
+    MatrixXd state_map;            // Ms = -Yr T^-T A1_S: controls x num_state
+    MatrixXd null_map;             // Z: controls x nb
+    MatrixXd g_state, g_null;      // work: n_ext x num_state, n_ext x nb
+    MatrixXd null_hessian;         // Hbb: its Cholesky factor L, or its eigenvectors Q
+    MatrixXd null_state;           // L^-1 Hbs, or Q^T Hbs: nb x num_state
+    MatrixXd null_copy;            // Hbb before the factorization
     bool null_indefinite = false;  // Hbb = Q diag(lambda) Q^T instead of L L^T
     VectorXd null_inverse_eigenvalues;
-    MatrixXd cross_work;          // X F: previous n_max x previous n_max
-    MatrixXd value;               // Vss: num_state x num_state
+    MatrixXd cross_work;  // X F: previous n_max x previous n_max
+    MatrixXd value;       // Vss: num_state x num_state
     // The incoming link rows (the previous stage's link rows), paired with the state.
-    MatrixXd link_qr;             // link rows x num_state, Householder QR of E
+    MatrixXd link_qr;  // link rows x num_state, Householder QR of E
     VectorXd link_tau;
-    MatrixXd link_rest;           // Q_E^T J: link rows x previous n_ext
-    MatrixXd state_from_previous; // F: num_state x previous n_ext
-    MatrixXd work_value_f;        // Vss F
+    MatrixXd link_rest;            // Q_E^T J: link rows x previous n_ext
+    MatrixXd state_from_previous;  // F: num_state x previous n_ext
+    MatrixXd work_value_f;         // Vss F
     std::vector<int> link_permutation;
     VectorXd link_norms;
 
@@ -115,7 +115,7 @@ struct KnotKktSolver::Impl {
   std::string diagnosis;
   bool factorized = false;
   bool auxiliary_active = false;
-  bool recursion_stopped = false;  // a stage could not be eliminated: inertia incomplete
+  bool recursion_stopped = false;      // a stage could not be eliminated: inertia incomplete
   std::vector<double> reflector_work;  // one row of the widest block a reflector acts on
   VectorXd residual, correction;
 
@@ -174,8 +174,7 @@ void KnotKktSolver::Impl::analyse() {
         is_state[b] = true;
       } else if (d != 0) {
         throw std::invalid_argument(where + ": a row of stage " + std::to_string(stage(a)) +
-                                    " depends on a variable of stage " +
-                                    std::to_string(stage(b)));
+                                    " depends on a variable of stage " + std::to_string(stage(b)));
       }
       if (ka == KktIndexKind::Slack)
         throw std::invalid_argument(where + " couples a slack with a primal variable");
@@ -243,14 +242,13 @@ void KnotKktSolver::Impl::analyse() {
     for (std::size_t r = 0; r < stages[k].slacks.size(); ++r)
       if (stages[k].slacks[r] < 0)
         throw std::invalid_argument("KKT pattern: inequality row " +
-                                    std::to_string(stages[k].inequality_rows[r]) +
-                                    " has no slack");
+                                    std::to_string(stages[k].inequality_rows[r]) + " has no slack");
   for (int k = 0; k + 1 < K; ++k)
     if (!stages[k].link_rows.empty() &&
         static_cast<int>(stages[k].link_rows.size()) < stages[k + 1].num_state)
       throw std::invalid_argument("KKT pattern: stage " + std::to_string(k) + " has " +
-                                  std::to_string(stages[k].link_rows.size()) +
-                                  " link rows for " + std::to_string(stages[k + 1].num_state) +
+                                  std::to_string(stages[k].link_rows.size()) + " link rows for " +
+                                  std::to_string(stages[k + 1].num_state) +
                                   " state variables of the next stage");
   if (!stages.empty() && !stages.back().link_rows.empty())
     throw std::invalid_argument("KKT pattern: the last stage has rows that link to a next one");
@@ -353,8 +351,8 @@ void KnotKktSolver::Impl::analyse() {
           target[e] = &s.slack_diagonal[local[a]];
           break;
         case KktIndexKind::EqualityMultiplier:
-          target[e] = is_link[a] ? &s.link_regularization[local[a]]
-                                 : &s.own_regularization[local[a]];
+          target[e] =
+              is_link[a] ? &s.link_regularization[local[a]] : &s.own_regularization[local[a]];
           break;
         case KktIndexKind::InequalityMultiplier:
           target[e] = &s.inequality_regularization[local[a]];
@@ -369,10 +367,10 @@ void KnotKktSolver::Impl::analyse() {
         twin[e] = &stages[stage(a)].hessian(local[b], local[a]);
       } else {
         if (!is_state[b])
-          throw std::invalid_argument(
-              "KKT pattern: " + entry_text(rows[e], columns[e]) + ": the Hessian couples stage " +
-              std::to_string(stage(a)) + " with a variable of stage " + std::to_string(stage(b)) +
-              " that no link row touches");
+          throw std::invalid_argument("KKT pattern: " + entry_text(rows[e], columns[e]) +
+                                      ": the Hessian couples stage " + std::to_string(stage(a)) +
+                                      " with a variable of stage " + std::to_string(stage(b)) +
+                                      " that no link row touches");
         Stage& sa = stages[stage(a)];
         if (!sa.has_cross_hessian) {
           sa.cross_row0 = local[a];
@@ -551,7 +549,8 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   const int r = s.rank, nb = nU - r, p = m - r;
   if (r > 0) {
     auto state_block = A.leftCols(nS);
-    detail::apply_qr_transpose(A.rightCols(nU), s.row_tau.data(), r, state_block, reflector_work.data());
+    detail::apply_qr_transpose(A.rightCols(nU), s.row_tau.data(), r, state_block,
+                               reflector_work.data());
   }
   inertia.positive += r;
   inertia.negative += r;
@@ -729,8 +728,7 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
   for (Stage& s : stages) {
     s.g.setZero();
     for (int j = 0; j < s.n; ++j) s.g[j] = rhs[s.primal[j]];
-    for (std::size_t i = 0; i < s.active_own.size(); ++i)
-      s.b[i] = rhs[s.own_rows[s.active_own[i]]];
+    for (std::size_t i = 0; i < s.active_own.size(); ++i) s.b[i] = rhs[s.own_rows[s.active_own[i]]];
     for (int r : s.condensed_own) {  // a^T w - delta y = b_r: H w + a y = g gains a b_r / delta
       s.condensed_rhs[r] = rhs[s.own_rows[r]];
       s.g.head(s.n) += (s.condensed_rhs[r] / s.own_regularization[r]) *
@@ -748,8 +746,8 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
   // Backward: reduce the right-hand side as the factorization reduced the matrix.
   for (int k = K - 1; k >= 0; --k) {
     Stage& s = stages[k];
-    const int n = s.n_ext, nS = s.num_state, nU = n - nS, r = s.rank, nb = nU - r,
-              m = s.num_rows, p = m - r;
+    const int n = s.n_ext, nS = s.num_state, nU = n - nS, r = s.rank, nb = nU - r, m = s.num_rows,
+              p = m - r;
     auto g = s.g.head(n);
     for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
       const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i];
@@ -830,14 +828,14 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
   // Forward: the primal step stage by stage, then the multipliers of each stage's rows.
   for (int k = 0; k < K; ++k) {
     Stage& s = stages[k];
-    const int n = s.n_ext, nS = s.num_state, nU = n - nS, r = s.rank, nb = nU - r,
-              m = s.num_rows, p = m - r;
+    const int n = s.n_ext, nS = s.num_state, nU = n - nS, r = s.rank, nb = nU - r, m = s.num_rows,
+              p = m - r;
     auto w = s.w.head(n);
     if (k > 0) {
       Stage& prev = stages[k - 1];
       w.head(nS) = s.f.head(nS);
-      w.head(nS).noalias() += s.state_from_previous.topLeftCorner(nS, prev.n_ext) *
-                              prev.w.head(prev.n_ext);
+      w.head(nS).noalias() +=
+          s.state_from_previous.topLeftCorner(nS, prev.n_ext) * prev.w.head(prev.n_ext);
     }
     auto z = w.tail(nb);
     z = s.null_rhs.head(nb);
@@ -909,15 +907,14 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     }
     for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = w[j];
     for (int r : s.condensed_own)
-      rhs[s.own_rows[r]] =
-          (s.own_jacobian.row(r).head(s.n).dot(w.head(s.n)) - s.condensed_rhs[r]) /
-          s.own_regularization[r];
+      rhs[s.own_rows[r]] = (s.own_jacobian.row(r).head(s.n).dot(w.head(s.n)) - s.condensed_rhs[r]) /
+                           s.own_regularization[r];
     for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
       const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i],
                    delta = s.inequality_regularization[i];
       const double jw = s.inequality_jacobian.row(i).dot(w.head(s.n));
-      const double yd =
-          s.condensed[i] * (jw - s.inequality_rhs[i]) + c * s.slack_rhs[i] / (c * c + delta * sigma);
+      const double yd = s.condensed[i] * (jw - s.inequality_rhs[i]) +
+                        c * s.slack_rhs[i] / (c * c + delta * sigma);
       rhs[s.inequality_rows[i]] = yd;
       rhs[s.slacks[i]] = (s.inequality_rhs[i] + delta * yd - jw) / c;
     }

@@ -60,8 +60,8 @@ struct IpoptOptions {
 /// (solvers/kkt/knot_kkt_solver.hpp), which the adapter offers to Ipopt in MA27's place.
 inline constexpr const char* kTorqLinearSolver = "torq";
 
-/// The linear solvers this Ipopt build can use, torq's among them, found once per process by trying each on a
-/// one-variable problem (HSL and Pardiso solvers are loaded at run time, if at all).
+/// The linear solvers this Ipopt build can use, torq's among them, found once per process by trying
+/// each on a one-variable problem (HSL and Pardiso solvers are loaded at run time, if at all).
 const std::vector<std::string>& available_linear_solvers();
 
 /// Makes the C library keep freed memory for reuse rather than give it back to the system

@@ -30,11 +30,10 @@
 //   the cost-to-go and the kept pure-state constraints move to the previous stage.
 // Rows that remain at the first stage are dependent: the matrix is singular. Every step is a
 // congruence with an invertible pivot block, so the inertia is the sum of the pivots'.
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace torq {
 
@@ -57,9 +56,9 @@ struct KktInertia {
 };
 
 enum class KktFactorizationStatus {
-  Success,        // the matrix has the inertia of a minimizer's KKT matrix
-  WrongInertia,   // nonsingular, but some reduced stage Hessian is not positive definite
-  Singular,       // dependent rows, or a singular reduced Hessian
+  Success,       // the matrix has the inertia of a minimizer's KKT matrix
+  WrongInertia,  // nonsingular, but some reduced stage Hessian is not positive definite
+  Singular,      // dependent rows, or a singular reduced Hessian
 };
 
 class KnotKktSolver {
