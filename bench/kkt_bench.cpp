@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "support/kkt_capture.hpp"
 #include "support/mumps_factorization.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/solvers/kkt/knot_kkt_solver.hpp"
@@ -44,47 +45,7 @@ struct Settings {
   std::string dump_directory;  // write each matrix there as text, for offline analysis
 };
 
-struct Matrix {
-  KktLayout layout;
-  std::vector<int> rows, columns;
-  std::vector<double> values;
-};
-
-/// The matrices torq's solver factorizes in the first `iterations` iterations of a solve.
-std::vector<Matrix> capture(const Task& task, DynamicsFormulation dynamics, int iterations) {
-  TrajectoryProblem problem = task.problem;
-  problem.dynamics = dynamics;
-  Transcription transcription(task.model(), problem);
-  IpoptOptions options = task.solver;
-  options.linear_solver = kTorqLinearSolver;
-  options.max_iterations = iterations;
-  options.print_level = 0;
-  std::vector<Matrix> matrices;
-  // Keep the main systems only (the restoration phase's have another dimension).
-  options.on_kkt_factorization = [&](const KktMatrixView& view) {
-    if (matrices.empty() || view.layout.stage.size() == matrices.front().layout.stage.size())
-      matrices.push_back({view.layout, view.rows, view.columns,
-                          std::vector<double>(view.values, view.values + view.rows.size())});
-  };
-  solve_with_ipopt(transcription, transcription.initial_guess(task.nominal_configuration), options);
-  return matrices;
-}
-
-double relative_residual(const Matrix& m, const std::vector<double>& x,
-                         const std::vector<double>& b) {
-  std::vector<double> r = b;
-  for (std::size_t e = 0; e < m.rows.size(); ++e) {
-    const int i = m.rows[e], j = m.columns[e];
-    r[i] -= m.values[e] * x[j];
-    if (i != j) r[j] -= m.values[e] * x[i];
-  }
-  double largest = 0, scale = 0;
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    largest = std::max(largest, std::abs(r[i]));
-    scale = std::max(scale, std::abs(b[i]));
-  }
-  return largest / scale;
-}
+using Matrix = test::CapturedKktMatrix;
 
 struct Timing {
   double mumps_ms = 1e300, torq_ms = 1e300, torq_factor_ms = 1e300;
@@ -98,10 +59,10 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only) {
   const int n = static_cast<int>(m.layout.stage.size());
   test::MumpsFactorization mumps(n, m.rows, m.columns);
   KnotKktSolver torq(m.layout, m.rows, m.columns);
-  std::vector<double> b(n);
+  Eigen::VectorXd b(n);
   for (int i = 0; i < n; ++i) b[i] = std::sin(1.0 + i);  // a fixed, dense right-hand side
   Timing t;
-  std::vector<double> x;
+  Eigen::VectorXd x;
   for (int r = 0; r < repetitions; ++r) {
     auto start = std::chrono::steady_clock::now();
     if (!torq_only) mumps.factorize(m.values.data());
@@ -113,7 +74,7 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only) {
                      .count());
     t.mumps_negative = mumps.negative_eigenvalues();
     t.mumps_factor_entries = mumps.factor_entries();
-    t.mumps_residual = relative_residual(m, x, b);
+    t.mumps_residual = test::relative_residual(m, x, b);
 
     start = std::chrono::steady_clock::now();
     const KktFactorizationStatus status = torq.factorize(m.values.data());
@@ -129,7 +90,8 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only) {
                      .count());
     t.torq_certified = status == KktFactorizationStatus::Success;
     t.torq_negative = t.torq_certified ? torq.num_dual() : torq.inertia().negative;
-    t.torq_residual = status != KktFactorizationStatus::Singular ? relative_residual(m, x, b) : -1;
+    t.torq_residual =
+        status != KktFactorizationStatus::Singular ? test::relative_residual(m, x, b) : -1;
   }
   return t;
 }
@@ -156,7 +118,8 @@ Task task_at_rate(const std::string& name, double rate) {
 void run(const std::string& name, double rate, DynamicsFormulation dynamics,
          const Settings& settings, bool all_matrices) {
   const Task task = task_at_rate(name, rate);
-  const std::vector<Matrix> matrices = capture(task, dynamics, settings.iterations);
+  const std::vector<Matrix> matrices =
+      test::capture_kkt_matrices(task, dynamics, settings.iterations);
   // The first matrix, and the last (a later iterate), unless all are asked for.
   std::vector<std::size_t> chosen;
   for (std::size_t i = 0; i < matrices.size(); ++i)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "support/kkt_capture.hpp"
 #include "support/mumps_factorization.hpp"
 #include "torq/common/text_file.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
@@ -27,41 +28,6 @@ Task coarse_task(const std::string& name, int rate) {
                     path.string(), path.parent_path().string());
 }
 
-struct CapturedMatrix {
-  KktLayout layout;
-  std::vector<int> rows, columns;
-  std::vector<double> values;
-};
-
-/// The KKT matrices of the first `iterations` iterations, as Ipopt gives them to torq's solver.
-std::vector<CapturedMatrix> capture(const Task& task, DynamicsFormulation dynamics,
-                                    int iterations) {
-  TrajectoryProblem problem = task.problem;
-  problem.dynamics = dynamics;
-  Transcription transcription(task.model(), problem);
-  IpoptOptions options = task.solver;
-  options.linear_solver = kTorqLinearSolver;
-  options.max_iterations = iterations;
-  std::vector<CapturedMatrix> matrices;
-  options.on_kkt_factorization = [&](const KktMatrixView& view) {
-    matrices.push_back({view.layout, view.rows, view.columns,
-                        std::vector<double>(view.values, view.values + view.rows.size())});
-  };
-  solve_with_ipopt(transcription, transcription.initial_guess(task.nominal_configuration), options);
-  return matrices;
-}
-
-double relative_residual(const CapturedMatrix& m, const Eigen::VectorXd& x,
-                         const Eigen::VectorXd& b) {
-  Eigen::VectorXd r = b;
-  for (std::size_t e = 0; e < m.rows.size(); ++e) {
-    const int i = m.rows[e], j = m.columns[e];
-    r[i] -= m.values[e] * x[j];
-    if (i != j) r[j] -= m.values[e] * x[i];
-  }
-  return r.cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
-}
-
 struct RealIterateCase {
   const char* task;
   int rate;
@@ -75,10 +41,11 @@ class KnotLinearSolverOnRealIterates : public ::testing::TestWithParam<RealItera
 // agree on the inertia, and torq's solution has a residual as small and equals MUMPS's.
 TEST_P(KnotLinearSolverOnRealIterates, AgreesWithMumps) {
   const RealIterateCase& c = GetParam();
-  const std::vector<CapturedMatrix> matrices = capture(coarse_task(c.task, c.rate), c.dynamics, 1);
+  const std::vector<test::CapturedKktMatrix> matrices =
+      test::capture_kkt_matrices(coarse_task(c.task, c.rate), c.dynamics, 1);
   ASSERT_GE(matrices.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
-    const CapturedMatrix& m = matrices[i];
+    const test::CapturedKktMatrix& m = matrices[i];
     const int n = static_cast<int>(m.layout.stage.size());
     test::MumpsFactorization mumps(n, m.rows, m.columns);
     ASSERT_TRUE(mumps.factorize(m.values.data()));
@@ -95,7 +62,8 @@ TEST_P(KnotLinearSolverOnRealIterates, AgreesWithMumps) {
     mumps.solve(x_mumps.data());
     // These matrices are ill-conditioned (barrier terms): MUMPS's own residual, without
     // refinement, is 1e-9 to 1e-6 on them. torq's must be as small, or below 1e-7.
-    EXPECT_LE(relative_residual(m, x_torq, b), std::max(1e-7, relative_residual(m, x_mumps, b)))
+    EXPECT_LE(test::relative_residual(m, x_torq, b),
+              std::max(1e-7, test::relative_residual(m, x_mumps, b)))
         << "matrix " << i;
     EXPECT_LE((x_torq - x_mumps).cwiseAbs().maxCoeff(),
               1e-5 * std::max(1.0, x_mumps.cwiseAbs().maxCoeff()))
