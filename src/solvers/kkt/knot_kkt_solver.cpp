@@ -916,7 +916,12 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
       const double yd = s.condensed[i] * (jw - s.inequality_rhs[i]) +
                         c * s.slack_rhs[i] / (c * c + delta * sigma);
       rhs[s.inequality_rows[i]] = yd;
-      rhs[s.slacks[i]] = (s.inequality_rhs[i] + delta * yd - jw) / c;
+      // The slack from whichever of its two rows is better conditioned: the slack row
+      // (sigma ds + c dy = r_s) when sigma dominates, since dividing the inequality row's
+      // cancellation by c would leave an error that sigma multiplies (barrier terms of 1e10).
+      rhs[s.slacks[i]] = std::abs(sigma) >= std::abs(c)
+                             ? (s.slack_rhs[i] - c * yd) / sigma
+                             : (s.inequality_rhs[i] + delta * yd - jw) / c;
     }
   }
 }
