@@ -3,8 +3,6 @@
 #include <HSLLoader.h>
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -88,7 +86,6 @@ void analyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint
   if (!layout) {
     context->error = "torq linear solver: Ipopt's system has dimension " + std::to_string(*n) +
                      ", which matches neither the transcription's nor its restoration's";
-    if (std::getenv("TORQ_KKT_TRACE")) std::fprintf(stderr, "[kkt] %s\n", context->error.c_str());
     info[kFlag] = -1;
     return;
   }
@@ -105,7 +102,6 @@ void analyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint
     context->solver = std::make_unique<KnotKktSolver>(*layout, rows, columns);
   } catch (const std::exception& error) {
     context->error = std::string("torq linear solver: ") + error.what();
-    if (std::getenv("TORQ_KKT_TRACE")) std::fprintf(stderr, "[kkt] %s\n", context->error.c_str());
     info[kFlag] = -1;
     return;
   }
@@ -114,8 +110,8 @@ void analyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint
   info[kIntegerSpace] = 1;
 }
 
-void factorize(ipfint*, ipfint* nz, const ipfint*, const ipfint*, double* a, ipfint*, ipfint*,
-               ipfint*, ipfint*, ipfint*, ipfint* maxfrt, ipfint*, ipfint*, double*, ipfint* info) {
+void factorize(ipfint*, ipfint*, const ipfint*, const ipfint*, double* a, ipfint*, ipfint*, ipfint*,
+               ipfint*, ipfint*, ipfint* maxfrt, ipfint*, ipfint*, double*, ipfint* info) {
   clear_info(info);
   *maxfrt = 1;
   KnotLinearSolverScope::Context* context = current;
@@ -130,12 +126,6 @@ void factorize(ipfint*, ipfint* nz, const ipfint*, const ipfint*, double* a, ipf
   context->factorization_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ++context->factorizations;
-  if (std::getenv("TORQ_KKT_TRACE"))
-    std::fprintf(stderr, "[kkt] n=%d dc=%.1e status=%d inertia=(%d,%d,%d) expected=(%d,%d) %s\n",
-                 context->solver->dimension(), -a[*nz - 1], static_cast<int>(status),
-                 context->solver->inertia().positive, context->solver->inertia().negative,
-                 context->solver->inertia().zero, context->solver->num_primal(),
-                 context->solver->num_dual(), context->solver->diagnosis().c_str());
   info[kRealCompressions] = info[kIntegerCompressions] = 0;
   if (status == KktFactorizationStatus::Singular) {
     info[kFlag] = 3;  // rank deficient: Ipopt regularizes
@@ -155,8 +145,7 @@ void solve(ipfint*, double*, ipfint*, ipfint*, ipfint*, double*, ipfint*, double
            ipfint*, ipfint*, double*) {
   KnotLinearSolverScope::Context* context = current;
   if (!context || !context->solver) return;
-  const double residual = context->solver->solve(rhs, 1e-10, 10);
-  if (std::getenv("TORQ_KKT_TRACE")) std::fprintf(stderr, "[kkt] solve residual %.2e\n", residual);
+  context->solver->solve(rhs, 1e-10, 10);
 }
 
 }  // namespace

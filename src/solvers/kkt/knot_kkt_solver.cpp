@@ -45,7 +45,7 @@ struct KnotKktSolver::Impl {
     std::vector<int> link_rows;        // equality rows coupling this stage with the next
     std::vector<int> inequality_rows;  // their multipliers
     std::vector<int> slacks;           // the slack of each inequality row
-    int n_max = 0;                     // n plus one auxiliary column per equality row
+    int n_max = 0;                     // n plus one auxiliary column per link row
     int deferred_capacity = 0;         // rows the next stage can defer to this one
 
     // --- the matrix's values, scattered by the analysis ---------------------------------
@@ -163,30 +163,31 @@ void KnotKktSolver::Impl::analyse() {
     if (a == b) continue;
     if (kind(a) == KktIndexKind::Primal) std::swap(a, b);  // a: the non-primal, if any
     const KktIndexKind ka = kind(a), kb = kind(b);
-    const std::string where = "KKT pattern: " + entry_text(rows[e], columns[e]);
+    // The message's text, built only for an entry that is rejected.
+    const auto where = [&] { return "KKT pattern: " + entry_text(rows[e], columns[e]); };
     if (ka == KktIndexKind::Primal) {
       if (std::abs(stage(a) - stage(b)) > 1)
-        throw std::invalid_argument(where + " couples stages that are not adjacent");
+        throw std::invalid_argument(where() + " couples stages that are not adjacent");
     } else if (kb == KktIndexKind::Primal) {
       const int d = stage(b) - stage(a);
       if (ka == KktIndexKind::EqualityMultiplier && d == 1) {
         is_link[a] = true;
         is_state[b] = true;
       } else if (d != 0) {
-        throw std::invalid_argument(where + ": a row of stage " + std::to_string(stage(a)) +
+        throw std::invalid_argument(where() + ": a row of stage " + std::to_string(stage(a)) +
                                     " depends on a variable of stage " + std::to_string(stage(b)));
       }
       if (ka == KktIndexKind::Slack)
-        throw std::invalid_argument(where + " couples a slack with a primal variable");
+        throw std::invalid_argument(where() + " couples a slack with a primal variable");
     } else {
       if (kb == KktIndexKind::Slack) std::swap(a, b);
       if (kind(a) == KktIndexKind::Slack && kind(b) == KktIndexKind::InequalityMultiplier &&
           stage(a) == stage(b)) {
         if (slack_row[a] >= 0 && slack_row[a] != b)
-          throw std::invalid_argument(where + ": a slack in two inequality rows");
+          throw std::invalid_argument(where() + ": a slack in two inequality rows");
         slack_row[a] = b;
       } else {
-        throw std::invalid_argument(where + " couples two multipliers or slacks");
+        throw std::invalid_argument(where() + " couples two multipliers or slacks");
       }
     }
   }
@@ -265,7 +266,7 @@ void KnotKktSolver::Impl::analyse() {
     const int links = static_cast<int>(s.link_rows.size());
     const int inequalities = static_cast<int>(s.inequality_rows.size());
     const int next_state = k + 1 < K ? stages[k + 1].num_state : 0;
-    s.n_max = s.n + own + links;
+    s.n_max = s.n + links;
     s.deferred_capacity = k + 1 < K ? s.n_max : 0;
     s.hessian.setZero(s.n_max, s.n_max);
     s.own_jacobian.setZero(own, s.n_max);
@@ -481,12 +482,9 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   for (int k = layout.num_stages - 1; k >= 0; --k) {
     const KktFactorizationStatus status = factorize_stage(k);
     if (status == KktFactorizationStatus::Singular) return status;
+    // After a wrong inertia keep going (the count stays exact), unless the stage could not
+    // be eliminated at all.
     if (recursion_stopped) return KktFactorizationStatus::WrongInertia;
-    if (status == KktFactorizationStatus::WrongInertia) {
-      // Keep going: the inertia is still exact, and the caller wants the count.
-      if (diagnosis.empty())
-        diagnosis = "stage " + std::to_string(k) + ": reduced Hessian not positive definite";
-    }
   }
   if (auxiliary_active)
     for (const Stage& s : stages) inertia.positive -= s.n_ext - s.n;
