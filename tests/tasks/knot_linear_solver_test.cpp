@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -85,8 +87,10 @@ INSTANTIATE_TEST_SUITE_P(
 
 class KnotLinearSolverFullSolve : public ::testing::TestWithParam<RealIterateCase> {};
 
-// Where torq's solver keeps its accuracy through the whole solve, Ipopt takes the same
-// iterations with it as with MUMPS and ends at a solution that meets the constraints.
+// Where torq's solver keeps its accuracy through the whole solve, Ipopt takes about the
+// iterations it takes with MUMPS (the two factorizations round differently, so the
+// iterates part after a few iterations: within two iterations or a quarter of MUMPS's) and
+// ends at a solution that meets the constraints.
 TEST_P(KnotLinearSolverFullSolve, TakesMumpsIterations) {
   const RealIterateCase& c = GetParam();
   const Task task = coarse_task(c.task, c.rate);
@@ -104,7 +108,9 @@ TEST_P(KnotLinearSolverFullSolve, TakesMumpsIterations) {
     ASSERT_TRUE(results[s].solved()) << solvers[s] << ": " << results[s].message;
     EXPECT_LT(results[s].constraint_violation, 1e-6) << solvers[s];
   }
-  EXPECT_EQ(results[1].iterations, results[0].iterations);
+  EXPECT_LE(std::abs(results[1].iterations - results[0].iterations),
+            std::max(2, results[0].iterations / 4))
+      << "torq " << results[1].iterations << ", MUMPS " << results[0].iterations;
   ASSERT_TRUE(results[1].factorizations.has_value());
   EXPECT_GE(*results[1].factorizations, results[1].iterations);
 }

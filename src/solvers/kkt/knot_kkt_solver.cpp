@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "front_ldlt.hpp"
 #include "householder_qr.hpp"
 
 namespace torq {
@@ -100,6 +101,16 @@ struct KnotKktSolver::Impl {
     // --- solve work ---------------------------------------------------------------------
     VectorXd g, b, u0, null_rhs, vs, f, c_link, w, rho, y_rows, deferred_dual, ytmp, link_dual;
     VectorXd inequality_rhs, slack_rhs;
+
+    // --- the pivoted factorization (a front per stage) ---------------------------------------
+    // The front's variables: the controls, the stage's own rows and the variables delayed
+    // to it by the next front (fully summed), then the previous stage's primal variables.
+    int nf = 0, nd_in = 0;
+    MatrixXd front;
+    detail::FrontFactorization pivots;
+    MatrixXd delayed_block;     // nd_in x nd_in: the delayed variables among themselves
+    MatrixXd delayed_coupling;  // nd_in x n_max: with this stage's primal variables
+    VectorXd delayed_rhs, delayed_solution, front_y, gs0;
   };
 
   KktLayout layout;
@@ -125,6 +136,9 @@ struct KnotKktSolver::Impl {
   KktFactorizationStatus factorize(const double* values_in);
   KktFactorizationStatus factorize_stage(int k);
   void solve_once(double* rhs);
+  bool pivoted = true;
+  KktFactorizationStatus factorize_front(int k);
+  void solve_pivoted(double* rhs);
 };
 
 KnotKktSolver::Impl::Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
@@ -477,10 +491,10 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   }
   // Every stage's cost-to-go is written by the next one; the last stage has none.
   stages.back().cost_to_go.setZero();
-  for (Stage& s : stages) s.num_deferred_in = 0;
+  for (Stage& s : stages) s.num_deferred_in = s.nd_in = 0;
   recursion_stopped = false;
   for (int k = layout.num_stages - 1; k >= 0; --k) {
-    const KktFactorizationStatus status = factorize_stage(k);
+    const KktFactorizationStatus status = pivoted ? factorize_front(k) : factorize_stage(k);
     if (status == KktFactorizationStatus::Singular) return status;
     // After a wrong inertia keep going (the count stays exact), unless the stage could not
     // be eliminated at all.
@@ -924,6 +938,298 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
   }
 }
 
+namespace {
+// Duff and Reid's threshold: a pivot at least this fraction of the largest other entry of its
+// column. Ipopt runs MUMPS with 1e-6 (raised when its solves are inaccurate) and MA27 with
+// 1e-8; the knot order leaves fewer pivots to chance than a general ordering does.
+constexpr double kPivotThreshold = 1e-6;
+
+template <typename M>
+void ensure_size(M& m, int rows, int cols) {
+  if (m.rows() < rows || m.cols() < cols)
+    m.resize(std::max<int>(rows, m.rows()), std::max<int>(cols, m.cols()));
+}
+void ensure_size(VectorXd& v, int n) {
+  if (v.size() < n) v.resize(n);
+}
+}  // namespace
+
+KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
+  Stage& s = stages[k];
+  const int n = s.n_ext, nS = s.num_state, nU = n - nS;
+  const int own = static_cast<int>(s.own_rows.size());
+  const int inequalities = static_cast<int>(s.inequality_rows.size());
+  const int nd = s.nd_in;
+  KktFactorizationStatus status = KktFactorizationStatus::Success;
+
+  // 1. The stage Hessian with the next front's contribution and the inequality rows
+  //    condensed (each row with its slack a 2 x 2 pivot [sigma c; c -delta]).
+  auto H = s.reduced_hessian.topLeftCorner(n, n);
+  H = s.hessian.topLeftCorner(n, n) + s.cost_to_go.topLeftCorner(n, n);
+  for (int i = 0; i < inequalities; ++i) {
+    const double sigma = s.slack_diagonal[i], c = s.slack_coupling[i],
+                 delta = s.inequality_regularization[i];
+    const double det = -sigma * delta - c * c;
+    if (det == 0) {
+      diagnosis = "stage " + std::to_string(k) + ": inequality row with a singular slack pivot";
+      return KktFactorizationStatus::Singular;
+    }
+    if (det < 0) {
+      ++inertia.positive;
+      ++inertia.negative;
+    } else {
+      (sigma - delta > 0 ? inertia.positive : inertia.negative) += 2;
+    }
+    s.condensed[i] = sigma / (c * c + delta * sigma);
+    const auto row = s.inequality_jacobian.row(i);
+    H.topLeftCorner(s.n, s.n).noalias() += s.condensed[i] * row.transpose() * row;
+  }
+
+  // 2. The incoming link rows pair with the state: s = F w_prev + f, with E = Q [R; 0]. The
+  //    rows beyond the state's count ((Q^T J)'s bottom rows, e.g. v = 0 at the last knot) are
+  //    delayed to the previous front.
+  int np = 0, mL = 0;
+  if (k > 0) {
+    Stage& prev = stages[k - 1];
+    mL = static_cast<int>(prev.link_rows.size());
+    np = prev.n_ext;
+    auto QE = s.link_qr.topLeftCorner(mL, nS);
+    QE = prev.link_next.leftCols(nS);
+    if (nS > 0) {
+      detail::householder_qr(QE, s.link_tau.data(), s.link_permutation.data(),
+                             s.link_norms.data(), false, 0);
+      const double largest = QE.diagonal().cwiseAbs().maxCoeff();
+      if (!(QE.diagonal().cwiseAbs().minCoeff() > kLinkTolerance * largest)) {
+        diagnosis = "stage " + std::to_string(k) +
+                    ": the link rows from the previous stage do not determine its state";
+        return KktFactorizationStatus::Singular;
+      }
+    }
+    auto QtJ = s.link_rest.topLeftCorner(mL, np);
+    QtJ = prev.link_jacobian.leftCols(np);
+    detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ, reflector_work.data());
+    auto F = s.state_from_previous.topLeftCorner(nS, np);
+    F = -QtJ.topRows(nS);
+    QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(F);
+    inertia.positive += nS;
+    inertia.negative += nS;
+  }
+
+  // 3. The front: [controls, own rows, delayed] fully summed, then the previous stage's
+  //    primal variables, with the state substituted.
+  const int nf = nU + own + nd, N = nf + np;
+  s.nf = nf;
+  ensure_size(s.front, N, N);
+  if (static_cast<int>(s.pivots.order.size()) < N) s.pivots.reserve(N);
+  auto A = s.front.topLeftCorner(N, N);
+  A.setZero();
+  const auto Jo = s.own_jacobian.topLeftCorner(own, n);
+  const auto Dp = s.delayed_coupling.topLeftCorner(nd, n);
+  A.topLeftCorner(nU, nU) = H.bottomRightCorner(nU, nU);
+  A.block(nU, 0, own, nU) = Jo.rightCols(nU);
+  A.block(nU + own, 0, nd, nU) = Dp.rightCols(nU);
+  for (int r = 0; r < own; ++r) A(nU + r, nU + r) = -s.own_regularization[r];
+  A.block(nU + own, nU + own, nd, nd) = s.delayed_block.topLeftCorner(nd, nd);
+  if (k > 0) {
+    Stage& prev = stages[k - 1];
+    const auto F = s.state_from_previous.topLeftCorner(nS, np);
+    // The fully summed variables' coupling with the state, through F.
+    A.block(nf, 0, np, nU).noalias() = F.transpose() * H.block(0, nS, nS, nU);
+    A.block(nf, nU, np, own).noalias() = F.transpose() * Jo.leftCols(nS).transpose();
+    A.block(nf, nU + own, np, nd).noalias() = F.transpose() * Dp.leftCols(nS).transpose();
+    // F^T Hss F + X F + F^T X^T.
+    auto VF = s.work_value_f.topLeftCorner(nS, np);
+    VF.noalias() = H.topLeftCorner(nS, nS) * F;
+    A.bottomRightCorner(np, np).noalias() = F.transpose() * VF;
+    if (prev.has_cross_hessian) {
+      auto XF = s.cross_work.topLeftCorner(np, np);
+      const int r0 = prev.cross_row0, nr = prev.cross_rows, c0 = prev.cross_col0,
+                nc = prev.cross_cols;
+      auto XFr = XF.topRows(nr);
+      XFr.noalias() = prev.cross_hessian.block(r0, c0, nr, nc) * F.middleRows(c0, nc);
+      A.block(nf + r0, nf, nr, np) += XFr;
+      A.block(nf, nf + r0, np, nr) += XFr.transpose();
+    }
+  }
+  A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
+
+  // 4. Eliminate what the threshold allows; at the first stage, everything.
+  detail::partial_ldlt(A, nf, kPivotThreshold, k == 0, s.pivots);
+  inertia.positive += s.pivots.positive;
+  inertia.negative += s.pivots.negative;
+  const int eliminated = s.pivots.eliminated, remaining = nf - eliminated;
+  if (k == 0) {
+    if (remaining > 0) {
+      diagnosis = "stage 0: " + std::to_string(remaining) + " dependent equality rows";
+      inertia.zero += remaining;
+      return KktFactorizationStatus::Singular;
+    }
+    return status;
+  }
+
+  // 5. To the previous front: the Schur complement on its primal variables, and the
+  //    remaining variables with the link rows beyond the state's count, delayed.
+  Stage& prev = stages[k - 1];
+  const int extra = mL - nS, delayed = remaining + extra;
+  prev.cost_to_go.topLeftCorner(np, np) = A.bottomRightCorner(np, np);
+  ensure_size(prev.delayed_block, delayed, delayed);
+  ensure_size(prev.delayed_coupling, delayed, prev.n_max);
+  prev.delayed_block.topLeftCorner(delayed, delayed).setZero();
+  prev.delayed_block.topLeftCorner(remaining, remaining) =
+      A.block(eliminated, eliminated, remaining, remaining);
+  prev.delayed_coupling.topLeftCorner(delayed, prev.n_max).setZero();
+  prev.delayed_coupling.topLeftCorner(remaining, np) = A.block(nf, eliminated, np, remaining).transpose();
+  prev.delayed_coupling.block(remaining, 0, extra, np) = s.link_rest.block(nS, 0, extra, np);
+  prev.nd_in = delayed;
+  return status;
+}
+
+void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
+  const int K = layout.num_stages;
+  for (Stage& s : stages) {
+    s.g.setZero();
+    for (int j = 0; j < s.n; ++j) s.g[j] = rhs[s.primal[j]];
+    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+      s.inequality_rhs[i] = rhs[s.inequality_rows[i]];
+      s.slack_rhs[i] = rhs[s.slacks[i]];
+    }
+    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i];
+      const double t = s.condensed[i] * s.inequality_rhs[i] -
+                       c * s.slack_rhs[i] / (c * c + s.inequality_regularization[i] * sigma);
+      s.g.head(s.n) += t * s.inequality_jacobian.row(i).transpose();
+    }
+  }
+  for (int k = 1; k < K; ++k)
+    for (std::size_t r = 0; r < stages[k - 1].link_rows.size(); ++r)
+      stages[k].c_link[r] = rhs[stages[k - 1].link_rows[r]];
+
+  // Backward: each front's forward substitution, its rest handed to the previous front.
+  for (int k = K - 1; k >= 0; --k) {
+    Stage& s = stages[k];
+    const int n = s.n_ext, nS = s.num_state, nU = n - nS, nd = s.nd_in, nf = s.nf;
+    const int own = static_cast<int>(s.own_rows.size());
+    const int np = k > 0 ? stages[k - 1].n_ext : 0;
+    const int N = nf + np;
+    ensure_size(s.front_y, N);
+    ensure_size(s.gs0, nS);
+    auto y = s.front_y.head(N);  // in the front's variable order first
+    const auto H = s.reduced_hessian.topLeftCorner(n, n);
+    const auto Jo = s.own_jacobian.topLeftCorner(own, n);
+    const auto Dp = s.delayed_coupling.topLeftCorner(nd, n);
+    y.head(nU) = s.g.segment(nS, nU);
+    for (int r = 0; r < own; ++r) y[nU + r] = rhs[s.own_rows[r]];
+    y.segment(nU + own, nd) = s.delayed_rhs.head(nd);
+    s.gs0.head(nS) = s.g.head(nS);
+    int mL = 0;
+    if (k > 0) {
+      Stage& prev = stages[k - 1];
+      mL = static_cast<int>(prev.link_rows.size());
+      auto c = s.c_link.head(mL);
+      const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
+      detail::apply_qr_transpose(QE, s.link_tau.data(), nS, c, reflector_work.data());
+      auto f = s.f.head(nS);
+      f = c.head(nS);
+      QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(f);
+      y.head(nU).noalias() -= H.block(nS, 0, nU, nS) * f;
+      y.segment(nU, own).noalias() -= Jo.leftCols(nS) * f;
+      y.segment(nU + own, nd).noalias() -= Dp.leftCols(nS) * f;
+      // The previous stage's gradient: + F^T (g_s - Hss f) - X f.
+      const auto F = s.state_from_previous.topLeftCorner(nS, np);
+      auto gs = s.ytmp.head(nS);
+      gs = s.g.head(nS);
+      gs.noalias() -= H.topLeftCorner(nS, nS) * f;
+      auto yc = y.tail(np);
+      yc = prev.g.head(np);
+      yc.noalias() += F.transpose() * gs;
+      if (prev.has_cross_hessian)
+        yc.segment(prev.cross_row0, prev.cross_rows).noalias() -=
+            prev.cross_hessian.block(prev.cross_row0, prev.cross_col0, prev.cross_rows,
+                                     prev.cross_cols) *
+            f.segment(prev.cross_col0, prev.cross_cols);
+    }
+    // Into pivot order (the previous stage's variables are never permuted).
+    ensure_size(s.ytmp, nf);
+    auto perm = s.ytmp.head(nf);
+    for (int p = 0; p < nf; ++p) perm[p] = y[s.pivots.order[p]];
+    y.head(nf) = perm;
+    detail::front_forward(s.front.topLeftCorner(N, N), s.pivots, y);
+    if (k > 0) {
+      Stage& prev = stages[k - 1];
+      const int eliminated = s.pivots.eliminated, remaining = nf - eliminated;
+      ensure_size(prev.delayed_rhs, prev.nd_in);
+      prev.delayed_rhs.head(remaining) = y.segment(eliminated, remaining);
+      prev.delayed_rhs.segment(remaining, mL - nS) = s.c_link.segment(nS, mL - nS);
+      prev.g.head(np) = y.tail(np);
+    }
+  }
+
+  // Forward: each front's backward substitution, then the state and the link multipliers.
+  for (int k = 0; k < K; ++k) {
+    Stage& s = stages[k];
+    const int n = s.n_ext, nS = s.num_state, nU = n - nS, nd = s.nd_in, nf = s.nf;
+    const int own = static_cast<int>(s.own_rows.size());
+    const int np = k > 0 ? stages[k - 1].n_ext : 0;
+    const int N = nf + np;
+    auto y = s.front_y.head(N);
+    const int eliminated = s.pivots.eliminated, remaining = nf - eliminated;
+    if (k > 0) {
+      Stage& prev = stages[k - 1];
+      y.segment(eliminated, remaining) = s.delayed_solution.head(remaining);
+      y.tail(np) = prev.w.head(np);
+    }
+    detail::front_backward(s.front.topLeftCorner(N, N), s.pivots, y);
+    auto x = s.ytmp.head(nf);  // in the front's variable order
+    for (int p = 0; p < nf; ++p) x[s.pivots.order[p]] = y[p];
+    auto wk = s.w.head(n);
+    wk.tail(nU) = x.head(nU);
+    if (k + 1 < K) {
+      ensure_size(stages[k + 1].delayed_solution, nd);
+      stages[k + 1].delayed_solution.head(nd) = x.segment(nU + own, nd);
+    }
+    for (int r = 0; r < own; ++r) rhs[s.own_rows[r]] = x[nU + r];
+    if (k > 0) {
+      Stage& prev = stages[k - 1];
+      const int mL = static_cast<int>(prev.link_rows.size());
+      const auto F = s.state_from_previous.topLeftCorner(nS, np);
+      wk.head(nS) = s.f.head(nS);
+      wk.head(nS).noalias() += F * prev.w.head(np);
+      // E^T lambda = g_s - Hss s - Hsu u - A_s^T y_own - Dp_s^T d - X^T w_prev.
+      const auto H = s.reduced_hessian.topLeftCorner(n, n);
+      auto top = s.link_dual.head(mL);
+      top.head(nS) = s.gs0.head(nS);
+      top.head(nS).noalias() -= H.topRows(nS) * wk;
+      top.head(nS).noalias() -=
+          s.own_jacobian.topLeftCorner(own, nS).transpose() * x.segment(nU, own);
+      top.head(nS).noalias() -=
+          s.delayed_coupling.topLeftCorner(nd, nS).transpose() * x.segment(nU + own, nd);
+      if (prev.has_cross_hessian)
+        top.segment(prev.cross_col0, prev.cross_cols).noalias() -=
+            prev.cross_hessian
+                .block(prev.cross_row0, prev.cross_col0, prev.cross_rows, prev.cross_cols)
+                .transpose() *
+            prev.w.segment(prev.cross_row0, prev.cross_rows);
+      const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
+      QE.topRows(nS).triangularView<Eigen::Upper>().transpose().solveInPlace(top.head(nS));
+      top.tail(mL - nS) = s.delayed_solution.segment(remaining, mL - nS);
+      detail::apply_qr(QE, s.link_tau.data(), nS, top, reflector_work.data());
+      for (int i = 0; i < mL; ++i) rhs[prev.link_rows[i]] = top[i];
+    }
+    for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = wk[j];
+    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i],
+                   delta = s.inequality_regularization[i];
+      const double jw = s.inequality_jacobian.row(i).dot(wk.head(s.n));
+      const double yd = s.condensed[i] * (jw - s.inequality_rhs[i]) +
+                        c * s.slack_rhs[i] / (c * c + delta * sigma);
+      rhs[s.inequality_rows[i]] = yd;
+      rhs[s.slacks[i]] = std::abs(sigma) >= std::abs(c)
+                             ? (s.slack_rhs[i] - c * yd) / sigma
+                             : (s.inequality_rhs[i] + delta * yd - jw) / c;
+    }
+  }
+}
+
 KnotKktSolver::KnotKktSolver(const KktLayout& layout, const std::vector<int>& rows,
                              const std::vector<int>& columns)
     : impl_(std::make_unique<Impl>(layout, rows, columns)) {}
@@ -949,7 +1255,7 @@ double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements) 
   VectorXd& b = d.correction;  // the original right-hand side
   b = x;
   const double scale = std::max(b.cwiseAbs().maxCoeff(), 1e-300);
-  d.solve_once(rhs);
+  d.pivoted ? d.solve_pivoted(rhs) : d.solve_once(rhs);
   double relative = 0;
   for (int step = 0;; ++step) {
     d.residual = b;
@@ -960,7 +1266,7 @@ double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements) 
     }
     relative = d.residual.cwiseAbs().maxCoeff() / scale;
     if (relative <= tolerance || step >= max_refinements) break;
-    d.solve_once(d.residual.data());
+    d.pivoted ? d.solve_pivoted(d.residual.data()) : d.solve_once(d.residual.data());
     x += d.residual;
   }
   return relative;
