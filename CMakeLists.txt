@@ -77,7 +77,7 @@ add_subdirectory(bench)
 # library does not depend on Ipopt.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 get_target_property(TORQ_CORE_SOURCES torq SOURCES)
-list(FILTER TORQ_CORE_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/(solvers|tasks|viewer)/")
+list(FILTER TORQ_CORE_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/(solvers|tasks|viewer|io)/")
 set_property(TARGET torq PROPERTY SOURCES ${TORQ_CORE_SOURCES})
 # The knot-structured KKT solver (src/solvers/kkt) needs Eigen only: its own library, which
 # the Ipopt adapter offers to Ipopt as a linear solver.
@@ -92,6 +92,14 @@ if(TARGET torq_solvers_tests)
   target_link_libraries(torq_solvers_tests PRIVATE torq_ipopt)
 endif()
 # --- end of transcription and the Ipopt adapter --------------------------------------------
+
+# --- solution files (torq/io) ------------------------------------------------------------
+# Reading and writing solution files (and the JSON helpers behind them) for the command
+# line, the simulator and bindings; nlohmann_json is header-only.
+file(GLOB_RECURSE TORQ_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/io/*.cpp)
+add_library(torq_io ${TORQ_IO_SOURCES})
+target_link_libraries(torq_io PUBLIC torq nlohmann_json::nlohmann_json)
+target_link_libraries(torq_cli PRIVATE torq_io)
 
 # --- task files (YAML) --------------------------------------------------------------------
 # src/tasks reads task files with yaml-cpp into a problem and solver options: the layer

@@ -6,16 +6,11 @@
 #include <sstream>
 
 #include "json_io.hpp"
+#include "torq/io/solution_file.hpp"
 #include "torq/tasks/option_words.hpp"
 
 namespace torq::cli {
 namespace {
-
-Json rows(const std::vector<VectorX<double>>& vectors) {
-  Json array = Json::array();
-  for (const VectorX<double>& v : vectors) array.push_back(to_json(v));
-  return array;
-}
 
 Json matrix_rows(const Matrix3<double>& m) { return to_json(MatrixX<double>(m)); }
 
@@ -26,16 +21,14 @@ Json limits_json(const VectorX<double>& x) {
   return array;
 }
 
-/// The stances of a contact: where `torq view` draws friction pyramids.
-Json stances_json(const ContactSchedule& schedule) {
-  Json stances = Json::array();
+/// The stances of a contact: where `torq view` draws friction pyramids and `torq simulate`
+/// expects contact changes.
+std::vector<io::SolutionStance> stances_of(const ContactSchedule& schedule) {
+  std::vector<io::SolutionStance> stances;
   for (const ContactStance& stance : schedule.stances) {
     if (stance.knots.empty()) continue;
     const auto [first, last] = std::minmax_element(stance.knots.begin(), stance.knots.end());
-    stances.push_back({{"first_knot", *first},
-                       {"last_knot", *last},
-                       {"position", to_json(VectorX<double>(stance.position))},
-                       {"rotation", matrix_rows(stance.rotation)}});
+    stances.push_back({*first, *last, stance.position, stance.rotation});
   }
   return stances;
 }
@@ -67,33 +60,38 @@ std::string solution_json(const Task& task, const Transcription& transcription,
                           HessianApproximation hessian, const SolveResult& result,
                           double max_dynamics_defect) {
   const Model<double>& model = transcription.model();
-  const Trajectory trajectory = transcription.variables().unpack(result.x);
-  Json json;
-  json["task"] = task.name;
-  Json locked = Json::object();
-  for (const auto& [joint, value] : model.locked_joints) locked[joint] = value;
-  json["robot"] = {{"model", robot_model_reference(task.robot_model)},
-                   {"floating_base", model.floating_base},
-                   {"locked_joints", locked}};
-  json["joint_names"] = model.actuated_joint_names();
-  Json contacts = Json::array();
-  for (std::size_t c = 0; c < transcription.contacts().size(); ++c) {
-    const Contact& contact = transcription.contacts()[c];
-    const bool point = contact.type == ContactType::Point;
-    Json entry = {{"frame", model.frames[contact.frame].name},
-                  {"type", point ? "point" : "surface"},
-                  {"dim", contact.dimension()}};
+  Trajectory trajectory = transcription.variables().unpack(result.x);
+  io::Solution solution;
+  solution.task = task.name;
+  solution.robot = {robot_model_reference(task.robot_model), model.floating_base,
+                    model.locked_joints};
+  solution.joint_names = model.actuated_joint_names();
+  for (const Contact& contact : transcription.contacts()) {
+    io::SolutionContact entry;
+    entry.frame = model.frames[contact.frame].name;
+    entry.type = contact.type;
     // The schedule with the same frame as this contact (the transcription keeps their order).
     for (const ContactSchedule& schedule : task.problem.contacts)
-      if (schedule.frame == model.frames[contact.frame].name) {
-        entry["friction"] = schedule.friction_coefficient;
-        if (!point)
-          entry["sole"] = {2 * schedule.sole_half_length_x, 2 * schedule.sole_half_length_y};
-        entry["stances"] = stances_json(schedule);
+      if (schedule.frame == entry.frame) {
+        entry.friction = schedule.friction_coefficient;
+        if (contact.type == ContactType::Surface)
+          entry.sole =
+              Eigen::Vector2d(2 * schedule.sole_half_length_x, 2 * schedule.sole_half_length_y);
+        entry.stances = stances_of(schedule);
       }
-    contacts.push_back(entry);
+    solution.contacts.push_back(std::move(entry));
   }
-  json["contacts"] = contacts;
+  solution.dynamics = dynamics_formulation_name(transcription.dynamics());
+  solution.hessian = option_word_text(kHessianWords, hessian);
+  const double h = task.problem.time_step;
+  solution.time_step = h;
+  for (int k = 0; k < transcription.variables().num_knots(); ++k) solution.times.push_back(k * h);
+  solution.q = std::move(trajectory.q);
+  solution.v = std::move(trajectory.v);
+  solution.tau = std::move(trajectory.tau);
+  solution.lambda = std::move(trajectory.lambda);
+
+  Json json = io::solution_json(solution);
   Json targets = Json::array();
   for (const FrameTarget& target : task.problem.frame_targets) {
     Json entry = {{"frame", target.frame}, {"knot", target.knot}};
@@ -103,17 +101,6 @@ std::string solution_json(const Task& task, const Transcription& transcription,
   }
   json["targets"] = targets;
   json["limits"] = limits_of(task.problem, model);
-  json["dynamics"] = dynamics_formulation_name(transcription.dynamics());
-  json["hessian"] = option_word_text(kHessianWords, hessian);
-  const double h = task.problem.time_step;
-  json["time_step"] = h;
-  Json times = Json::array();
-  for (int k = 0; k < transcription.variables().num_knots(); ++k) times.push_back(k * h);
-  json["times"] = times;
-  json["q"] = rows(trajectory.q);
-  json["v"] = rows(trajectory.v);
-  json["tau"] = rows(trajectory.tau);
-  json["lambda"] = rows(trajectory.lambda);
   json["status"] = std::string(solve_status_name(result.status));
   json["message"] = result.message;
   json["iterations"] = result.iterations;

@@ -13,6 +13,7 @@
 #include "mesh_files.hpp"
 #include "torq/algorithms/kinematics.hpp"
 #include "torq/common/error.hpp"
+#include "torq/io/solution_file.hpp"
 #include "torq/model/robot_library.hpp"
 #include "torq/viewer/link_placements.hpp"
 
@@ -61,62 +62,6 @@ Json optional_number(const Json& object, const JsonLocation& where, const char* 
   if (!object.at(key).is_number())
     where.key(key).fail("expected a number, got " + describe_json_value(object.at(key)));
   return object.at(key);
-}
-
-/// `count` rows of `size` finite numbers each.
-std::vector<VectorX<double>> read_rows(const Json& solution, const JsonLocation& root,
-                                       const char* key, std::size_t count, int size,
-                                       const std::string& count_note) {
-  const JsonLocation where = root.key(key);
-  const Json& value = required(solution, root, key);
-  if (!value.is_array() || value.size() != count)
-    where.fail(
-        "expected " + std::to_string(count) + " rows (" + count_note + "), got " +
-        (value.is_array() ? std::to_string(value.size()) + " rows" : describe_json_value(value)));
-  std::vector<VectorX<double>> rows;
-  for (std::size_t i = 0; i < value.size(); ++i)
-    rows.push_back(read_finite_numbers(value[i], where.index(i), size));
-  return rows;
-}
-
-/// The solution's robot, loaded as the solve loaded it. A URDF path that does not exist as
-/// written is tried relative to the solution file (older solution files wrote it relative to
-/// the folder the solve ran in).
-Robot load_solution_robot(const Json& solution, const JsonLocation& root, const std::string& path) {
-  const JsonLocation where = root.key("robot");
-  const Json& robot = required(solution, root, "robot");
-  if (!robot.is_object()) where.fail("expected an object, got " + describe_json_value(robot));
-  std::string model = read_string(required(robot, where, "model"), where.key("model"));
-  RobotOptions options;
-  if (robot.contains("floating_base")) {
-    if (!robot.at("floating_base").is_boolean())
-      where.key("floating_base").fail("expected true or false");
-    options.floating_base = robot.at("floating_base").get<bool>();
-  }
-  if (robot.contains("locked_joints")) {
-    const Json& locked = robot.at("locked_joints");
-    if (!locked.is_object()) where.key("locked_joints").fail("expected an object of numbers");
-    for (const auto& [joint, value] : locked.items()) {
-      if (!value.is_number() || !std::isfinite(value.get<double>()))
-        where.key("locked_joints").key(joint).fail("expected a finite number");
-      options.locked_joints[joint] = value.get<double>();
-    }
-  }
-  std::error_code error;
-  const bool builtin = [&] {
-    for (const std::string& name : builtin_robot_names())
-      if (name == model) return true;
-    return false;
-  }();
-  if (!builtin && !std::filesystem::exists(model, error)) {
-    const auto beside = std::filesystem::path(path).parent_path() / model;
-    if (std::filesystem::exists(beside, error)) model = beside.string();
-  }
-  try {
-    return load_robot(model, options);
-  } catch (const InputError& e) {
-    where.key("model").fail(e.what());
-  }
 }
 
 Json shape_json(const VisualShape& shape) {
@@ -250,60 +195,6 @@ Limits read_limits(const Json& solution, const JsonLocation& root, const Model<d
   return limits;
 }
 
-struct ContactEntry {
-  std::string frame;
-  int frame_index = 0;
-  bool point = true;
-  int dimension = 3;
-  double friction = 0.7;
-  Json stances;                         // as given by the solution, or null
-  std::optional<Eigen::Vector2d> sole;  // a surface contact's lengths along its frame's x, y
-};
-
-std::vector<ContactEntry> read_contacts(const Json& solution, const JsonLocation& root,
-                                        const Model<double>& model) {
-  const JsonLocation where = root.key("contacts");
-  const Json& contacts = required(solution, root, "contacts");
-  if (!contacts.is_array()) where.fail("expected a list, got " + describe_json_value(contacts));
-  std::vector<ContactEntry> entries;
-  for (std::size_t c = 0; c < contacts.size(); ++c) {
-    const JsonLocation at = where.index(c);
-    const Json& contact = contacts[c];
-    if (!contact.is_object()) at.fail("expected an object {frame, type, dim}");
-    ContactEntry entry;
-    entry.frame = read_string(required(contact, at, "frame"), at.key("frame"));
-    entry.frame_index = model.find_frame(entry.frame);
-    if (entry.frame_index < 0)
-      at.key("frame").fail("unknown frame '" + entry.frame + "' of robot '" + model.name + "'");
-    const std::string type = read_string(required(contact, at, "type"), at.key("type"));
-    if (type != "point" && type != "surface")
-      at.key("type").fail("expected point or surface, got '" + type + "'");
-    entry.point = type == "point";
-    entry.dimension = entry.point ? 3 : 6;
-    if (contact.contains("friction")) {
-      const Json& mu = contact.at("friction");
-      if (!mu.is_number() || !(mu.get<double>() >= 0))
-        at.key("friction").fail("expected a number >= 0");
-      entry.friction = mu.get<double>();
-    }
-    if (contact.contains("stances")) entry.stances = contact.at("stances");
-    if (contact.contains("sole") && !entry.point) {
-      const VectorX<double> sole = read_finite_numbers(contact.at("sole"), at.key("sole"), 2);
-      if (!(sole.minCoeff() > 0)) at.key("sole").fail("expected two lengths > 0");
-      entry.sole = sole;
-    }
-    entries.push_back(std::move(entry));
-  }
-  return entries;
-}
-
-/// The size of lambda: the contacts' dimensions stacked.
-int stacked_dimension(const std::vector<ContactEntry>& contacts) {
-  int dimension = 0;
-  for (const ContactEntry& contact : contacts) dimension += contact.dimension;
-  return dimension;
-}
-
 /// A stance as the page draws it: knots and the contact frame's placement.
 Json stance_json(int first, int last, const SE3<double>& placement) {
   return {{"first_knot", first},
@@ -312,34 +203,12 @@ Json stance_json(int first, int last, const SE3<double>& placement) {
           {"quaternion", quaternion_json(placement.rotation)}};
 }
 
-/// The stances a solution file gives ({first_knot, last_knot, position, rotation (3 rows)}),
-/// checked against the knots.
-Json read_stances(const Json& stances, const JsonLocation& where, int num_knots) {
-  if (!stances.is_array()) where.fail("expected a list of stances");
+/// The stances a solution file gives, as the page draws them.
+Json stances_json(const std::vector<io::SolutionStance>& stances) {
   Json json = Json::array();
-  for (std::size_t s = 0; s < stances.size(); ++s) {
-    const JsonLocation at = where.index(s);
-    const Json& stance = stances[s];
-    if (!stance.is_object()) at.fail("expected an object {first_knot, last_knot, position}");
-    auto knot = [&](const char* key) {
-      const Json& k = required(stance, at, key);
-      if (!k.is_number_integer() || k.get<int>() < 0 || k.get<int>() >= num_knots)
-        at.key(key).fail("expected a knot in [0, " + std::to_string(num_knots - 1) + "]");
-      return k.get<int>();
-    };
-    const int first = knot("first_knot"), last = knot("last_knot");
-    SE3<double> placement;
-    placement.translation =
-        read_finite_numbers(required(stance, at, "position"), at.key("position"), 3);
-    if (stance.contains("rotation")) {
-      const Json& rows = stance.at("rotation");
-      if (!rows.is_array() || rows.size() != 3) at.key("rotation").fail("expected 3 rows");
-      for (int r = 0; r < 3; ++r)
-        placement.rotation.row(r) =
-            read_finite_numbers(rows[r], at.key("rotation").index(r), 3).transpose();
-    }
-    json.push_back(stance_json(first, last, placement));
-  }
+  for (const io::SolutionStance& stance : stances)
+    json.push_back(stance_json(stance.first_knot, stance.last_knot,
+                               SE3<double>(stance.rotation, stance.position)));
   return json;
 }
 
@@ -444,18 +313,19 @@ void add_links(Json& data, const Robot& robot, const std::vector<VectorX<double>
 
 /// Each contact's frame position at every knot, its force in world axes on every interval,
 /// and its stances.
-Json contacts_data(const std::vector<ContactEntry>& contacts, const Model<double>& model,
+Json contacts_data(const std::vector<io::SolutionContact>& contacts, const Model<double>& model,
                    const std::vector<VectorX<double>>& q,
-                   const std::vector<VectorX<double>>& lambda, double weight,
-                   const JsonLocation& root) {
+                   const std::vector<VectorX<double>>& lambda, double weight) {
   const int M = static_cast<int>(q.size());
   std::vector<int> contact_frames;
-  for (const ContactEntry& contact : contacts) contact_frames.push_back(contact.frame_index);
+  for (const io::SolutionContact& contact : contacts)
+    contact_frames.push_back(model.frame_index(contact.frame));
   const auto contact_placements = viewer::frame_placements_along(model, contact_frames, q);
   Json contacts_json = Json::array();
   int offset = 0;
   for (std::size_t c = 0; c < contacts.size(); ++c) {
-    const ContactEntry& contact = contacts[c];
+    const io::SolutionContact& contact = contacts[c];
+    const bool point = contact.type == ContactType::Point;
     std::vector<SE3<double>> placements;
     Json positions = Json::array(), forces = Json::array();
     std::vector<Vector3<double>> world_forces;
@@ -466,38 +336,38 @@ Json contacts_data(const std::vector<ContactEntry>& contacts, const Model<double
     for (int k = 0; k < M - 1; ++k) {
       // FORMULATION.md: a point force is in world axes, a surface wrench in the frame's.
       const Vector3<double> f = lambda[k].segment<3>(offset);
-      world_forces.push_back(contact.point ? f : Vector3<double>(placements[k].rotation * f));
+      world_forces.push_back(point ? f : Vector3<double>(placements[k].rotation * f));
       forces.push_back(position_json(world_forces.back()));
     }
-    offset += contact.dimension;
-    const JsonLocation stances_at = root.key("contacts").index(c).key("stances");
+    offset += contact.dimension();
     contacts_json.push_back(
         {{"frame", contact.frame},
-         {"type", contact.point ? "point" : "surface"},
+         {"type", point ? "point" : "surface"},
          {"friction", contact.friction},
          {"sole", contact.sole ? Json::array({contact.sole->x(), contact.sole->y()}) : Json()},
          {"positions", positions},
          {"forces", forces},
-         {"stances", contact.stances.is_null()
-                         ? stances_from_forces(world_forces, placements, contact.point, weight)
-                         : read_stances(contact.stances, stances_at, M)}});
+         {"stances", contact.stances
+                         ? stances_json(*contact.stances)
+                         : stances_from_forces(world_forces, placements, point, weight)}});
   }
   return contacts_json;
 }
 
 /// q, v, tau and lambda as the plots take them: labels, values, limits, groups.
-Json series_data(const Model<double>& model, const std::vector<ContactEntry>& contacts,
+Json series_data(const Model<double>& model, const std::vector<io::SolutionContact>& contacts,
                  const std::vector<VectorX<double>>& q, const std::vector<VectorX<double>>& v,
                  const std::vector<VectorX<double>>& tau,
                  const std::vector<VectorX<double>>& lambda, const Limits& limits) {
-  const int contact_dimension = stacked_dimension(contacts);
+  int contact_dimension = 0;
   std::vector<std::string> contact_labels;
-  for (const ContactEntry& contact : contacts) {
+  for (const io::SolutionContact& contact : contacts) {
     const char* point_axes[] = {"f_x", "f_y", "f_z"};
     const char* surface_axes[] = {"f_x", "f_y", "f_z", "m_x", "m_y", "m_z"};
-    for (int i = 0; i < contact.dimension; ++i)
-      contact_labels.push_back(contact.frame + " " +
-                               (contact.point ? point_axes : surface_axes)[i]);
+    const bool point = contact.type == ContactType::Point;
+    contact_dimension += contact.dimension();
+    for (int i = 0; i < contact.dimension(); ++i)
+      contact_labels.push_back(contact.frame + " " + (point ? point_axes : surface_axes)[i]);
   }
   const VectorX<double> none =
       VectorX<double>::Constant(contact_dimension, std::numeric_limits<double>::infinity());
@@ -519,8 +389,8 @@ Json series_data(const Model<double>& model, const std::vector<ContactEntry>& co
   };
   Json contact_groups = Json::array(), base_groups = Json::array();
   for (int c = 0, first = 0; c < static_cast<int>(contacts.size()); ++c) {
-    contact_groups.push_back(group(contacts[c].frame, first, contacts[c].dimension));
-    first += contacts[c].dimension;
+    contact_groups.push_back(group(contacts[c].frame, first, contacts[c].dimension()));
+    first += contacts[c].dimension();
   }
   if (model.floating_base) base_groups.push_back(group("base", 0, 6));
   series["q"]["groups"] = base_groups;
@@ -533,42 +403,22 @@ Json series_data(const Model<double>& model, const std::vector<ContactEntry>& co
 }  // namespace
 
 Json view_data_of_solution(const std::string& path) {
-  const Json solution = read_json_file(path);
+  const io::SolutionFile file = io::read_solution_file(path);
+  const Json& solution = file.document;
   const JsonLocation root(path);
-  if (!solution.is_object()) root.fail("expected a solution object (solution.json)");
-
-  const Robot robot = load_solution_robot(solution, root, path);
+  const Robot& robot = file.robot;
   const Model<double>& model = robot.model;
-
-  const JsonLocation times_at = root.key("times");
-  const VectorX<double> times = read_finite_numbers(required(solution, root, "times"), times_at);
-  const int M = static_cast<int>(times.size());
-  if (M < 2) times_at.fail("expected at least 2 knots, got " + std::to_string(M));
-  for (int k = 1; k < M; ++k)
-    if (!(times[k] > times[k - 1])) times_at.index(k).fail("expected increasing times");
-
-  if (solution.contains("joint_names")) {
-    const JsonLocation where = root.key("joint_names");
-    const Json& names = solution.at("joint_names");
-    if (names != Json(model.actuated_joint_names()))
-      where.fail("expected the actuated joints of robot '" + model.name + "' (" +
-                 std::to_string(model.num_actuated()) + " names, in model order)");
-  }
-  const std::vector<ContactEntry> contacts = read_contacts(solution, root, model);
-  const int contact_dimension = stacked_dimension(contacts);
-
-  const std::string knots_note = std::to_string(M) + " knots in times";
-  const std::string intervals_note = std::to_string(M - 1) + " intervals between the knots";
-  const auto q = read_rows(solution, root, "q", M, model.nq, knots_note);
-  const auto v = read_rows(solution, root, "v", M, model.nv, knots_note);
-  const auto tau = read_rows(solution, root, "tau", M - 1, model.num_actuated(), intervals_note);
-  const auto lambda = read_rows(solution, root, "lambda", M - 1, contact_dimension,
-                                intervals_note + ", contacts stacked");
+  const std::vector<io::SolutionContact>& contacts = file.solution.contacts;
+  const auto& q = file.solution.q;
+  const auto& v = file.solution.v;
+  const auto& tau = file.solution.tau;
+  const auto& lambda = file.solution.lambda;
+  const int M = file.solution.num_knots();
   const Limits limits = read_limits(solution, root, model);
 
   Json data;
   data["file"] = path;
-  data["task"] = optional_text(solution, root, "task", std::filesystem::path(path).stem());
+  data["task"] = file.solution.task;
   data["robot"] = robot.builtin ? robot.source : model.name;
   data["dynamics"] = optional_text(solution, root, "dynamics", "-");
   data["hessian"] = optional_text(solution, root, "hessian", "-");
@@ -577,12 +427,12 @@ Json view_data_of_solution(const std::string& path) {
   data["solve_time_s"] = optional_number(solution, root, "solve_time_s");
   data["objective"] = optional_number(solution, root, "objective");
   data["constraint_violation"] = optional_number(solution, root, "constraint_violation");
-  data["times"] = to_json(times);
+  data["times"] = file.solution.times;
   const double weight = model.total_mass() * -model.gravity.linear.z();
   data["weight"] = weight;
 
   add_links(data, robot, q, path);
-  data["contacts"] = contacts_data(contacts, model, q, lambda, weight, root);
+  data["contacts"] = contacts_data(contacts, model, q, lambda, weight);
   data["targets"] = read_targets(solution, root, model, M);
   data["series"] = series_data(model, contacts, q, v, tau, lambda, limits);
   data["log"] = read_log(solution, root);

@@ -1,4 +1,4 @@
-#include "json_io.hpp"
+#include "torq/io/json.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -17,7 +17,7 @@
 #include "torq/common/error.hpp"
 #include "torq/common/text_file.hpp"
 
-namespace torq::cli {
+namespace torq::io {
 
 JsonLocation JsonLocation::key(std::string_view name) const {
   JsonLocation child = *this;
@@ -40,7 +40,6 @@ void JsonLocation::fail(const std::string& what) const {
 }
 
 namespace {
-
 
 /// nlohmann's messages start with "[json.exception.parse_error.101] ", which only helps
 /// someone reading its source.
@@ -263,4 +262,4 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   }
 }
 
-}  // namespace torq::cli
+}  // namespace torq::io
