@@ -77,7 +77,7 @@ add_subdirectory(bench)
 # library does not depend on Ipopt.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 get_target_property(TORQ_CORE_SOURCES torq SOURCES)
-list(FILTER TORQ_CORE_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/(solvers|tasks|viewer|io)/")
+list(FILTER TORQ_CORE_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/(solvers|tasks|viewer|io|simulation)/")
 set_property(TARGET torq PROPERTY SOURCES ${TORQ_CORE_SOURCES})
 # The knot-structured KKT solver (src/solvers/kkt) needs Eigen only: its own library, which
 # the Ipopt adapter offers to Ipopt as a linear solver.
@@ -101,6 +101,19 @@ add_library(torq_io ${TORQ_IO_SOURCES})
 target_link_libraries(torq_io PUBLIC torq nlohmann_json::nlohmann_json)
 target_link_libraries(torq_cli PRIVATE torq_io)
 
+# --- the simulator (torq simulate) ------------------------------------------------------
+# src/simulation is the only code that includes MuJoCo's headers (Debian libmujoco-dev):
+# torq_simulation writes an MJCF from torq's Model and plays plans back in it; the core
+# library never links MuJoCo.
+find_package(mujoco REQUIRED)
+file(GLOB_RECURSE TORQ_SIMULATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/simulation/*.cpp)
+add_library(torq_simulation ${TORQ_SIMULATION_SOURCES})
+target_link_libraries(torq_simulation PUBLIC torq torq_io PRIVATE mujoco::mujoco PkgConfig::TINYXML2)
+target_link_libraries(torq_cli PRIVATE torq_simulation)
+if(TARGET torq_mujoco_tests)
+  target_link_libraries(torq_mujoco_tests PRIVATE torq_simulation)
+endif()
+
 # --- task files (YAML) --------------------------------------------------------------------
 # src/tasks reads task files with yaml-cpp into a problem and solver options: the layer
 # above the solver adapters, used by the command line, the tests and the benchmarks.
@@ -109,7 +122,7 @@ file(GLOB_RECURSE TORQ_TASKS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/t
 add_library(torq_tasks ${TORQ_TASKS_SOURCES})
 target_link_libraries(torq_tasks PUBLIC torq_ipopt PRIVATE yaml-cpp)
 target_link_libraries(torq_cli PRIVATE torq_tasks)
-foreach(tests torq_tasks_tests torq_apps_tests)
+foreach(tests torq_tasks_tests torq_apps_tests torq_simulation_tests)
   if(TARGET ${tests})
     target_link_libraries(${tests} PRIVATE torq_tasks)
   endif()

@@ -22,16 +22,18 @@ add_library(torq_test_support STATIC ${TORQ_TEST_SUPPORT})
 target_include_directories(torq_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(torq_test_support PUBLIC torq GTest::gtest)
 
-foreach(layer spatial model algorithms apps transcription solvers tasks viewer)
+foreach(layer spatial model algorithms apps transcription solvers tasks viewer simulation)
   torq_add_test_layer(${layer})
   if(TARGET torq_${layer}_tests)
     target_link_libraries(torq_${layer}_tests PRIVATE torq_test_support)
   endif()
 endforeach()
 
-# The MuJoCo cross-check is its own executable: only it links MuJoCo.
+# The MuJoCo cross-checks are their own executable: torq's MJCF (through torq_simulation,
+# linked at the top level) and, independently of it, MuJoCo's own URDF reader.
 find_package(mujoco REQUIRED)
-add_executable(torq_mujoco_tests ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/mujoco_cross_check_test.cpp)
+add_executable(torq_mujoco_tests ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/mujoco_cross_check_test.cpp
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/urdf_cross_check_test.cpp)
 target_link_libraries(torq_mujoco_tests PRIVATE torq_test_support mujoco::mujoco PkgConfig::TINYXML2
                       GTest::gtest GTest::gtest_main)
 target_compile_definitions(torq_mujoco_tests PRIVATE TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -45,10 +45,7 @@ bool read_geometry(const urdf::Geometry& geometry, VisualShape& shape) {
   return false;
 }
 
-}  // namespace
-
-std::vector<LinkVisual> visual_shapes_from_urdf_string(const std::string& urdf_xml,
-                                                       const std::string& source) {
+urdf::ModelInterfaceSharedPtr parse(const std::string& urdf_xml, const std::string& source) {
   urdf::ModelInterfaceSharedPtr urdf;
   try {
     urdf = urdf::parseURDF(urdf_xml);
@@ -56,6 +53,32 @@ std::vector<LinkVisual> visual_shapes_from_urdf_string(const std::string& urdf_x
     throw InputError(source + ": invalid URDF: " + e.what());
   }
   if (!urdf) throw InputError(source + ": invalid URDF");
+  return urdf;
+}
+
+}  // namespace
+
+std::vector<LinkVisual> collision_shapes_from_urdf_string(const std::string& urdf_xml,
+                                                          const std::string& source) {
+  const urdf::ModelInterfaceSharedPtr urdf = parse(urdf_xml, source);
+  std::vector<LinkVisual> links;
+  for (const auto& [name, link] : urdf->links_) {
+    LinkVisual collision{name, {}};
+    for (const urdf::CollisionSharedPtr& element : link->collision_array) {
+      if (!element || !element->geometry) continue;
+      VisualShape shape;
+      if (!read_geometry(*element->geometry, shape)) continue;
+      shape.origin = placement_of(element->origin);
+      collision.shapes.push_back(std::move(shape));
+    }
+    if (!collision.shapes.empty()) links.push_back(std::move(collision));
+  }
+  return links;
+}
+
+std::vector<LinkVisual> visual_shapes_from_urdf_string(const std::string& urdf_xml,
+                                                       const std::string& source) {
+  const urdf::ModelInterfaceSharedPtr urdf = parse(urdf_xml, source);
   std::vector<LinkVisual> links;
   for (const auto& [name, link] : urdf->links_) {
     LinkVisual visual{name, {}};

@@ -34,4 +34,9 @@ struct LinkVisual {
 std::vector<LinkVisual> visual_shapes_from_urdf_string(const std::string& urdf_xml,
                                                        const std::string& source);
 
+/// The links' <collision> elements in the same form (no colours): the simulator's contact
+/// geometry. A URDF without them yields no shapes.
+std::vector<LinkVisual> collision_shapes_from_urdf_string(const std::string& urdf_xml,
+                                                          const std::string& source);
+
 }  // namespace torq
