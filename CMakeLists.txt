@@ -113,6 +113,11 @@ target_link_libraries(torq_cli PRIVATE torq_simulation)
 if(TARGET torq_mujoco_tests)
   target_link_libraries(torq_mujoco_tests PRIVATE torq_simulation)
 endif()
+if(TARGET torq_simulation_tests)
+  # The tests read MuJoCo's compiled model (mjcf geometry) and run the command line.
+  target_link_libraries(torq_simulation_tests PRIVATE torq_simulation mujoco::mujoco)
+  add_dependencies(torq_simulation_tests torq_cli)
+endif()
 
 # --- task files (YAML) --------------------------------------------------------------------
 # src/tasks reads task files with yaml-cpp into a problem and solver options: the layer

@@ -1,6 +1,6 @@
 // The torq command line: dispatch to the commands, help, and the exit codes
 //   0 success, 1 bad input (a file, a value), 2 bad command line, 3 internal error (a bug),
-//   4 a solve that ended without a solution.
+//   4 a solve that ended without a solution, or a playback the robot did not follow.
 #include <iostream>
 #include <string>
 #include <vector>
@@ -8,6 +8,7 @@
 #include "command_line.hpp"
 #include "compare_command.hpp"
 #include "model_command.hpp"
+#include "simulate_command.hpp"
 #include "solve_command.hpp"
 #include "torq/common/error.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
@@ -31,10 +32,12 @@ void print_help(std::ostream& out) {
   torq::cli::print_solve_command_summary(out);
   torq::cli::print_compare_command_summary(out);
   torq::cli::print_view_command_summary(out);
+  torq::cli::print_simulate_command_summary(out);
   out << "\nRun 'torq model --help' or 'torq solve --help' for the commands and their "
          "options.\n\n"
          "exit codes: 0 success, 1 bad input (a file or a value), 2 bad command line,\n"
-         "            3 internal error (please report it), 4 solve ended unsolved\n";
+         "            3 internal error (please report it), 4 solve ended unsolved (simulate:\n"
+         "            the robot did not follow the plan)\n";
 }
 
 int run(std::vector<std::string> arguments) {
@@ -54,6 +57,7 @@ int run(std::vector<std::string> arguments) {
   if (command == "solve") return torq::cli::run_solve_command(std::move(arguments));
   if (command == "compare") return torq::cli::run_compare_command(std::move(arguments));
   if (command == "view") return torq::cli::run_view_command(std::move(arguments));
+  if (command == "simulate") return torq::cli::run_simulate_command(std::move(arguments));
   if (torq::cli::looks_like_option(command)) throw UsageError("unknown option '" + command + "'");
   throw UsageError("unknown command '" + command + "'");
 }

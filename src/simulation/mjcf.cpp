@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
+#include <set>
 
 #include "torq/common/error.hpp"
 
@@ -106,6 +108,7 @@ class MjcfWriter {
                                 numbers({options_.ground_friction, 0.005, 0.0001}).c_str());
 
     for (int i = 1; i < model_.num_bodies(); ++i) children_[model_.parents[i]].push_back(i);
+    find_sole_bodies();
     XMLElement* world = mujoco->InsertNewChildElement("worldbody");
     if (options_.ground) {
       XMLElement* ground = world->InsertNewChildElement("geom");
@@ -177,7 +180,7 @@ class MjcfWriter {
     XMLElement* body = bodies_[i];
     for (const LinkVisual& link : robot_.collisions) {
       const int frame = model_.find_frame(link.link);
-      if (frame < 0 || model_.frames[frame].body != i) continue;
+      if (frame < 0 || model_.frames[frame].body != i || sole_bodies_.count(i)) continue;
       const int contact = contact_of_frame(link.link);
       int k = 0;
       for (const VisualShape& shape : link.shapes) {
@@ -226,6 +229,22 @@ class MjcfWriter {
     }
   }
 
+  /// A sole box stands for its foot: the collision shapes of the sole's body, and of the
+  /// bodies it shares a joint origin with (a two-axis ankle), are left out. Primitive shapes
+  /// that bound a foot's meshes (TALOS's) reach below the sole, and the robot would stand on
+  /// their corners instead of its soles.
+  void find_sole_bodies() {
+    for (const ContactGeometry& contact : options_.contacts) {
+      if (contact.type != ContactType::Surface) continue;
+      int body = model_.frames[model_.frame_index(contact.frame)].body;
+      while (body > 0) {
+        sole_bodies_.insert(body);
+        if (model_.joint_placements[body].translation.norm() > 1e-9) break;
+        body = model_.parents[body];
+      }
+    }
+  }
+
   int contact_of_frame(const std::string& frame) const {
     for (std::size_t c = 0; c < options_.contacts.size(); ++c)
       if (options_.contacts[c].frame == frame) return static_cast<int>(c);
@@ -247,6 +266,7 @@ class MjcfWriter {
   tinyxml2::XMLDocument document_;
   std::vector<XMLElement*> bodies_;
   std::map<int, std::vector<int>> children_;
+  std::set<int> sole_bodies_;
   Mjcf result_;
 };
 
