@@ -162,9 +162,18 @@ struct SecondOrderDerivatives::Impl {
   void frame_hessian_into(const ConstVectorRef<double>& q_value, int frame,
                           const Vector3<double>& mu, MatrixX<double>& H,
                           const FrameDerivative& derivative) {
+    body_hessian_into(q_value, frame_body(dual_model, frame), mu, H, derivative);
+  }
+
+  /// frame_hessian_into for a function of the placement of `body`.
+  template <typename BodyDerivative>
+  void body_hessian_into(const ConstVectorRef<double>& q_value, int body, const Vector3<double>& mu,
+                         MatrixX<double>& H, const BodyDerivative& derivative) {
+    if (body < 0 || body >= model.num_bodies())
+      throw std::invalid_argument("body index " + std::to_string(body) + ": expected 0.." +
+                                  std::to_string(model.num_bodies() - 1));
     H.setZero(q_value.size(), q_value.size());
     const Vector3<D> weights = mu.cast<D>();
-    const int body = frame_body(dual_model, frame);
     seed_supporting(body);
     for_each_chunk(q_value, [&](int count, int first) {
       compute_supporting_joint_jacobians(dual_model, dual_data, q, body);
@@ -363,6 +372,21 @@ const MatrixX<double>& SecondOrderDerivatives::frame_position_hessian(
                                 Matrix6X<D>& J6, Matrix3X<D>& derivative) {
                               frame_position_derivative(model, data, q_dual, frame, J6, derivative);
                             });
+  return frame_hessian_;
+}
+
+const MatrixX<double>& SecondOrderDerivatives::body_point_hessian(const ConstVectorRef<double>& q,
+                                                                  int body, double weight,
+                                                                  const Vector3<double>& offset,
+                                                                  const Vector3<double>& mu) {
+  const D weight_dual(weight);
+  const Vector3<D> offset_dual = offset.cast<D>();
+  impl_->body_hessian_into(q, body, mu, frame_hessian_,
+                           [&](const Model<D>& model, Data<D>& data, const VectorX<D>& q_dual,
+                               Matrix6X<D>&, Matrix3X<D>& derivative) {
+                             body_point_derivative(model, data, q_dual, body, weight_dual,
+                                                   offset_dual, derivative);
+                           });
   return frame_hessian_;
 }
 

@@ -123,6 +123,7 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
 
   robot.model = model_from_urdf_string(urdf_xml, model_options, urdf_source);
   robot.visuals = visual_shapes_from_urdf_string(urdf_xml, urdf_source);
+  robot.collisions = collision_shapes_from_urdf_string(urdf_xml, urdf_source);
   for (const auto& [pose_name, values] : poses)
     robot.reference_configurations[pose_name] = configuration_from_pose(robot.model, values);
   return robot;

@@ -2,6 +2,9 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
+#include <stdexcept>
+
 #include "torq/common/error.hpp"
 
 namespace torq {
@@ -45,10 +48,7 @@ bool read_geometry(const urdf::Geometry& geometry, VisualShape& shape) {
   return false;
 }
 
-}  // namespace
-
-std::vector<LinkVisual> visual_shapes_from_urdf_string(const std::string& urdf_xml,
-                                                       const std::string& source) {
+urdf::ModelInterfaceSharedPtr parse(const std::string& urdf_xml, const std::string& source) {
   urdf::ModelInterfaceSharedPtr urdf;
   try {
     urdf = urdf::parseURDF(urdf_xml);
@@ -56,6 +56,14 @@ std::vector<LinkVisual> visual_shapes_from_urdf_string(const std::string& urdf_x
     throw InputError(source + ": invalid URDF: " + e.what());
   }
   if (!urdf) throw InputError(source + ": invalid URDF");
+  return urdf;
+}
+
+}  // namespace
+
+std::vector<LinkVisual> visual_shapes_from_urdf_string(const std::string& urdf_xml,
+                                                       const std::string& source) {
+  const urdf::ModelInterfaceSharedPtr urdf = parse(urdf_xml, source);
   std::vector<LinkVisual> links;
   for (const auto& [name, link] : urdf->links_) {
     LinkVisual visual{name, {}};
@@ -73,6 +81,42 @@ std::vector<LinkVisual> visual_shapes_from_urdf_string(const std::string& urdf_x
     if (!visual.shapes.empty()) links.push_back(std::move(visual));
   }
   return links;
+}
+
+std::vector<LinkVisual> collision_shapes_from_urdf_string(const std::string& urdf_xml,
+                                                          const std::string& source) {
+  const urdf::ModelInterfaceSharedPtr urdf = parse(urdf_xml, source);
+  std::vector<LinkVisual> links;
+  for (const auto& [name, link] : urdf->links_) {
+    LinkVisual collision{name, {}};
+    for (const urdf::CollisionSharedPtr& element : link->collision_array) {
+      if (!element || !element->geometry) continue;
+      VisualShape shape;
+      if (!read_geometry(*element->geometry, shape)) continue;
+      shape.origin = placement_of(element->origin);
+      collision.shapes.push_back(std::move(shape));
+    }
+    if (!collision.shapes.empty()) links.push_back(std::move(collision));
+  }
+  return links;
+}
+
+double distance_to_shape(const VisualShape& shape, const Vector3<double>& point) {
+  const Vector3<double> p = shape.origin.act_inverse(point);  // in the shape's axes
+  switch (shape.type) {
+    case ShapeType::Box:
+      return (p.cwiseAbs() - shape.size / 2).cwiseMax(0.0).norm();
+    case ShapeType::Cylinder: {
+      const double radial = std::max(0.0, p.head<2>().norm() - shape.radius);
+      const double axial = std::max(0.0, std::abs(p.z()) - shape.length / 2);
+      return std::hypot(radial, axial);
+    }
+    case ShapeType::Sphere:
+      return std::max(0.0, p.norm() - shape.radius);
+    case ShapeType::Mesh:
+      break;
+  }
+  throw std::invalid_argument("distance_to_shape: a mesh has no extent torq reads");
 }
 
 }  // namespace torq

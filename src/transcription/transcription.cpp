@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "torq/common/error.hpp"
+#include "torq/transcription/clearance_constraint.hpp"
 #include "torq/transcription/contact_wrench_cone_constraint.hpp"
 #include "torq/transcription/effort_cost.hpp"
 #include "torq/transcription/forward_dynamics_defect.hpp"
@@ -190,6 +192,20 @@ void Transcription::validate(const TrajectoryProblem& problem) const {
       throw InputError("trajectory problem: " + field +
                        ": expected a position, a rotation or both");
   }
+  for (std::size_t c = 0; c < problem.clearances.size(); ++c) {
+    const LinkClearance& clearance = problem.clearances[c];
+    const std::string field = "clearances[" + std::to_string(c) + "]";
+    if (!model.has_frame(clearance.frame))
+      throw InputError("trajectory problem: " + field + ".frame: unknown frame '" +
+                       clearance.frame + "' in model '" + model.name + "'");
+    for (int knot : clearance.knots) check_knot(knot, M, field + ".knots");
+    if (!std::isfinite(clearance.margin))
+      throw InputError("trajectory problem: " + field + ".margin: expected a finite number");
+    for (const ClearancePoint& point : clearance.points)
+      if (!point.position.allFinite() || !(point.radius >= 0) || !std::isfinite(point.radius))
+        throw InputError("trajectory problem: " + field +
+                         ".points: expected finite positions and nonnegative radii");
+  }
 }
 
 bool Transcription::depends_only_on_fixed_variables(const ConstraintBlock& block) const {
@@ -289,6 +305,17 @@ void Transcription::add_constraints(const TrajectoryProblem& problem) {
         add(std::make_unique<ContactWrenchConeConstraint>(
             force, schedule.friction_coefficient, schedule.sole_half_length_x,
             schedule.sole_half_length_y, schedule.frame, k));
+    }
+  }
+  // Links above the ground. v_M = 0 holds q_M = q_{M-1} (as for placements above), so the
+  // rows at the last knot repeat those at the knot before when both are asked for: dropped.
+  for (const LinkClearance& clearance : problem.clearances) {
+    const int frame = model.frame_index(clearance.frame);
+    const std::set<int> knots(clearance.knots.begin(), clearance.knots.end());
+    for (int k : knots) {
+      if (k == M - 1 && knots.count(M - 2)) continue;
+      add(std::make_unique<ClearanceConstraint>(context, k, frame, clearance.points,
+                                                clearance.margin));
     }
   }
   constraint_lower_.setZero(num_constraints_);

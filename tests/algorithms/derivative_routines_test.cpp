@@ -110,6 +110,19 @@ struct CheckPoint {
     frame_orientation_error_derivative(model, data, q, frame, reference_rotation, J6, D);
     return D;
   }
+  /// The weighted point of the frame's body: weight 0.7, an offset off every axis.
+  Vector3<double> body_point(const VectorX<double>& q) {
+    forward_kinematics(model, data, q);
+    const SE3<double>& oMb = data.oMi[model.frames[frame].body];
+    return point_weight * oMb.translation + oMb.rotation * point_offset;
+  }
+  MatrixX<double> body_point_jacobian(const VectorX<double>& q) {
+    Matrix3X<double> D(3, nq());
+    const int body = model.frames[frame].body;
+    compute_supporting_joint_jacobians(model, data, q, body);
+    body_point_derivative(model, data, q, body, point_weight, point_offset, D);
+    return D;
+  }
   VectorX<double> configuration_rate_gradient(const VectorX<double>& z) {
     const VectorX<double> q = z.head(nq()), v = z.tail(nv());
     return join({configuration_rate_derivative(model, q, v).transpose() * mu_q,
@@ -125,6 +138,8 @@ struct CheckPoint {
   Vector3<double> mu3;
   int frame = 0;
   Matrix3<double> reference_rotation;
+  double point_weight = 0.7;
+  Vector3<double> point_offset{0.12, -0.05, 0.31};
 };
 
 /// The check of one catalogue entry. Every entry must have a case here.
@@ -175,6 +190,10 @@ DerivativeCheck make_check(DerivativeRoutine routine, CheckPoint& s) {
                                                frame_placement(s.model, s.data, s.frame).rotation);
           },
           [&s](const VectorX<double>& q) { return s.frame_orientation_jacobian(q); }};
+    case DerivativeRoutine::BodyPoint:
+      return {"d (w p_b + R_b c) / dq", x.q,
+              [&s](const VectorX<double>& q) -> VectorX<double> { return s.body_point(q); },
+              [&s](const VectorX<double>& q) { return s.body_point_jacobian(q); }};
     case DerivativeRoutine::ConfigurationRate:
       return {"d G(q) v / d(q, v)", z_qv,
               [&s](const VectorX<double>& z) -> VectorX<double> {
@@ -244,6 +263,15 @@ DerivativeCheck make_check(DerivativeRoutine routine, CheckPoint& s) {
               [&s](const VectorX<double>& q) {
                 return MatrixX<double>(s.second_order.frame_orientation_error_hessian(
                     q, s.frame, s.reference_rotation, s.mu3));
+              }};
+    case DerivativeRoutine::BodyPointHessian:
+      return {"d2 mu^T (w p_b + R_b c)", x.q,
+              [&s](const VectorX<double>& q) -> VectorX<double> {
+                return s.body_point_jacobian(q).transpose() * s.mu3;
+              },
+              [&s](const VectorX<double>& q) {
+                return MatrixX<double>(s.second_order.body_point_hessian(
+                    q, s.model.frames[s.frame].body, s.point_weight, s.point_offset, s.mu3));
               }};
     case DerivativeRoutine::ConfigurationRateHessian:
       return {"d2 mu^T G(q) v", z_qv,

@@ -11,6 +11,7 @@
 #include "solvers/solver_test_problems.hpp"
 #include "torq/common/error.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/transcription/clearance_constraint.hpp"
 
 namespace torq {
 namespace {
@@ -217,7 +218,7 @@ TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAPendulumWithContactsAndTargets) {
   EXPECT_EQ(*result.derivative_check_errors, 0) << result.derivative_check_report;
 }
 
-TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAnymalInStance) {
+TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAnymalInStanceWithLinksAboveTheGround) {
   const Robot anymal = load_robot("anymal_b");
   const VectorX<double> standing = test::anymal_standing(anymal);
   TrajectoryProblem problem;
@@ -227,6 +228,14 @@ TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAnymalInStance) {
   problem.minimize_effort = true;
   for (const char* foot : test::kAnymalFeet)
     problem.contacts.push_back(test::point_contact_at(anymal.model, standing, foot, {0, 1}));
+  // Links above the ground: boxes and cylinders (the base), a box (a shank), a cylinder on a
+  // link merged into its body (an adapter), a sphere (a foot).
+  for (const char* link : {"base", "RF_SHANK", "LH_ADAPTER", "LF_FOOT"}) {
+    LinkClearance clearance{link, {}, {0}, -0.1};
+    for (const LinkVisual& shapes : anymal.collisions)
+      if (shapes.link == link) clearance.points = clearance_points(shapes.shapes);
+    problem.clearances.push_back(clearance);
+  }
   Transcription transcription(anymal.model, problem);
 
   IpoptOptions options;

@@ -2,13 +2,15 @@
 // Hessian, against central finite differences: of the constraint values (Jacobian) and of
 // the analytical Jacobian weighted by the block's multipliers (Hessian). On a two-link
 // pendulum and on ANYmal, with both dynamics formulations, point and surface contacts,
-// position, orientation and pose targets, the wrench cone and the effort cost, at a random point.
+// position, orientation and pose targets, the wrench cone, links above the ground (every
+// kind of collision shape, and a frame's origin) and the effort cost, at a random point.
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <set>
 
 #include "support/finite_differences.hpp"
+#include "torq/transcription/clearance_constraint.hpp"
 #include "torq/transcription/transcription.hpp"
 #include "transcription/test_problems.hpp"
 
@@ -29,6 +31,14 @@ struct Instance {
   std::unique_ptr<Transcription> transcription;
   VectorX<double> x;
 };
+
+/// The clearance of a link of a loaded robot, from its collision shapes.
+LinkClearance link_clearance(const Robot& robot, const std::string& link, std::vector<int> knots) {
+  LinkClearance clearance{link, {}, std::move(knots), 0.02};
+  for (const LinkVisual& shapes : robot.collisions)
+    if (shapes.link == link) clearance.points = clearance_points(shapes.shapes);
+  return clearance;
+}
 
 Instance make_instance(const DerivativeCase& c) {
   Instance instance;
@@ -60,6 +70,12 @@ Instance make_instance(const DerivativeCase& c) {
     problem.frame_targets.push_back(
         {"base", 1, Vector3<double>(0, 0, 0.5),
          Matrix3<double>(Eigen::AngleAxisd(0.2, Vector3<double>::UnitZ()))});
+    // Clearance: the base's boxes and cylinders, a shank's box, an adapter's cylinder (a link
+    // merged into the shank's body), a foot's sphere, and the origin of the base_inertia link (no
+    // shape).
+    for (const char* link : {"base", "RF_SHANK", "LH_ADAPTER", "LF_FOOT", "base_inertia"})
+      problem.clearances.push_back(link_clearance(anymal, link, {1, 2}));
+    EXPECT_TRUE(problem.clearances.back().points.empty());
   } else {
     instance.model = std::make_unique<Model<double>>(test::pendulum_model(2));
     nominal = VectorX<double>::Constant(2, 0.4);
@@ -75,6 +91,17 @@ Instance make_instance(const DerivativeCase& c) {
     problem.frame_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8), {}});
     problem.frame_targets.push_back(
         {"link1", 2, {}, Matrix3<double>(Eigen::AngleAxisd(0.3, Vector3<double>::UnitY()))});
+    // Clearance of the tip's origin, and of a box and a cylinder on the second rod.
+    problem.clearances.push_back({"tip", {}, {1, 3}, -1.0});
+    VisualShape box, cylinder;
+    box.size = {0.1, 0.2, 0.3};
+    box.origin = {Matrix3<double>(Eigen::AngleAxisd(0.4, Vector3<double>(1, 1, 0).normalized())),
+                  Vector3<double>(0.05, 0, -0.25)};
+    cylinder.type = ShapeType::Cylinder;
+    cylinder.radius = 0.03;
+    cylinder.length = 0.4;
+    cylinder.origin.translation = {0, 0.02, -0.3};
+    problem.clearances.push_back({"link2", clearance_points({box, cylinder}), {2, 4}, -2.0});
   }
   instance.transcription = std::make_unique<Transcription>(*instance.model, problem);
 

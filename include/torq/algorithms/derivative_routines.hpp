@@ -15,6 +15,7 @@ enum class DerivativeRoutine {
   ForwardDynamics,          // forward_dynamics_derivatives + forward_dynamics_contact_derivative
   FramePosition,            // frame_position_derivative
   FrameOrientationError,    // frame_orientation_error_derivative
+  BodyPoint,                // body_point_derivative
   ConfigurationRate,        // configuration_rate_derivative, configuration_rate_matrix
   InverseDynamicsGradient,  // inverse_dynamics_gradient (of mu^T ID)
   InverseDynamicsVelocityHessian,  // inverse_dynamics_velocity_hessian (of mu^T ID)
@@ -22,6 +23,7 @@ enum class DerivativeRoutine {
   ForwardDynamicsHessian,          // SecondOrderDerivatives::forward_dynamics_hessian
   FramePositionHessian,            // SecondOrderDerivatives::frame_position_hessian
   FrameOrientationErrorHessian,    // SecondOrderDerivatives::frame_orientation_error_hessian
+  BodyPointHessian,                // SecondOrderDerivatives::body_point_hessian
   ConfigurationRateHessian,        // SecondOrderDerivatives::configuration_rate_hessian
   Count,
 };
@@ -32,6 +34,7 @@ inline constexpr std::array<DerivativeRoutine, static_cast<int>(DerivativeRoutin
         DerivativeRoutine::ForwardDynamics,
         DerivativeRoutine::FramePosition,
         DerivativeRoutine::FrameOrientationError,
+        DerivativeRoutine::BodyPoint,
         DerivativeRoutine::ConfigurationRate,
         DerivativeRoutine::InverseDynamicsGradient,
         DerivativeRoutine::InverseDynamicsVelocityHessian,
@@ -39,6 +42,7 @@ inline constexpr std::array<DerivativeRoutine, static_cast<int>(DerivativeRoutin
         DerivativeRoutine::ForwardDynamicsHessian,
         DerivativeRoutine::FramePositionHessian,
         DerivativeRoutine::FrameOrientationErrorHessian,
+        DerivativeRoutine::BodyPointHessian,
         DerivativeRoutine::ConfigurationRateHessian,
 };
 
@@ -52,6 +56,8 @@ constexpr std::string_view derivative_routine_name(DerivativeRoutine routine) {
       return "frame_position";
     case DerivativeRoutine::FrameOrientationError:
       return "frame_orientation_error";
+    case DerivativeRoutine::BodyPoint:
+      return "body_point";
     case DerivativeRoutine::ConfigurationRate:
       return "configuration_rate";
     case DerivativeRoutine::InverseDynamicsGradient:
@@ -66,6 +72,8 @@ constexpr std::string_view derivative_routine_name(DerivativeRoutine routine) {
       return "frame_position_hessian";
     case DerivativeRoutine::FrameOrientationErrorHessian:
       return "frame_orientation_error_hessian";
+    case DerivativeRoutine::BodyPointHessian:
+      return "body_point_hessian";
     case DerivativeRoutine::ConfigurationRateHessian:
       return "configuration_rate_hessian";
     case DerivativeRoutine::Count:

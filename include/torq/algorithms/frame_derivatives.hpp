@@ -4,7 +4,11 @@
 // - position p(q) of the frame origin in the world: dp/dq = J_lin G(q)^-1;
 // - orientation error e(q) = log(R_ref^T R(q)) (rotation vector, frame axes), zero when the
 //   frame has the reference orientation: de/dq = Jlog(e) J_ang,local G(q)^-1, with Jlog
-//   the inverse of the right Jacobian of SO(3).
+//   the inverse of the right Jacobian of SO(3);
+// - a weighted point P(q) = w p_b(q) + R_b(q) c of a body b (c in body axes): w = 1 is the
+//   world position of the body point c, and a weighted sum of body points is one such
+//   point (sum_i mu_i (p_b + R_b c_i) = m p_b + R_b sum_i mu_i c_i, m = sum_i mu_i), which
+//   lets the clearance constraint take the Hessian of its rows' weighted sum in one pass.
 #include <Eigen/LU>
 
 #include "torq/algorithms/jacobian.hpp"
@@ -73,6 +77,33 @@ Vector3<S> frame_position_derivative(const Model<S>& model, const Data<S>& data,
   dp_dq = J6.template topRows<3>();
   tangent_to_configuration_derivative(model, q, dp_dq);
   return frame_placement(model, data, frame).translation;
+}
+
+/// P = weight * p_b + R_b offset for body `body` (see above) and its derivative with
+/// respect to q (3 x nq): a world twist (v_O, w) of a supporting joint moves it by
+/// weight * v_O + w x P. Reads data.oMi and data.joint_jacobian_world of the bodies that
+/// support `body` (compute_supporting_joint_jacobians(model, data, q, body) first).
+template <typename S, typename DerivedOut>
+Vector3<S> body_point_derivative(const Model<S>& model, const Data<S>& data,
+                                 const ConstVectorRef<S>& q, int body, const S& weight,
+                                 const Vector3<S>& offset,
+                                 const Eigen::MatrixBase<DerivedOut>& dP_dq_out) {
+  auto& dP_dq = const_cast<Eigen::MatrixBase<DerivedOut>&>(dP_dq_out);
+  check_size(dP_dq.cols(), model.nq, "body point derivative columns");
+  dP_dq.setZero();
+  if (body == 0) return offset;  // a point of the world: fixed
+  const SE3<S>& oMb = data.oMi[body];
+  const Vector3<S> P = weight * oMb.translation + oMb.rotation * offset;
+  for (int i = body; i > 0; i = model.parents[i]) {
+    const int iv = model.idx_v[i];
+    for (int k = 0; k < joint_nv(model.joint_types[i]); ++k) {
+      const auto col = data.joint_jacobian_world.col(iv + k);
+      const Vector3<S> motion = weight * col.template head<3>() + col.template tail<3>().cross(P);
+      dP_dq.col(iv + k) = motion;
+    }
+  }
+  tangent_to_configuration_derivative(model, q, dP_dq);
+  return P;
 }
 
 /// Orientation error e = log(R_ref^T R(q)) of a frame and its derivative with respect to q

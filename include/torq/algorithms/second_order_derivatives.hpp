@@ -53,6 +53,12 @@ class SecondOrderDerivatives {
   const MatrixX<double>& frame_position_hessian(const ConstVectorRef<double>& q, int frame,
                                                 const Vector3<double>& mu);
 
+  /// Hessian of mu^T (weight p_b(q) + R_b(q) offset), a weighted point of body `body`
+  /// (frame_derivatives.hpp), nq x nq.
+  const MatrixX<double>& body_point_hessian(const ConstVectorRef<double>& q, int body,
+                                            double weight, const Vector3<double>& offset,
+                                            const Vector3<double>& mu);
+
   /// Hessian of mu^T log(R_ref^T R(q)), the orientation error of a frame (nq x nq).
   const MatrixX<double>& frame_orientation_error_hessian(const ConstVectorRef<double>& q, int frame,
                                                          const Matrix3<double>& reference_rotation,

@@ -28,6 +28,8 @@ struct Robot {
   std::map<std::string, VectorX<double>> reference_configurations;
   /// The URDF links' visual shapes (for `torq view`), attached to the frames of those links.
   std::vector<LinkVisual> visuals;
+  /// The URDF links' collision shapes (for the clearance constraint), in the same form.
+  std::vector<LinkVisual> collisions;
 };
 
 /// The names of the bundled robots.

@@ -1,6 +1,7 @@
 #pragma once
-// The visual geometry of a URDF's links (<visual> elements), for drawing a robot: torq's
-// dynamics never reads it, so it is kept beside the model rather than in it.
+// The geometry of a URDF's links: <visual> elements, for drawing a robot, and <collision>
+// elements, for keeping it above the ground (the clearance constraint). torq's dynamics
+// never reads either, so they are kept beside the model rather than in it.
 #include <array>
 #include <string>
 #include <vector>
@@ -11,7 +12,7 @@ namespace torq {
 
 enum class ShapeType { Box, Cylinder, Sphere, Mesh };
 
-/// One <visual> of a link. A cylinder's axis is its local z, as in URDF.
+/// One <visual> or <collision> of a link. A cylinder's axis is its local z, as in URDF.
 struct VisualShape {
   ShapeType type = ShapeType::Box;
   Vector3<double> size = Vector3<double>::Zero();  // box: edge lengths
@@ -24,6 +25,7 @@ struct VisualShape {
 };
 
 /// The shapes of one URDF link, named as the link (and so as the model's frame of it).
+/// A collision shape keeps the default colour.
 struct LinkVisual {
   std::string link;
   std::vector<VisualShape> shapes;
@@ -33,5 +35,13 @@ struct LinkVisual {
 /// `source` names the text in messages. Throws InputError for text that is not a URDF.
 std::vector<LinkVisual> visual_shapes_from_urdf_string(const std::string& urdf_xml,
                                                        const std::string& source);
+
+/// The links that have <collision> elements, in the same order and form.
+std::vector<LinkVisual> collision_shapes_from_urdf_string(const std::string& urdf_xml,
+                                                          const std::string& source);
+
+/// The distance from a point (in link coordinates) to a box, cylinder or sphere, 0 inside
+/// it. Throws std::invalid_argument for a mesh, whose extent torq does not read.
+double distance_to_shape(const VisualShape& shape, const Vector3<double>& point);
 
 }  // namespace torq

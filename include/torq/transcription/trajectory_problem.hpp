@@ -1,8 +1,9 @@
 #pragma once
 // What a transcription is asked to solve (FORMULATION.md, "Transcription" and
 // "Constraints"): the dynamics formulation, the knots, bounds, boundary conditions,
-// end-effector position / orientation / pose targets, the contact schedule and the optional
-// effort cost. Knots are numbered from 0 (knot 0 is FORMULATION.md's k = 1).
+// end-effector position / orientation / pose targets, the contact schedule, the links kept
+// above the ground and the optional effort cost. Knots are numbered from 0 (knot 0 is
+// FORMULATION.md's k = 1).
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +53,22 @@ struct FrameTarget {
   std::optional<Matrix3<double>> rotation;
 };
 
+/// A candidate lowest point of a link's collision geometry (clearance_constraint.hpp): its
+/// height minus `radius` (a sphere's, 0 for a vertex) must be at least the margin.
+struct ClearancePoint {
+  Vector3<double> position = Vector3<double>::Zero();  // in the link frame's axes
+  double radius = 0;
+};
+
+/// A link kept at or above the ground plane z = margin at some knots: every candidate point
+/// of its collision shapes, or the frame's origin when it has none.
+struct LinkClearance {
+  std::string frame;                   // the link's frame
+  std::vector<ClearancePoint> points;  // empty: the frame's origin
+  std::vector<int> knots;
+  double margin = 0;  // metres above z = 0
+};
+
 /// Bounds that replace the model's limits (URDF); unset entries keep the model's.
 struct BoundOverrides {
   std::optional<VectorX<double>> lower_configuration, upper_configuration;  // nq each
@@ -70,6 +87,7 @@ struct TrajectoryProblem {
   BoundOverrides bounds;
   std::vector<ContactSchedule> contacts;  // their order is the order of lambda
   std::vector<FrameTarget> frame_targets;
+  std::vector<LinkClearance> clearances;
   /// Adds the cost sum_k (tau_k^T tau_k + lambda_k^T lambda_k) / (M - 1) (paper sec. V-C).
   bool minimize_effort = false;
 };

@@ -1,9 +1,9 @@
 #pragma once
 // The NLP of a trajectory problem by direct transcription (FORMULATION.md): the decision
 // variables and their bounds, the constraint blocks stacked in sets (dynamics defects at
-// every knot, position targets, contact placements, friction pyramids), the cost, and the
-// sparsity of the constraint Jacobian and of the lower triangle of the Hessian of the
-// Lagrangian, fixed once at construction. A solver adapter only delegates to it.
+// every knot, position targets, contact placements, friction pyramids, links above the
+// ground), the cost, and the sparsity of the constraint Jacobian and of the lower triangle of
+// the Hessian of the Lagrangian, fixed once at construction. A solver adapter only delegates to it.
 //
 // A block whose variables are all fixed by their bounds (e.g. a contact at knot 0 when the
 // initial configuration is given) is checked once and left out of the NLP.
