@@ -14,6 +14,10 @@ contacts:
   - {frame: RF_FOOT, type: point, friction: 0.7, stance: [[0.0, 1.0], [1.2, 2.0]]}
   - {frame: LH_FOOT, type: point, friction: 0.7, stance: [[0.0, 1.0], [1.2, 2.0]]}
   - {frame: RH_FOOT, type: point, friction: 0.7, stance: [[0.0, 1.0], [1.2, 2.0]]}
+# Every link stays at or above the ground (a deviation from the paper, README): the feet,
+# and the links that rest on the ground with them, in flight; `clearance: none` is the
+# paper's problem.
+clearance: {links: all, margin: 0.0, at: all}
 solver:
   dynamics: inverse
   hessian: exact

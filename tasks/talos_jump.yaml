@@ -25,6 +25,10 @@ contacts:
     stance:
       - {from: 0.0, to: 0.5}
       - {from: 0.8, to: 1.2, shift: [0.20, 0.0, 0.0]}
+# Every link stays at or above the ground (a deviation from the paper, README): the feet,
+# and the links that rest on the ground with them, in flight; `clearance: none` is the
+# paper's problem.
+clearance: {links: all, margin: 0.0, at: all}
 solver:
   dynamics: inverse
   hessian: exact

@@ -14,6 +14,7 @@
 #include "torq/model/data.hpp"
 #include "torq/tasks/option_words.hpp"
 #include "torq/tasks/task.hpp"
+#include "torq/transcription/clearance_constraint.hpp"
 #include "yaml_field.hpp"
 
 namespace torq {
@@ -23,6 +24,10 @@ using detail::YamlField;
 
 // Times given in seconds must fall on a knot to within this, in seconds.
 constexpr double kTimeTolerance = 1e-7;
+
+// A link whose collision shape comes this close to a contact point (metres) rests on the
+// ground with it in stance (ANYmal's shank rod ends at its foot, TALOS's ankle at its sole).
+constexpr double kTouchesContact = 1e-3;
 
 struct Placement {
   Vector3<double> position;
@@ -38,7 +43,8 @@ class TaskReader {
     const YamlField root(document, "", &source_);
     if (!root.is_map()) root.fail("expected a map of task fields (robot, duration, rate, ...)");
     root.expect_map({"name", "robot", "duration", "rate", "nominal", "initial_configuration",
-                     "final_configuration", "contacts", "targets", "bounds", "cost", "solver"});
+                     "final_configuration", "contacts", "targets", "clearance", "bounds", "cost",
+                     "solver"});
     task_.path = source_;
     task_.name = root["name"].defined() ? root["name"].text()
                                         : std::filesystem::path(source_).stem().string();
@@ -53,6 +59,7 @@ class TaskReader {
     task_.problem.final_configuration = read_configuration_choice(root["final_configuration"]);
     read_contacts(root["contacts"]);
     read_targets(root["targets"]);
+    if (root["clearance"].defined()) read_clearance(root["clearance"]);
     if (root["bounds"].defined()) read_bounds(root["bounds"]);
     if (root["cost"].defined()) {
       const std::string cost = root["cost"].text();
@@ -373,6 +380,112 @@ class TaskReader {
         task_.problem.frame_targets.push_back(placement);
       }
     }
+  }
+
+  /// The frame of a URDF link (a body's frame or a link merged into it), or -1.
+  int find_link(const std::string& name) const {
+    const int frame = model().find_frame(name);
+    if (frame < 0) return -1;
+    const FrameType type = model().frames[frame].type;
+    return type == FrameType::Body || type == FrameType::Link ? frame : -1;
+  }
+
+  /// Links named by a list: each must be a link of the robot.
+  std::vector<int> read_links(const YamlField& field) const {
+    field.expect_sequence();
+    std::vector<int> links;
+    for (std::size_t i = 0; i < field.size(); ++i) {
+      const std::string name = field.at(i).text();
+      const int frame = find_link(name);
+      if (frame < 0)
+        field.at(i).fail("unknown link '" + name + "' in robot '" + model().name + "'" +
+                         (model().has_frame(name) ? " (it is a joint's frame, not a link)" : ""));
+      links.push_back(frame);
+    }
+    return links;
+  }
+
+  const std::vector<VisualShape>* collision_shapes(int link) const {
+    for (const LinkVisual& shapes : task_.robot.collisions)
+      if (shapes.link == model().frames[link].name) return &shapes.shapes;
+    return nullptr;
+  }
+
+  /// Whether `link` rests on the ground with contact `c` in stance: it is the contact frame's
+  /// link (on its body at its placement), or one of its collision shapes reaches the contact
+  /// point. Its rows would then hold at best with equality, or not at all when it tilts.
+  bool rests_with_contact(int link, std::size_t c) const {
+    const Frame<double>& contact = model().frames[contact_frames_[c]];
+    const Frame<double>& frame = model().frames[link];
+    if (frame.body != contact.body) return false;
+    if ((frame.placement.translation - contact.placement.translation).norm() < 1e-12 &&
+        (frame.placement.rotation - contact.placement.rotation).norm() < 1e-12)
+      return true;
+    const std::vector<VisualShape>* shapes = collision_shapes(link);
+    if (!shapes) return false;
+    const Vector3<double> point = frame.placement.act_inverse(contact.placement.translation);
+    for (const VisualShape& shape : *shapes)
+      if (shape.type != ShapeType::Mesh && distance_to_shape(shape, point) <= kTouchesContact)
+        return true;
+    return false;
+  }
+
+  /// `clearance: none` or {links: all | [...], except: [...], margin: metres, at: ...}: the
+  /// links kept at or above z = margin (clearance_constraint.hpp), but at the knots where a
+  /// contact that they rest with is in stance (its placement decides where they are).
+  void read_clearance(const YamlField& clearance) {
+    if (clearance.is_scalar()) {
+      if (clearance.text() != "none")
+        clearance.fail("expected 'none' or a map {links, except, margin, at}, got '" +
+                       clearance.text() + "'");
+      return;
+    }
+    clearance.expect_map({"links", "except", "margin", "at"});
+    std::vector<int> links;
+    const YamlField links_field = clearance["links"];
+    if (!links_field.defined() || (links_field.is_scalar() && links_field.text() == "all")) {
+      // Every link that moves; a link fixed to the world cannot be moved above the ground.
+      for (std::size_t f = 0; f < model().frames.size(); ++f)
+        if (find_link(model().frames[f].name) == static_cast<int>(f) && model().frames[f].body > 0)
+          links.push_back(static_cast<int>(f));
+    } else if (links_field.is_scalar()) {
+      links_field.fail("expected 'all' or a list of link names, got '" + links_field.text() + "'");
+    } else {
+      links = read_links(links_field);
+    }
+    if (clearance["except"].defined()) {
+      const std::vector<int> excepted = read_links(clearance["except"]);
+      std::erase_if(links, [&](int link) {
+        return std::find(excepted.begin(), excepted.end(), link) != excepted.end();
+      });
+    }
+    double margin = 0;
+    if (clearance["margin"].defined())
+      margin = clearance["margin"].number_in(-1e6, 1e6, "a height in metres");
+    const std::vector<int> knots =
+        clearance["at"].defined() ? read_knots(clearance["at"]) : read_knots_all();
+    for (int link : links) {
+      LinkClearance link_clearance;
+      link_clearance.frame = model().frames[link].name;
+      link_clearance.margin = margin;
+      if (const std::vector<VisualShape>* shapes = collision_shapes(link))
+        link_clearance.points = clearance_points(*shapes);
+      for (int k : knots) {
+        bool resting = false;
+        for (std::size_t c = 0; c < task_.problem.contacts.size(); ++c)
+          resting =
+              resting || (task_.problem.contacts[c].stance_at(k) && rests_with_contact(link, c));
+        if (!resting) link_clearance.knots.push_back(k);
+      }
+      if (!link_clearance.knots.empty())
+        task_.problem.clearances.push_back(std::move(link_clearance));
+    }
+  }
+
+  std::vector<int> read_knots_all() const {
+    std::vector<int> knots(num_knots());
+    for (int k = 0; k < num_knots(); ++k) knots[k] = k;
+    return knots;
   }
 
   /// A circle traced once (or `turns` times) at constant speed over the target's knots:

@@ -4,15 +4,17 @@
 // the constraint blocks that produced it: it satisfies the other formulation's defects, its
 // contact forces lie in their friction pyramids or wrench cones and vanish in flight, the
 // contact frames rest at their placements in stance (by forward kinematics), the task itself
-// is done (the circle, the jump, the landing 0.20 m ahead), and it starts and ends at rest
-// from the nominal configuration. Each check is also shown to fail on a corrupted copy of
-// the solution.
+// is done (the circle, the jump, the landing 0.20 m ahead), it starts and ends at rest
+// from the nominal configuration, and every link is above the ground (by forward kinematics
+// of its collision shapes, exact lowest points). Each check is also shown to fail on a
+// corrupted copy of the solution. The ANYmal jump with the effort cost ends standing.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <regex>
@@ -46,6 +48,10 @@ constexpr double kPlacementTolerance = 1e-6;  // metres; and for rotation matric
 constexpr double kCircleTolerance = 1e-6;     // metres
 constexpr double kRestTolerance = 1e-9;       // v_1 = v_M = 0 and q_1 are variable bounds
 constexpr double kFlightClearance = 5e-3;     // metres: a foot in flight is clear of the ground
+constexpr double kGroundTolerance = 1e-6;     // metres: Ipopt's constraint tolerance
+// A base at least this fraction of its nominal height stands (the folded legs of an
+// unconstrained effort minimum put it at 0.3 of it or below).
+constexpr double kStandingFraction = 0.8;
 // Forces: newtons, relative to the robot's weight.
 constexpr double kRelativeForceTolerance = 1e-7;
 
@@ -59,25 +65,36 @@ struct ReferenceCase {
   ContactType contact_type = ContactType::Point;
   Vector3<double> landing_shift = Vector3<double>::Zero();  // stances after the flight
   bool initial_configuration_fixed = false;
+  // The links that rest on the ground with the contacts in stance (the contact frames' links
+  // and the ones whose shapes end at the contact points), and a knee.
+  std::vector<const char*> resting_links = {};
+  const char* knee = nullptr;
 };
 
 // Rates: the coarsest at which the task keeps its meaning (stance and flight boundaries on
 // knots, several knots in flight) and each solve takes a few seconds.
 const ReferenceCase kIiwa{.task = "iiwa_circle", .coarse_rate = 30};  // 61 knots
-const ReferenceCase kAnymal{.task = "anymal_jump",
-                            .coarse_rate = 20,  // 41 knots; flight 1.0..1.2 s: knots 21..23
-                            .flight_start = 1.0,
-                            .flight_end = 1.2,
-                            .contact_frames = {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"},
-                            .initial_configuration_fixed = true};
-const ReferenceCase kTalos{.task = "talos_jump",
-                           .coarse_rate = 20,  // 25 knots; flight 0.5..0.8 s: knots 11..15
-                           .flight_start = 0.5,
-                           .flight_end = 0.8,
-                           .contact_frames = {"left_sole_link", "right_sole_link"},
-                           .contact_type = ContactType::Surface,
-                           .landing_shift = Vector3<double>(0.20, 0, 0),
-                           .initial_configuration_fixed = true};
+const ReferenceCase kAnymal{
+    .task = "anymal_jump",
+    .coarse_rate = 20,  // 41 knots; flight 1.0..1.2 s: knots 21..23
+    .flight_start = 1.0,
+    .flight_end = 1.2,
+    .contact_frames = {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"},
+    .initial_configuration_fixed = true,
+    .resting_links = {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT", "LF_ADAPTER", "RF_ADAPTER",
+                      "LH_ADAPTER", "RH_ADAPTER"},
+    .knee = "RF_SHANK"};
+const ReferenceCase kTalos{
+    .task = "talos_jump",
+    .coarse_rate = 20,  // 25 knots; flight 0.5..0.8 s: knots 11..15
+    .flight_start = 0.5,
+    .flight_end = 0.8,
+    .contact_frames = {"left_sole_link", "right_sole_link"},
+    .contact_type = ContactType::Surface,
+    .landing_shift = Vector3<double>(0.20, 0, 0),
+    .initial_configuration_fixed = true,
+    .resting_links = {"left_sole_link", "right_sole_link", "leg_left_6_link", "leg_right_6_link"},
+    .knee = "leg_left_4_link"};
 
 void PrintTo(const ReferenceCase& reference, std::ostream* out) {
   *out << reference.task << " at " << reference.coarse_rate << " Hz";
@@ -322,6 +339,69 @@ class Violations {
   return violations.result();
 }
 
+/// The lowest point of a link at configuration q, exactly: a box's lowest corner, a
+/// sphere's centre less its radius, a cylinder's centre less half its length along its axis
+/// and its radius across it; the frame's origin when the link has no such shape.
+double lowest_point(const Model<double>& model, Data<double>& data, const VectorX<double>& q,
+                    const Robot& robot, int frame) {
+  const SE3<double> link = placement(model, data, q, frame);
+  double lowest = std::numeric_limits<double>::infinity();
+  bool any = false;
+  for (const LinkVisual& shapes : robot.collisions) {
+    if (shapes.link != model.frames[frame].name) continue;
+    for (const VisualShape& shape : shapes.shapes) {
+      const SE3<double> world = link * shape.origin;
+      const double z = world.translation.z();
+      const Vector3<double> down = world.rotation.row(2).transpose();  // e_z in shape axes
+      switch (shape.type) {
+        case ShapeType::Box:
+          lowest = std::min(lowest, z - down.cwiseAbs().dot(shape.size / 2));
+          any = true;
+          break;
+        case ShapeType::Sphere:
+          lowest = std::min(lowest, z - shape.radius);
+          any = true;
+          break;
+        case ShapeType::Cylinder:
+          lowest = std::min(lowest, z - shape.length / 2 * std::abs(down.z()) -
+                                        shape.radius * std::hypot(down.x(), down.y()));
+          any = true;
+          break;
+        case ShapeType::Mesh:
+          break;
+      }
+    }
+  }
+  return any ? lowest : link.translation.z();
+}
+
+/// (f) Every link that moves is at or above the ground at every knot, but the links that
+/// rest with a contact in stance.
+::testing::AssertionResult links_above_ground(const ReferenceCase& reference, const Task& task,
+                                              const Trajectory& trajectory) {
+  Violations violations;
+  const Model<double>& model = task.model();
+  Data<double> data(model);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < model.frames.size(); ++f) {
+    const Frame<double>& frame = model.frames[f];
+    if ((frame.type != FrameType::Body && frame.type != FrameType::Link) || frame.body == 0)
+      continue;
+    const bool rests = std::find_if(reference.resting_links.begin(), reference.resting_links.end(),
+                                    [&](const char* link) { return frame.name == link; }) !=
+                       reference.resting_links.end();
+    for (std::size_t k = 0; k < trajectory.q.size(); ++k) {
+      const int knot = static_cast<int>(k);
+      if (rests && !in_flight(reference, task, knot)) continue;
+      const double z = lowest_point(model, data, trajectory.q[k], task.robot, static_cast<int>(f));
+      lowest = std::min(lowest, z);
+      if (z < -kGroundTolerance)
+        violations.add(frame.name + " at " + knot_text(knot) + " reaches z = " + std::to_string(z));
+    }
+  }
+  return violations.result("the lowest link point at z = " + std::to_string(lowest) + " m");
+}
+
 /// (d) for the task at hand.
 ::testing::AssertionResult does_the_task(const ReferenceCase& reference, const Task& task,
                                          const Trajectory& trajectory) {
@@ -406,6 +486,11 @@ TEST_P(ReferenceTask, SolvesAndTheSolutionDoesTheTaskWithinItsConstraints) {
   EXPECT_TRUE(task_done);
   if (task_done) std::cout << "[ task     ] " << task_done.message() << "\n";
   EXPECT_TRUE(starts_and_ends_at_rest(reference, task, solution));
+  if (!task.problem.clearances.empty()) {
+    const ::testing::AssertionResult above = links_above_ground(reference, task, solution);
+    EXPECT_TRUE(above);
+    if (above) std::cout << "[ ground   ] " << above.message() << "\n";
+  }
 
   // Each check catches a corrupted solution.
   const int middle = middle_knot(solution);
@@ -466,6 +551,15 @@ TEST_P(ReferenceTask, SolvesAndTheSolutionDoesTheTaskWithinItsConstraints) {
     }
     EXPECT_FALSE(does_the_task(reference, task, undone));
   }
+  if (reference.knee) {
+    Trajectory knee_down = solution;  // the robot lowered until a knee is at z = -0.05
+    const int knot = middle_knot(solution);
+    Data<double> data(model);
+    const double knee = placement(model, data, knee_down.q[knot], model.frame_index(reference.knee))
+                            .translation.z();
+    knee_down.q[knot][2] -= knee + 0.05;
+    EXPECT_FALSE(links_above_ground(reference, task, knee_down));
+  }
   {
     Trajectory moving_at_end = solution;
     moving_at_end.v.back()[model.nv - 1] = 1e-6;
@@ -480,6 +574,39 @@ TEST_P(ReferenceTask, SolvesAndTheSolutionDoesTheTaskWithinItsConstraints) {
     }
   }
 }
+
+/// The ANYmal jump minimizing effort: without clearance its legs fold through the ground and
+/// the base ends at z = 0.13 m (inverse) or -0.01 m (forward); with it, the robot lands and
+/// ends standing, its base near the nominal height, every link above the ground.
+class AnymalJumpWithEffortCost : public ::testing::TestWithParam<DynamicsFormulation> {};
+
+TEST_P(AnymalJumpWithEffortCost, EndsWithTheBaseAtAStandingHeight) {
+  Task task = load_coarse_task(kAnymal);
+  ASSERT_FALSE(task.problem.clearances.empty()) << "the shipped task keeps links above ground";
+  task.problem.dynamics = GetParam();
+  task.problem.minimize_effort = true;
+  task.solver.hessian = HessianApproximation::Exact;
+  task.solver.max_cpu_time_s = 150;
+  Transcription transcription(task.model(), task.problem);
+  const SolveResult result = solve_with_ipopt(
+      transcription, transcription.initial_guess(task.nominal_configuration), task.solver);
+  std::cout << "[ solve    ] anymal_jump with the effort cost at " << kAnymal.coarse_rate << " Hz, "
+            << dynamics_formulation_name(GetParam()) << ": " << solve_status_name(result.status)
+            << ", " << result.iterations << " iterations, " << result.solve_time_s << " s\n";
+  ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
+  const Trajectory solution = transcription.variables().unpack(result.x);
+  const double nominal = task.nominal_configuration[2], last = solution.q.back()[2];
+  std::cout << "[ standing ] the base ends at z = " << last << " m (nominal " << nominal << ")\n";
+  EXPECT_GT(last, kStandingFraction * nominal);
+  EXPECT_TRUE(links_above_ground(kAnymal, task, solution));
+}
+
+INSTANTIATE_TEST_SUITE_P(BothFormulations, AnymalJumpWithEffortCost,
+                         ::testing::Values(DynamicsFormulation::Forward,
+                                           DynamicsFormulation::Inverse),
+                         [](const auto& info) {
+                           return std::string(dynamics_formulation_name(info.param));
+                         });
 
 std::string reference_solve_name(const ::testing::TestParamInfo<ReferenceSolve>& info) {
   return std::string(std::get<0>(info.param).task) + "_" +

@@ -460,6 +460,58 @@ TEST(TaskFile, BoundsAsScalarsAndLists) {
   EXPECT_FALSE(anymal.problem.bounds.lower_configuration);
 }
 
+/// The clearance of `link` in a task, or null.
+const LinkClearance* clearance_of(const Task& task, const std::string& link) {
+  for (const LinkClearance& clearance : task.problem.clearances)
+    if (clearance.frame == link) return &clearance;
+  return nullptr;
+}
+
+TEST(TaskFile, ClearanceOfEveryLinkButThoseRestingWithAContactInStance) {
+  const Task task = parse(std::string(kAnymalHeader) +
+                          "contacts:\n  - {frame: LF_FOOT, stance: [[0, 0.04]]}\n"
+                          "clearance: {links: all, margin: 0.01, at: all}\n");
+  const Model<double>& model = task.model();
+  int links = 0;
+  for (const Frame<double>& frame : model.frames)
+    if (frame.type == FrameType::Body || frame.type == FrameType::Link) ++links;
+  EXPECT_EQ(task.problem.clearances.size(), static_cast<std::size_t>(links));
+  for (const LinkClearance& clearance : task.problem.clearances) EXPECT_EQ(clearance.margin, 0.01);
+  // The foot, and the shank's rod that ends at it, rest with the contact: free in flight only.
+  for (const char* link : {"LF_FOOT", "LF_ADAPTER"}) {
+    ASSERT_NE(clearance_of(task, link), nullptr) << link;
+    EXPECT_EQ(clearance_of(task, link)->knots, range(3, 5)) << link;
+  }
+  for (const char* link : {"LF_SHANK", "RF_FOOT", "base", "base_inertia"}) {
+    ASSERT_NE(clearance_of(task, link), nullptr) << link;
+    EXPECT_EQ(clearance_of(task, link)->knots, range(0, 5)) << link;
+  }
+  EXPECT_EQ(clearance_of(task, "LF_SHANK")->points.size(), 8u);     // a box
+  EXPECT_EQ(clearance_of(task, "LF_ADAPTER")->points.size(), 16u);  // a cylinder
+  EXPECT_EQ(clearance_of(task, "LF_FOOT")->points.size(), 1u);      // a sphere
+  EXPECT_NEAR(clearance_of(task, "LF_FOOT")->points[0].radius, 0.031, 1e-12);
+  EXPECT_TRUE(clearance_of(task, "base_inertia")->points.empty()) << "no shape: its origin";
+}
+
+TEST(TaskFile, ClearanceOfChosenLinksAtChosenTimesAndNone) {
+  const Task chosen =
+      parse(std::string(kAnymalHeader) +
+            "clearance: {links: [RF_SHANK, base, LH_THIGH], except: [base], at: [0.02, 0.04]}\n");
+  ASSERT_EQ(chosen.problem.clearances.size(), 2u);
+  EXPECT_EQ(chosen.problem.clearances[0].frame, "RF_SHANK");
+  EXPECT_EQ(chosen.problem.clearances[1].frame, "LH_THIGH");
+  EXPECT_EQ(chosen.problem.clearances[0].knots, (std::vector<int>{1, 2}));
+  EXPECT_EQ(chosen.problem.clearances[0].margin, 0.0);
+  EXPECT_TRUE(parse(std::string(kAnymalHeader) + "clearance: none\n").problem.clearances.empty());
+  EXPECT_TRUE(parse(kAnymalHeader).problem.clearances.empty()) << "no key: the paper's problem";
+  // A fixed-base arm: its base link is welded to the world and is left out of `all`.
+  const Task arm = parse(std::string(kIiwaHeader) + "clearance: {links: all}\n");
+  EXPECT_FALSE(arm.problem.clearances.empty());
+  for (const LinkClearance& clearance : arm.problem.clearances)
+    EXPECT_GT(arm.model().frames[arm.model().frame_index(clearance.frame)].body, 0)
+        << clearance.frame;
+}
+
 TEST(TaskFile, Cost) {
   EXPECT_TRUE(parse(std::string(kIiwaHeader) + "cost: effort\n").problem.minimize_effort);
   EXPECT_FALSE(parse(std::string(kIiwaHeader) + "cost: none\n").problem.minimize_effort);
@@ -555,6 +607,12 @@ TEST(ShippedTasks, AnymalJump) {
   }
   ASSERT_TRUE(task.problem.initial_configuration);
   EXPECT_TRUE(task.problem.initial_configuration->isApprox(task.nominal_configuration));
+  // Every link above the ground, the feet (and the rods that end at them) in flight only.
+  ASSERT_NE(clearance_of(task, "RF_SHANK"), nullptr);
+  EXPECT_EQ(clearance_of(task, "RF_SHANK")->knots, range(0, 200));
+  ASSERT_NE(clearance_of(task, "RF_FOOT"), nullptr);
+  EXPECT_EQ(clearance_of(task, "RF_FOOT")->knots, range(101, 119));
+  EXPECT_EQ(clearance_of(task, "RF_ADAPTER")->knots, range(101, 119));
 }
 
 TEST(ShippedTasks, TalosJump) {
@@ -574,6 +632,11 @@ TEST(ShippedTasks, TalosJump) {
     EXPECT_TRUE((sole.stances[1].position - sole.stances[0].position)
                     .isApprox(Vector3<double>(0.2, 0, 0), 1e-12));
   }
+  // The soles and the ankles that end at them are held clear in flight only.
+  ASSERT_NE(clearance_of(task, "leg_left_6_link"), nullptr);
+  EXPECT_EQ(clearance_of(task, "leg_left_6_link")->knots, range(63, 99));
+  ASSERT_NE(clearance_of(task, "leg_left_4_link"), nullptr);
+  EXPECT_EQ(clearance_of(task, "leg_left_4_link")->knots, range(0, 150));
 }
 
 // --- bad task files ---------------------------------------------------------------------------
@@ -616,6 +679,22 @@ TEST(BadTaskFile, UnknownRobotFrameJointAndPose) {
       5, "nominal.joints.head_1_joint", "(it is locked)");
   expect_error(std::string(kAnymalHeader) + "nominal: {pose: sitting}\n", 4, "nominal.pose",
                "unknown reference pose 'sitting' (the robot's SRDF has: standing)");
+}
+
+TEST(BadTaskFile, ClearanceLinksAndValues) {
+  const std::string header = kAnymalHeader;
+  expect_error(header + "clearance: {links: [base, RF_KNEE]}\n", 4, "clearance.links[1]",
+               "unknown link 'RF_KNEE' in robot 'anymal'");
+  expect_error(header + "clearance: {links: [RF_KFE]}\n", 4, "clearance.links[0]",
+               "(it is a joint's frame, not a link)");
+  expect_error(header + "clearance: {except: [LF_TOE]}\n", 4, "clearance.except[0]",
+               "unknown link 'LF_TOE'");
+  expect_error(header + "clearance: some\n", 4, "clearance", "expected 'none' or a map");
+  expect_error(header + "clearance: {links: every}\n", 4, "clearance.links",
+               "expected 'all' or a list of link names");
+  expect_error(header + "clearance: {margin: high}\n", 4, "clearance.margin", "");
+  expect_error(header + "clearance: {at: [0.03]}\n", 4, "clearance.at[0]", "not a knot time");
+  expect_error(header + "clearance: {link: [base]}\n", 4, "clearance.link", "unknown key 'link'");
 }
 
 TEST(BadTaskFile, WrongVectorSizes) {
@@ -736,7 +815,8 @@ TEST(BadTaskFile, InvalidYaml) {
   EXPECT_TRUE(StartsWith(tabs, "task.yaml:2: not valid YAML")) << tabs;
   expect_error("- robot\n- duration\n", 1, "", "expected a map of task fields");
   // An empty file has no line to name.
-  EXPECT_EQ(error_of(""), "task.yaml: the task file is empty (expected robot, duration, rate, ...)");
+  EXPECT_EQ(error_of(""),
+            "task.yaml: the task file is empty (expected robot, duration, rate, ...)");
 }
 
 TEST(BadTaskFile, UnreadableFile) {
