@@ -1,7 +1,8 @@
 #pragma once
 // The geometry of a URDF's links: <visual> elements, for drawing a robot, and <collision>
 // elements, for keeping it above the ground (the clearance constraint) and for the
-// simulator's contact geometry (torq simulate). torq's dynamics never reads either, so they are kept beside the model rather than in it.
+// simulator's contact geometry (torq simulate). torq's dynamics never reads either, so
+// they are kept beside the model rather than in it.
 #include <array>
 #include <string>
 #include <vector>
