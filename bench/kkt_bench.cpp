@@ -1,8 +1,9 @@
 // torq's knot-structured KKT solver against MUMPS on the same matrices: the KKT matrices
 // Ipopt factorizes on real iterates of the reference tasks (at the paper's resolutions, both
 // formulations), and of the ANYmal jump at 51 to 801 knots (the cost per knot must stay
-// flat). Each matrix is factorized and solved by both, interleaved, repeated; the minimum
-// time of each is printed with the inertia both report and both relative residuals.
+// flat). Each matrix is factorized and solved by MUMPS and by torq's two eliminations
+// (pivoted, the default, and Riccati), interleaved, repeated; the minimum time of each is
+// printed with the inertia each reports and their relative residuals.
 //
 //   torq_kkt_bench [--repetitions N] [--task NAME]... [--iterations N] [--rate HZ]
 //                  [--all-matrices] [--torq-only] [--dump DIR] [--no-sweep]
@@ -47,18 +48,43 @@ struct Settings {
 
 using Matrix = test::CapturedKktMatrix;
 
-struct Timing {
-  double mumps_ms = 1e300, torq_ms = 1e300, torq_factor_ms = 1e300;
-  int mumps_negative = 0, torq_negative = 0;
-  bool torq_certified = false;
-  double mumps_residual = 0, torq_residual = 0;
-  long mumps_factor_entries = 0;
+struct TorqTiming {
+  double ms = 1e300, factor_ms = 1e300;
+  int negative = 0;
+  bool certified = false;
+  double residual = 0;
 };
+
+struct Timing {
+  double mumps_ms = 1e300;
+  int mumps_negative = 0;
+  double mumps_residual = 0;
+  long mumps_factor_entries = 0;
+  TorqTiming pivoted, riccati;
+};
+
+// One factorization and solve by torq, its times folded into the minimum so far.
+void time_torq(KnotKktSolver& torq, const Matrix& m, const Eigen::VectorXd& b, TorqTiming& t) {
+  const auto start = std::chrono::steady_clock::now();
+  const KktFactorizationStatus status = torq.factorize(m.values.data());
+  t.factor_ms = std::min(
+      t.factor_ms,
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  Eigen::VectorXd x = b;
+  if (status != KktFactorizationStatus::Singular) torq.solve(x.data());
+  t.ms = std::min(
+      t.ms,
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  t.certified = status == KktFactorizationStatus::Success;
+  t.negative = t.certified ? torq.num_dual() : torq.inertia().negative;
+  t.residual = status != KktFactorizationStatus::Singular ? test::relative_residual(m, x, b) : -1;
+}
 
 Timing time_matrix(const Matrix& m, int repetitions, bool torq_only) {
   const int n = static_cast<int>(m.layout.stage.size());
   test::MumpsFactorization mumps(n, m.rows, m.columns);
-  KnotKktSolver torq(m.layout, m.rows, m.columns);
+  KnotKktSolver pivoted(m.layout, m.rows, m.columns, KktElimination::Pivoted);
+  KnotKktSolver riccati(m.layout, m.rows, m.columns, KktElimination::Riccati);
   Eigen::VectorXd b(n);
   for (int i = 0; i < n; ++i) b[i] = std::sin(1.0 + i);  // a fixed, dense right-hand side
   Timing t;
@@ -75,23 +101,8 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only) {
     t.mumps_negative = mumps.negative_eigenvalues();
     t.mumps_factor_entries = mumps.factor_entries();
     t.mumps_residual = test::relative_residual(m, x, b);
-
-    start = std::chrono::steady_clock::now();
-    const KktFactorizationStatus status = torq.factorize(m.values.data());
-    t.torq_factor_ms =
-        std::min(t.torq_factor_ms,
-                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                     .count());
-    x = b;
-    if (status != KktFactorizationStatus::Singular) torq.solve(x.data());
-    t.torq_ms =
-        std::min(t.torq_ms,
-                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                     .count());
-    t.torq_certified = status == KktFactorizationStatus::Success;
-    t.torq_negative = t.torq_certified ? torq.num_dual() : torq.inertia().negative;
-    t.torq_residual =
-        status != KktFactorizationStatus::Singular ? test::relative_residual(m, x, b) : -1;
+    time_torq(pivoted, m, b, t.pivoted);
+    time_torq(riccati, m, b, t.riccati);
   }
   return t;
 }
@@ -140,11 +151,14 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
     const Timing t = time_matrix(m, settings.repetitions, settings.torq_only);
     const int knots = task.problem.num_knots;
     std::printf(
-        "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %7.1f %8.1f %7d %7d%s %9.1e %9.1e %6.1f\n",
+        "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %7.1f %8.1f %7d %7d%s %9.1e %9.1e %6.1f  "
+        "%9.2f %7d%s %9.1e\n",
         name.c_str(), dynamics_formulation_name(dynamics).data(), knots, i, m.layout.stage.size(),
-        t.mumps_ms, t.torq_factor_ms, t.torq_ms, t.mumps_ms / t.torq_ms, 1000 * t.torq_ms / knots,
-        t.mumps_negative, t.torq_negative, t.torq_certified ? " " : "*", t.mumps_residual,
-        t.torq_residual, t.mumps_factor_entries / 1e6);
+        t.mumps_ms, t.pivoted.factor_ms, t.pivoted.ms, t.mumps_ms / t.pivoted.ms,
+        1000 * t.pivoted.ms / knots, t.mumps_negative, t.pivoted.negative,
+        t.pivoted.certified ? " " : "*", t.mumps_residual, t.pivoted.residual,
+        t.mumps_factor_entries / 1e6, t.riccati.ms, t.riccati.negative,
+        t.riccati.certified ? " " : "*", t.riccati.residual);
     std::fflush(stdout);
   }
 }
@@ -196,11 +210,13 @@ int main(int argc, char** argv) {
       "includes its iterative refinement\n",
       settings.repetitions);
   std::printf(
-      "inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where a stage's "
-      "reduced Hessian is not positive definite)\n\n");
-  std::printf("%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s\n", "task",
-              "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio", "us/knot",
-              "neg M", "neg T", "res M", "res T", "fill M");
+      "inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where the matrix has "
+      "not a minimizer's inertia)\ntorq:     the pivoted elimination (the default); riccati: "
+      "the Riccati elimination, factorization + solve\n\n");
+  std::printf("%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s\n",
+              "task", "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio",
+              "us/knot", "neg M", "neg T", "res M", "res T", "fill M", "riccati", "neg R",
+              "res R");
   for (const std::string& name : settings.tasks)
     for (DynamicsFormulation dynamics :
          {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})

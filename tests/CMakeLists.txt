@@ -50,3 +50,10 @@ endif()
 if(TARGET torq_apps_tests)
   target_link_libraries(torq_apps_tests PRIVATE nlohmann_json::nlohmann_json)
 endif()
+
+# The front factorization is private to torq_kkt (src/solvers/kkt/front_ldlt.hpp); its test
+# reads the private header.
+if(TARGET torq_solvers_tests)
+  target_include_directories(torq_solvers_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(torq_solvers_tests PRIVATE torq_kkt)
+endif()

@@ -28,6 +28,9 @@ constexpr double kTimeTolerance = 1e-7;
 // A link whose collision shape comes this close to a contact point (metres) rests on the
 // ground with it in stance (ANYmal's shank rod ends at its foot, TALOS's ankle at its sole).
 constexpr double kTouchesContact = 1e-3;
+// A link that reaches the ground within this horizontal distance of a contact frame (metres)
+// in the nominal stance stands on the ground with that contact (an ankle beside its sole).
+constexpr double kBesideContact = 0.15;
 
 struct Placement {
   Vector3<double> position;
@@ -430,6 +433,39 @@ class TaskReader {
     return false;
   }
 
+  /// The contact beside which `link` reaches the ground (to within kTouchesContact of the
+  /// margin) in the nominal configuration, where the contacts stand, or -1: the contact
+  /// frame nearest to its lowest point, horizontally, if within kBesideContact. TALOS's
+  /// ankle-roll links have boxes that bound the ankle's meshes and reach 12 mm below the
+  /// sole: in stance the sole's placement decides where they are, and their rows could not
+  /// hold.
+  int contact_grounding(int link, const std::vector<ClearancePoint>& points, double margin) const {
+    if (contact_frames_.empty()) return -1;
+    const Placement frame = frame_placement_at(task_.nominal_configuration, link);
+    Vector3<double> lowest = frame.position;
+    double height = frame.position.z();
+    for (const ClearancePoint& point : points) {
+      const Vector3<double> world = frame.position + frame.rotation * point.position;
+      if (world.z() - point.radius < height) {
+        height = world.z() - point.radius;
+        lowest = world;
+      }
+    }
+    if (height >= margin + kTouchesContact) return -1;
+    int nearest = -1;
+    double nearest_distance = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < contact_frames_.size(); ++c) {
+      const Vector3<double> contact =
+          frame_placement_at(task_.nominal_configuration, contact_frames_[c]).position;
+      const double distance = (contact - lowest).head<2>().norm();
+      if (distance < nearest_distance) {
+        nearest_distance = distance;
+        nearest = static_cast<int>(c);
+      }
+    }
+    return nearest_distance <= kBesideContact ? nearest : -1;
+  }
+
   /// `clearance: none` or {links: all | [...], except: [...], margin: metres, at: ...}: the
   /// links kept at or above z = margin (clearance_constraint.hpp), but at the knots where a
   /// contact that they rest with is in stance (its placement decides where they are).
@@ -470,11 +506,12 @@ class TaskReader {
       link_clearance.margin = margin;
       if (const std::vector<VisualShape>* shapes = collision_shapes(link))
         link_clearance.points = clearance_points(*shapes);
+      const int grounded_with = contact_grounding(link, link_clearance.points, margin);
       for (int k : knots) {
         bool resting = false;
         for (std::size_t c = 0; c < task_.problem.contacts.size(); ++c)
-          resting =
-              resting || (task_.problem.contacts[c].stance_at(k) && rests_with_contact(link, c));
+          resting = resting || (task_.problem.contacts[c].stance_at(k) &&
+                                (rests_with_contact(link, c) || grounded_with == static_cast<int>(c)));
         if (!resting) link_clearance.knots.push_back(k);
       }
       if (!link_clearance.knots.empty())

@@ -244,7 +244,8 @@ TEST_F(BadInput, UnknownOptionsAndCommands) {
   expect_failure({"model", "eval", "iiwa14", "--random", "1", "--json"}, kUsageError,
                  {"unknown option '--json'"});
   expect_failure({"--verbose"}, kUsageError, {"unknown option '--verbose'"});
-  expect_failure({"simulate"}, kUsageError, {"unknown command 'simulate'"});
+  expect_failure({"simulation"}, kUsageError, {"unknown command 'simulation'"});
+  expect_failure({"simulate"}, kUsageError, {"missing the solution file", "torq simulate --help"});
   expect_failure({"model", "show"}, kUsageError, {"unknown subcommand 'show'"});
   expect_failure({}, kUsageError, {"missing command"});
   expect_failure({"model", "info"}, kUsageError, {"missing ROBOT"});

@@ -218,9 +218,9 @@ KktInertia dense_inertia(const MatrixXd& matrix) {
 
 /// Factorizes and solves one random system; expects the dense reference's inertia and a
 /// small residual. Returns the status.
-KktFactorizationStatus check(unsigned seed, const Options& options) {
+KktFactorizationStatus check(unsigned seed, const Options& options, KktElimination elimination) {
   const RandomSystem system = random_system(seed, options);
-  KnotKktSolver solver(system.layout, system.rows, system.columns);
+  KnotKktSolver solver(system.layout, system.rows, system.columns, elimination);
   const KktFactorizationStatus status = solver.factorize(system.values.data());
   const KktInertia expected = dense_inertia(system.dense);
   if (status == KktFactorizationStatus::Singular) {
@@ -256,63 +256,72 @@ KktFactorizationStatus check(unsigned seed, const Options& options) {
   return status;
 }
 
-TEST(KnotKktSolver, PositiveDefiniteStagesHaveAMinimizersInertia) {
+// Every check holds for both eliminations.
+class KnotKktElimination : public ::testing::TestWithParam<KktElimination> {};
+
+TEST_P(KnotKktElimination, PositiveDefiniteStagesHaveAMinimizersInertia) {
   for (unsigned seed = 0; seed < 40; ++seed)
-    EXPECT_EQ(check(seed, {}), KktFactorizationStatus::Success) << "seed " << seed;
+    EXPECT_EQ(check(seed, {}, GetParam()), KktFactorizationStatus::Success) << "seed " << seed;
 }
 
-TEST(KnotKktSolver, IndefiniteStagesReportTheExactInertia) {
+TEST_P(KnotKktElimination, IndefiniteStagesReportTheExactInertia) {
   int wrong = 0;
   Options options;
   options.indefinite = true;
   for (unsigned seed = 0; seed < 40; ++seed)
-    wrong += check(seed, options) == KktFactorizationStatus::WrongInertia;
+    wrong += check(seed, options, GetParam()) == KktFactorizationStatus::WrongInertia;
   EXPECT_GT(wrong, 20);
 }
 
-TEST(KnotKktSolver, WithoutPureStateRowsOrWideLinks) {
+TEST_P(KnotKktElimination, WithoutPureStateRowsOrWideLinks) {
   Options options;
   options.pure_state_rows = false;
   options.wide_last_link = false;
   for (unsigned seed = 0; seed < 20; ++seed)
-    EXPECT_EQ(check(seed, options), KktFactorizationStatus::Success) << "seed " << seed;
+    EXPECT_EQ(check(seed, options, GetParam()), KktFactorizationStatus::Success) << "seed " << seed;
 }
 
-TEST(KnotKktSolver, DependentRowsAreSingular) {
+TEST_P(KnotKktElimination, DependentRowsAreSingular) {
   Options options;
   options.dependent_rows = true;
   int singular = 0;
   for (unsigned seed = 0; seed < 20; ++seed)
-    singular += check(seed, options) == KktFactorizationStatus::Singular;
+    singular += check(seed, options, GetParam()) == KktFactorizationStatus::Singular;
   EXPECT_GT(singular, 5);
 }
 
-TEST(KnotKktSolver, DualRegularizationMakesDependentRowsSolvable) {
+TEST_P(KnotKktElimination, DualRegularizationMakesDependentRowsSolvable) {
   Options options;
   options.dependent_rows = true;
   options.regularization = 1e-6;
   for (unsigned seed = 0; seed < 20; ++seed)
-    EXPECT_NE(check(seed, options), KktFactorizationStatus::Singular) << "seed " << seed;
+    EXPECT_NE(check(seed, options, GetParam()), KktFactorizationStatus::Singular) << "seed " << seed;
 }
 
-TEST(KnotKktSolver, RowsRegularizedEachByItsOwnDelta) {
+TEST_P(KnotKktElimination, RowsRegularizedEachByItsOwnDelta) {
   // As in Ipopt's restoration phase, whose condensed n and p variables leave a different
   // negative diagonal on every multiplier.
   Options options;
   options.regularization = 1e-1;
   options.varied_regularization = true;
   options.hessian_scale = 1e7;
-  for (unsigned seed = 0; seed < 20; ++seed) check(seed, options);
+  for (unsigned seed = 0; seed < 20; ++seed) check(seed, options, GetParam());
   options.indefinite = true;
-  for (unsigned seed = 0; seed < 20; ++seed) check(seed, options);
+  for (unsigned seed = 0; seed < 20; ++seed) check(seed, options, GetParam());
 }
 
-TEST(KnotKktSolver, ManyStages) {
+TEST_P(KnotKktElimination, ManyStages) {
   Options options;
   options.stages = 40;
   for (unsigned seed = 0; seed < 5; ++seed)
-    EXPECT_EQ(check(seed, options), KktFactorizationStatus::Success) << "seed " << seed;
+    EXPECT_EQ(check(seed, options, GetParam()), KktFactorizationStatus::Success) << "seed " << seed;
 }
+
+INSTANTIATE_TEST_SUITE_P(BothEliminations, KnotKktElimination,
+                         ::testing::Values(KktElimination::Pivoted, KktElimination::Riccati),
+                         [](const ::testing::TestParamInfo<KktElimination>& info) {
+                           return info.param == KktElimination::Pivoted ? "Pivoted" : "Riccati";
+                         });
 
 TEST(KnotKktSolver, RejectsAPatternWithoutTheStructure) {
   KktLayout layout;

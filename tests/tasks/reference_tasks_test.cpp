@@ -93,7 +93,8 @@ const ReferenceCase kTalos{
     .contact_type = ContactType::Surface,
     .landing_shift = Vector3<double>(0.20, 0, 0),
     .initial_configuration_fixed = true,
-    .resting_links = {"left_sole_link", "right_sole_link", "leg_left_6_link", "leg_right_6_link"},
+    .resting_links = {"left_sole_link", "right_sole_link", "leg_left_6_link", "leg_right_6_link",
+                      "leg_left_5_link", "leg_right_5_link"},
     .knee = "leg_left_4_link"};
 
 void PrintTo(const ReferenceCase& reference, std::ostream* out) {

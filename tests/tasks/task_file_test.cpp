@@ -635,6 +635,9 @@ TEST(ShippedTasks, TalosJump) {
   // The soles and the ankles that end at them are held clear in flight only.
   ASSERT_NE(clearance_of(task, "leg_left_6_link"), nullptr);
   EXPECT_EQ(clearance_of(task, "leg_left_6_link")->knots, range(63, 99));
+  // The ankle-roll link's box reaches below the sole in the nominal stance: flight only.
+  ASSERT_NE(clearance_of(task, "leg_right_5_link"), nullptr);
+  EXPECT_EQ(clearance_of(task, "leg_right_5_link")->knots, range(63, 99));
   ASSERT_NE(clearance_of(task, "leg_left_4_link"), nullptr);
   EXPECT_EQ(clearance_of(task, "leg_left_4_link")->knots, range(0, 150));
 }

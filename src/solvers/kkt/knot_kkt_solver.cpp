@@ -131,19 +131,24 @@ struct KnotKktSolver::Impl {
   VectorXd residual, correction;
 
   Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
-       const std::vector<int>& columns_in);
+       const std::vector<int>& columns_in, KktElimination elimination);
   void analyse();
   KktFactorizationStatus factorize(const double* values_in);
+  bool pivoted = true;  // KktElimination::Pivoted
+  // KktElimination::Riccati
   KktFactorizationStatus factorize_stage(int k);
   void solve_once(double* rhs);
-  bool pivoted = true;
+  // KktElimination::Pivoted
   KktFactorizationStatus factorize_front(int k);
   void solve_pivoted(double* rhs);
 };
 
 KnotKktSolver::Impl::Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
-                          const std::vector<int>& columns_in)
-    : layout(layout_in), rows(rows_in), columns(columns_in) {
+                          const std::vector<int>& columns_in, KktElimination elimination)
+    : layout(layout_in),
+      rows(rows_in),
+      columns(columns_in),
+      pivoted(elimination == KktElimination::Pivoted) {
   dimension = static_cast<int>(layout.stage.size());
   if (static_cast<int>(layout.kind.size()) != dimension)
     throw std::invalid_argument("KKT layout: stage and kind differ in size");
@@ -1231,8 +1236,8 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
 }
 
 KnotKktSolver::KnotKktSolver(const KktLayout& layout, const std::vector<int>& rows,
-                             const std::vector<int>& columns)
-    : impl_(std::make_unique<Impl>(layout, rows, columns)) {}
+                             const std::vector<int>& columns, KktElimination elimination)
+    : impl_(std::make_unique<Impl>(layout, rows, columns, elimination)) {}
 
 KnotKktSolver::~KnotKktSolver() = default;
 

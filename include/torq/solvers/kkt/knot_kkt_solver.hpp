@@ -16,18 +16,29 @@
 // dynamics "link" row, whose block in stage k + 1's variables must have full column rank);
 // an inequality row depends on stage k only and has one slack.
 //
-// The factorization is a backward recursion in the spirit of the generalized Riccati
-// recursion (Vanroye et al., FATROP, IROS 2023), written as an exact block elimination:
-// - each inequality row and its slack are condensed into the stage Hessian (a 2 x 2 pivot);
-// - the stage's equality rows, with the rows deferred to it by the next stage, are split by
-//   a rank-revealing QR of their block in the stage's "controls" (variables no incoming link
-//   row touches): the rows of full rank in the controls are eliminated with them, the rest
-//   (pure-state constraints, such as contact placements, which depend on q alone) are kept;
-// - the remaining controls are eliminated with the reduced Hessian, which must be positive
-//   definite for the matrix to have a minimizer's inertia (the certificate);
-// - the incoming link rows are paired with the stage's state variables and eliminated,
-//   which substitutes the state by an affine function of the previous stage's variables:
-//   the cost-to-go and the kept pure-state constraints move to the previous stage.
+// The factorization is a backward elimination, stage by stage from the last, chosen by
+// `KktElimination`:
+// - Pivoted (the default): each stage's inequality rows and slacks are condensed into its
+//   Hessian (2 x 2 pivots); the incoming link rows (block E in this stage's state, of full
+//   column rank) are paired with the state by a QR of E, which makes the state an affine
+//   function of the previous stage's variables. The stage's "front" (its controls, its own
+//   equality rows, the variables the next front delayed, and the previous stage's primal
+//   variables) is factored by a partial LDL^T with threshold 1 x 1 and 2 x 2 pivoting
+//   (Duff and Reid; as MA57 and MUMPS do within a front) over all but the previous stage's
+//   variables; a pivot that fails the threshold is delayed to the previous front with the
+//   link rows the QR did not pair. The Schur complement on the previous stage's variables is
+//   its cost-to-go. No pivot is smaller than the threshold allows, so the recursion does not
+//   lose the inertia or the accuracy when the cost-to-go grows large.
+// - Riccati: the generalized Riccati recursion (Vanroye et al., FATROP, IROS 2023), as an
+//   exact block elimination: the stage's equality rows and the rows deferred to it are split
+//   by a rank-revealing QR of their block in the controls, the rows of full rank there are
+//   eliminated with a null-space basis, the rest (pure-state rows: contact placements depend
+//   on q alone) are kept; the remaining controls are eliminated with the reduced Hessian's
+//   Cholesky factor, which exists when the matrix has a minimizer's inertia (the
+//   certificate; otherwise its eigen-decomposition counts the inertia); the link rows then
+//   substitute the state. Faster (Cholesky and no pivot search), but on ill-conditioned
+//   iterates (TALOS: cost-to-go of 1e8-1e9 against reduced Hessians with eigenvalues near
+//   0.1) its updates cancel and the inertia and the residual go wrong.
 // Rows that remain at the first stage are dependent: the matrix is singular. Every step is a
 // congruence with an invertible pivot block, so the inertia is the sum of the pivots'.
 #include <Eigen/Core>
@@ -57,9 +68,12 @@ struct KktInertia {
 
 enum class KktFactorizationStatus {
   Success,       // the matrix has the inertia of a minimizer's KKT matrix
-  WrongInertia,  // nonsingular, but some reduced stage Hessian is not positive definite
+  WrongInertia,  // nonsingular, but not with a minimizer's inertia
   Singular,      // dependent rows, or a singular reduced Hessian
 };
+
+/// How the stages are eliminated (see above).
+enum class KktElimination { Pivoted, Riccati };
 
 class KnotKktSolver {
  public:
@@ -67,7 +81,8 @@ class KnotKktSolver {
   /// summed) of a matrix of dimension layout.stage.size(). Throws std::invalid_argument,
   /// naming the entry, if the pattern does not have the structure described above.
   KnotKktSolver(const KktLayout& layout, const std::vector<int>& rows,
-                const std::vector<int>& columns);
+                const std::vector<int>& columns,
+                KktElimination elimination = KktElimination::Pivoted);
   ~KnotKktSolver();
   KnotKktSolver(const KnotKktSolver&) = delete;
   KnotKktSolver& operator=(const KnotKktSolver&) = delete;
