@@ -1,5 +1,6 @@
 #include "front_ldlt.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -36,6 +37,37 @@ double column_max(const Eigen::Ref<Eigen::MatrixXd>& a, int c, int from, int ski
   for (int i = from; i < n; ++i)
     if (i != skip0 && i != skip1) largest = std::max(largest, std::abs(column[i]));
   return largest;
+}
+
+// The pivots update the fully summed columns as they are taken (the threshold test needs
+// them whole), but the trailing block, which no pivot is chosen from, only once at the end:
+// T -= L_T D L_T^T as one matrix product (BLAS-3) instead of one rank-1 or rank-2 update per
+// pivot; then the rows of the delayed positions over the trailing columns, left as they
+// were, are made the transpose of their columns again.
+void update_trailing(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, FrontFactorization& f) {
+  const int n = static_cast<int>(a.rows()), e = f.eliminated, t = n - fully_summed;
+  if (t > 0 && e > 0) {
+    const auto l = a.block(fully_summed, 0, t, e);
+    if (f.scaled.rows() < t || f.scaled.cols() < e)
+      f.scaled.resize(std::max<int>(t, f.scaled.rows()), std::max<int>(e, f.scaled.cols()));
+    auto c = f.scaled.topLeftCorner(t, e);  // L_T D: the columns before their scaling
+    for (int p = 0; p < e;) {
+      if (f.size[p] == 1) {
+        c.col(p) = l.col(p) / f.inverse_diagonal[p];
+        ++p;
+      } else {
+        Eigen::Matrix2d inverse;
+        inverse << f.inverse_diagonal[p], f.inverse_off[p], f.inverse_off[p],
+            f.inverse_diagonal[p + 1];
+        c.middleCols<2>(p).noalias() = l.middleCols<2>(p) * inverse.inverse();
+        p += 2;
+      }
+    }
+    a.bottomRightCorner(t, t).noalias() -= c * l.transpose();
+  }
+  if (t > 0 && fully_summed > e)
+    a.block(e, fully_summed, fully_summed - e, t) =
+        a.block(fully_summed, e, t, fully_summed - e).transpose();
 }
 
 }  // namespace
@@ -113,8 +145,9 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
       f.size[p] = 1;
       f.inverse_diagonal[p] = 1 / d;
       auto column = a.col(p).tail(m - 1);
-      // Trailing update with the unscaled column, then L = C / d.
-      a.bottomRightCorner(m - 1, m - 1).noalias() -= (column / d) * column.transpose();
+      // Update of the fully summed columns with the unscaled column, then L = C / d.
+      a.block(p + 1, p + 1, m - 1, fully_summed - p - 1).noalias() -=
+          (column / d) * column.head(fully_summed - p - 1).transpose();
       column /= d;
       ++p;
     } else {
@@ -123,8 +156,8 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
       swap_positions(a, p + 1, partner, p, f);
       const double x = a(p, p), y = a(p + 1, p), z = a(p + 1, p + 1);
       const double det = x * z - y * y;
-      f.smallest_pivot =
-          std::min(f.smallest_pivot, std::abs(det) / (std::abs(x) + std::abs(z) + std::abs(y)) / scale);
+      f.smallest_pivot = std::min(
+          f.smallest_pivot, std::abs(det) / (std::abs(x) + std::abs(z) + std::abs(y)) / scale);
       if (det < 0) {
         ++f.positive;
         ++f.negative;
@@ -141,12 +174,14 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
       dinv << z / det, -y / det, -y / det, x / det;
       auto l2 = f.work.topRows(m - 2);
       l2.noalias() = c2 * dinv;
-      a.bottomRightCorner(m - 2, m - 2).noalias() -= l2 * c2.transpose();
+      a.block(p + 2, p + 2, m - 2, fully_summed - p - 2).noalias() -=
+          l2 * c2.topRows(fully_summed - p - 2).transpose();
       c2 = l2;
       p += 2;
     }
   }
   f.eliminated = p;
+  update_trailing(a, fully_summed, f);
 }
 
 void front_forward(const Eigen::Ref<const Eigen::MatrixXd>& a, const FrontFactorization& f,

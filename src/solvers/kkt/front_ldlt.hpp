@@ -10,7 +10,8 @@
 // its own curvature (TALOS's iterates: couplings of 1e8 against reduced curvatures of 0.07);
 // the threshold test refuses exactly those pivots.
 //
-// Works in place on views of buffers sized once: a factorization allocates nothing.
+// Works in place on views of buffers sized once: a factorization allocates nothing once the
+// buffers have grown to the largest front.
 #include <Eigen/Core>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct FrontFactorization {
   int positive = 0, negative = 0;    // inertia of D
   double smallest_pivot = 0;         // |pivot| relative to the front's largest entry
   Eigen::Matrix<double, Eigen::Dynamic, 2> work;  // L's two columns of a 2 x 2 pivot
+  Eigen::MatrixXd scaled;  // L D over the trailing rows, for their one update at the end
 
   void reserve(int dimension);
 };

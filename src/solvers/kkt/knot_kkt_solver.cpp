@@ -111,6 +111,12 @@ struct KnotKktSolver::Impl {
     MatrixXd delayed_block;     // nd_in x nd_in: the delayed variables among themselves
     MatrixXd delayed_coupling;  // nd_in x n_max: with this stage's primal variables
     VectorXd delayed_rhs, delayed_solution, front_y, gs0;
+
+    // --- the inequality rows' condensation (both eliminations) ---------------------------
+    std::vector<int> inequality_columns;  // the stage's columns the rows touch
+    VectorXd condensed_root;              // sqrt(condensed)
+    MatrixXd inequality_compact;          // the rows on those columns, scaled by the roots
+    MatrixXd inequality_gram;             // their Gram matrix
   };
 
   KktLayout layout;
@@ -135,6 +141,7 @@ struct KnotKktSolver::Impl {
   void analyse();
   KktFactorizationStatus factorize(const double* values_in);
   bool pivoted = true;  // KktElimination::Pivoted
+  KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   // KktElimination::Riccati
   KktFactorizationStatus factorize_stage(int k);
   void solve_once(double* rhs);
@@ -517,31 +524,14 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   Stage& s = stages[k];
   const int n = s.n_ext, nS = s.num_state, nU = n - nS;
   const int own = static_cast<int>(s.active_own.size());
-  const int inequalities = static_cast<int>(s.inequality_rows.size());
   KktFactorizationStatus status = KktFactorizationStatus::Success;
 
   // 1. The stage Hessian with the cost-to-go of the later stages and the inequality rows
   //    condensed: each row with its slack is a 2 x 2 pivot [sigma c; c -delta].
   auto H = s.reduced_hessian.topLeftCorner(n, n);
   H = s.hessian.topLeftCorner(n, n) + s.cost_to_go.topLeftCorner(n, n);
-  for (int i = 0; i < inequalities; ++i) {
-    const double sigma = s.slack_diagonal[i], c = s.slack_coupling[i],
-                 delta = s.inequality_regularization[i];
-    const double det = -sigma * delta - c * c;
-    if (det == 0) {
-      diagnosis = "stage " + std::to_string(k) + ": inequality row with a singular slack pivot";
-      return KktFactorizationStatus::Singular;
-    }
-    if (det < 0) {
-      ++inertia.positive;
-      ++inertia.negative;
-    } else {
-      (sigma - delta > 0 ? inertia.positive : inertia.negative) += 2;
-    }
-    s.condensed[i] = sigma / (c * c + delta * sigma);
-    const auto row = s.inequality_jacobian.row(i);
-    H.topLeftCorner(s.n, s.n).noalias() += s.condensed[i] * row.transpose() * row;
-  }
+  if (condense_inequalities(k, H) == KktFactorizationStatus::Singular)
+    return KktFactorizationStatus::Singular;
   for (int r : s.condensed_own) {
     const auto row = s.own_jacobian.row(r).head(s.n);
     H.topLeftCorner(s.n, s.n).noalias() += (1.0 / s.own_regularization[r]) * row.transpose() * row;
@@ -959,18 +949,16 @@ void ensure_size(VectorXd& v, int n) {
 }
 }  // namespace
 
-KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
+// Each inequality row with its slack is a 2 x 2 pivot [sigma c; c -delta]; condensed, it
+// adds condensed_i J_i^T J_i to the stage Hessian H. The rows touch few of the stage's
+// columns (a clearance row q only, a friction row lambda only; TALOS's clearance gives 700
+// rows a knot), so the sum is one symmetric rank-k update on those columns (BLAS-3)
+// rather than a rank-1 update of all of H per row.
+KktFactorizationStatus KnotKktSolver::Impl::condense_inequalities(int k, Eigen::Ref<MatrixXd> H) {
   Stage& s = stages[k];
-  const int n = s.n_ext, nS = s.num_state, nU = n - nS;
-  const int own = static_cast<int>(s.own_rows.size());
   const int inequalities = static_cast<int>(s.inequality_rows.size());
-  const int nd = s.nd_in;
-  KktFactorizationStatus status = KktFactorizationStatus::Success;
-
-  // 1. The stage Hessian with the next front's contribution and the inequality rows
-  //    condensed (each row with its slack a 2 x 2 pivot [sigma c; c -delta]).
-  auto H = s.reduced_hessian.topLeftCorner(n, n);
-  H = s.hessian.topLeftCorner(n, n) + s.cost_to_go.topLeftCorner(n, n);
+  if (inequalities == 0) return KktFactorizationStatus::Success;
+  ensure_size(s.condensed_root, inequalities);
   for (int i = 0; i < inequalities; ++i) {
     const double sigma = s.slack_diagonal[i], c = s.slack_coupling[i],
                  delta = s.inequality_regularization[i];
@@ -986,9 +974,46 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
       (sigma - delta > 0 ? inertia.positive : inertia.negative) += 2;
     }
     s.condensed[i] = sigma / (c * c + delta * sigma);
-    const auto row = s.inequality_jacobian.row(i);
-    H.topLeftCorner(s.n, s.n).noalias() += s.condensed[i] * row.transpose() * row;
+    s.condensed_root[i] = std::sqrt(s.condensed[i]);
   }
+  const auto J = s.inequality_jacobian.topLeftCorner(inequalities, s.n);
+  s.inequality_columns.clear();
+  for (int j = 0; j < s.n; ++j)
+    if (!J.col(j).isZero(0)) s.inequality_columns.push_back(j);
+  const int m = static_cast<int>(s.inequality_columns.size());
+  ensure_size(s.inequality_compact, inequalities, m);
+  ensure_size(s.inequality_gram, m, m);
+  auto C = s.inequality_compact.topLeftCorner(inequalities, m);
+  for (int t = 0; t < m; ++t)
+    C.col(t) = J.col(s.inequality_columns[t]).cwiseProduct(s.condensed_root.head(inequalities));
+  auto G = s.inequality_gram.topLeftCorner(m, m);
+  G.setZero();
+  G.selfadjointView<Eigen::Lower>().rankUpdate(C.transpose());
+  for (int b = 0; b < m; ++b) {
+    const int cb = s.inequality_columns[b];
+    H(cb, cb) += G(b, b);
+    for (int a = b + 1; a < m; ++a) {
+      const int ca = s.inequality_columns[a];
+      H(ca, cb) += G(a, b);
+      H(cb, ca) += G(a, b);
+    }
+  }
+  return KktFactorizationStatus::Success;
+}
+
+KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
+  Stage& s = stages[k];
+  const int n = s.n_ext, nS = s.num_state, nU = n - nS;
+  const int own = static_cast<int>(s.own_rows.size());
+  const int nd = s.nd_in;
+  KktFactorizationStatus status = KktFactorizationStatus::Success;
+
+  // 1. The stage Hessian with the next front's contribution and the inequality rows
+  //    condensed (each row with its slack a 2 x 2 pivot [sigma c; c -delta]).
+  auto H = s.reduced_hessian.topLeftCorner(n, n);
+  H = s.hessian.topLeftCorner(n, n) + s.cost_to_go.topLeftCorner(n, n);
+  if (condense_inequalities(k, H) == KktFactorizationStatus::Singular)
+    return KktFactorizationStatus::Singular;
 
   // 2. The incoming link rows pair with the state: s = F w_prev + f, with E = Q [R; 0]. The
   //    rows beyond the state's count ((Q^T J)'s bottom rows, e.g. v = 0 at the last knot) are
@@ -1001,8 +1026,8 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
     auto QE = s.link_qr.topLeftCorner(mL, nS);
     QE = prev.link_next.leftCols(nS);
     if (nS > 0) {
-      detail::householder_qr(QE, s.link_tau.data(), s.link_permutation.data(),
-                             s.link_norms.data(), false, 0);
+      detail::householder_qr(QE, s.link_tau.data(), s.link_permutation.data(), s.link_norms.data(),
+                             false, 0);
       const double largest = QE.diagonal().cwiseAbs().maxCoeff();
       if (!(QE.diagonal().cwiseAbs().minCoeff() > kLinkTolerance * largest)) {
         diagnosis = "stage " + std::to_string(k) +
@@ -1083,7 +1108,8 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   prev.delayed_block.topLeftCorner(remaining, remaining) =
       A.block(eliminated, eliminated, remaining, remaining);
   prev.delayed_coupling.topLeftCorner(delayed, prev.n_max).setZero();
-  prev.delayed_coupling.topLeftCorner(remaining, np) = A.block(nf, eliminated, np, remaining).transpose();
+  prev.delayed_coupling.topLeftCorner(remaining, np) =
+      A.block(nf, eliminated, np, remaining).transpose();
   prev.delayed_coupling.block(remaining, 0, extra, np) = s.link_rest.block(nS, 0, extra, np);
   prev.nd_in = delayed;
   return status;
