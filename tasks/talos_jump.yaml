@@ -25,14 +25,12 @@ contacts:
     stance:
       - {from: 0.0, to: 0.5}
       - {from: 0.8, to: 1.2, shift: [0.20, 0.0, 0.0]}
-# The pelvis and the legs stay at or above the ground (a deviation from the paper, README):
-# the soles, and the ankles that rest on the ground with them, in flight only. The torso,
-# arms, head and grippers are left out: their 600 rows a knot make the solve take minutes
-# (README); `links: all` keeps them too, `clearance: none` is the paper's problem.
+# The pelvis, thighs and knees stay at or above the ground (a deviation from the paper,
+# README). Every link (`links: all`: the ankles in flight, the torso, arms, head and
+# grippers too) makes the solve take minutes (README); `clearance: none` is the paper's
+# problem.
 clearance:
-  links: [base_link, leg_left_1_link, leg_left_2_link, leg_left_3_link, leg_left_4_link,
-          leg_left_5_link, leg_left_6_link, leg_right_1_link, leg_right_2_link, leg_right_3_link,
-          leg_right_4_link, leg_right_5_link, leg_right_6_link]
+  links: [base_link, leg_left_3_link, leg_left_4_link, leg_right_3_link, leg_right_4_link]
   margin: 0.0
   at: all
 solver:
