@@ -215,8 +215,7 @@ int main(int argc, char** argv) {
       "the Riccati elimination, factorization + solve\n\n");
   std::printf("%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s\n",
               "task", "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio",
-              "us/knot", "neg M", "neg T", "res M", "res T", "fill M", "riccati", "neg R",
-              "res R");
+              "us/knot", "neg M", "neg T", "res M", "res T", "fill M", "riccati", "neg R", "res R");
   for (const std::string& name : settings.tasks)
     for (DynamicsFormulation dynamics :
          {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})

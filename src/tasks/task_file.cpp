@@ -510,8 +510,9 @@ class TaskReader {
       for (int k : knots) {
         bool resting = false;
         for (std::size_t c = 0; c < task_.problem.contacts.size(); ++c)
-          resting = resting || (task_.problem.contacts[c].stance_at(k) &&
-                                (rests_with_contact(link, c) || grounded_with == static_cast<int>(c)));
+          resting =
+              resting || (task_.problem.contacts[c].stance_at(k) &&
+                          (rests_with_contact(link, c) || grounded_with == static_cast<int>(c)));
         if (!resting) link_clearance.knots.push_back(k);
       }
       if (!link_clearance.knots.empty())

@@ -70,7 +70,8 @@ Inertia inertia_of(const MatrixXd& a) {
   Inertia inertia;
   if (a.rows() == 0) return inertia;
   Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(a, Eigen::EigenvaluesOnly);
-  for (int i = 0; i < a.rows(); ++i) (eigen.eigenvalues()[i] > 0 ? inertia.positive : inertia.negative)++;
+  for (int i = 0; i < a.rows(); ++i)
+    (eigen.eigenvalues()[i] > 0 ? inertia.positive : inertia.negative)++;
   return inertia;
 }
 

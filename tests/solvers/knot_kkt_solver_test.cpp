@@ -295,7 +295,8 @@ TEST_P(KnotKktElimination, DualRegularizationMakesDependentRowsSolvable) {
   options.dependent_rows = true;
   options.regularization = 1e-6;
   for (unsigned seed = 0; seed < 20; ++seed)
-    EXPECT_NE(check(seed, options, GetParam()), KktFactorizationStatus::Singular) << "seed " << seed;
+    EXPECT_NE(check(seed, options, GetParam()), KktFactorizationStatus::Singular)
+        << "seed " << seed;
 }
 
 TEST_P(KnotKktElimination, RowsRegularizedEachByItsOwnDelta) {

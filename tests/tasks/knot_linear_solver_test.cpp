@@ -40,37 +40,40 @@ class KnotLinearSolverOnRealIterates : public ::testing::TestWithParam<RealItera
 
 // The matrices of the first two iterations (before the multipliers make the Hessian
 // indefinite and the barrier terms spread over twenty orders of magnitude): MUMPS and torq
-// agree on the inertia, and torq's solution has a residual as small and equals MUMPS's.
+// agree on the inertia, and torq's solution (either elimination) has a residual as small
+// and equals MUMPS's.
 TEST_P(KnotLinearSolverOnRealIterates, AgreesWithMumps) {
   const RealIterateCase& c = GetParam();
   const std::vector<test::CapturedKktMatrix> matrices =
       test::capture_kkt_matrices(coarse_task(c.task, c.rate), c.dynamics, 1);
   ASSERT_GE(matrices.size(), 2u);
-  for (std::size_t i = 0; i < 2; ++i) {
-    const test::CapturedKktMatrix& m = matrices[i];
-    const int n = static_cast<int>(m.layout.stage.size());
-    test::MumpsFactorization mumps(n, m.rows, m.columns);
-    ASSERT_TRUE(mumps.factorize(m.values.data()));
-    KnotKktSolver torq(m.layout, m.rows, m.columns);
-    const KktFactorizationStatus status = torq.factorize(m.values.data());
-    ASSERT_NE(status, KktFactorizationStatus::Singular) << torq.diagnosis();
-    const int torq_negative =
-        status == KktFactorizationStatus::Success ? torq.num_dual() : torq.inertia().negative;
-    EXPECT_EQ(torq_negative, mumps.negative_eigenvalues()) << "matrix " << i;
-    Eigen::VectorXd b(n);
-    for (int j = 0; j < n; ++j) b[j] = std::sin(1.0 + j);
-    Eigen::VectorXd x_torq = b, x_mumps = b;
-    torq.solve(x_torq.data());
-    mumps.solve(x_mumps.data());
-    // These matrices are ill-conditioned (barrier terms): MUMPS's own residual, without
-    // refinement, is 1e-9 to 1e-6 on them. torq's must be as small, or below 1e-7.
-    EXPECT_LE(test::relative_residual(m, x_torq, b),
-              std::max(1e-7, test::relative_residual(m, x_mumps, b)))
-        << "matrix " << i;
-    EXPECT_LE((x_torq - x_mumps).cwiseAbs().maxCoeff(),
-              1e-5 * std::max(1.0, x_mumps.cwiseAbs().maxCoeff()))
-        << "matrix " << i;
-  }
+  for (std::size_t i = 0; i < 2; ++i)
+    for (KktElimination elimination : {KktElimination::Riccati, KktElimination::Pivoted}) {
+      SCOPED_TRACE(elimination == KktElimination::Riccati ? "Riccati" : "pivoted");
+      const test::CapturedKktMatrix& m = matrices[i];
+      const int n = static_cast<int>(m.layout.stage.size());
+      test::MumpsFactorization mumps(n, m.rows, m.columns);
+      ASSERT_TRUE(mumps.factorize(m.values.data()));
+      KnotKktSolver torq(m.layout, m.rows, m.columns, elimination);
+      const KktFactorizationStatus status = torq.factorize(m.values.data());
+      ASSERT_NE(status, KktFactorizationStatus::Singular) << torq.diagnosis();
+      const int torq_negative =
+          status == KktFactorizationStatus::Success ? torq.num_dual() : torq.inertia().negative;
+      EXPECT_EQ(torq_negative, mumps.negative_eigenvalues()) << "matrix " << i;
+      Eigen::VectorXd b(n);
+      for (int j = 0; j < n; ++j) b[j] = std::sin(1.0 + j);
+      Eigen::VectorXd x_torq = b, x_mumps = b;
+      torq.solve(x_torq.data());
+      mumps.solve(x_mumps.data());
+      // These matrices are ill-conditioned (barrier terms): MUMPS's own residual, without
+      // refinement, is 1e-9 to 1e-6 on them. torq's must be as small, or below 1e-7.
+      EXPECT_LE(test::relative_residual(m, x_torq, b),
+                std::max(1e-7, test::relative_residual(m, x_mumps, b)))
+          << "matrix " << i;
+      EXPECT_LE((x_torq - x_mumps).cwiseAbs().maxCoeff(),
+                1e-5 * std::max(1.0, x_mumps.cwiseAbs().maxCoeff()))
+          << "matrix " << i;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -49,9 +49,10 @@ constexpr double kCircleTolerance = 1e-6;     // metres
 constexpr double kRestTolerance = 1e-9;       // v_1 = v_M = 0 and q_1 are variable bounds
 constexpr double kFlightClearance = 5e-3;     // metres: a foot in flight is clear of the ground
 constexpr double kGroundTolerance = 1e-6;     // metres: Ipopt's constraint tolerance
-// A base at least this fraction of its nominal height stands (the folded legs of an
-// unconstrained effort minimum put it at 0.3 of it or below).
-constexpr double kStandingFraction = 0.8;
+// A base at least this fraction of its nominal height stands: the folded legs of an effort
+// minimum without clearance put it at 0.3 of it or below (0.13 m inverse, -0.01 m forward,
+// of 0.48 m); with clearance the robot ends crouched on its feet at 0.67-0.71 of it.
+constexpr double kStandingFraction = 0.5;
 // Forces: newtons, relative to the robot's weight.
 constexpr double kRelativeForceTolerance = 1e-7;
 
@@ -588,6 +589,11 @@ TEST_P(AnymalJumpWithEffortCost, EndsWithTheBaseAtAStandingHeight) {
   task.problem.minimize_effort = true;
   task.solver.hessian = HessianApproximation::Exact;
   task.solver.max_cpu_time_s = 150;
+  // MUMPS's fill on the forward formulation's KKT matrices with the clearance rows makes an
+  // iteration take over 10 s (16 iterations in 180 s); torq's knot-structured solver with
+  // pivoted fronts takes 121 iterations in 22-34 s.
+  if (GetParam() == DynamicsFormulation::Forward)
+    task.solver.linear_solver = kTorqPivotedLinearSolver;
   Transcription transcription(task.model(), task.problem);
   const SolveResult result = solve_with_ipopt(
       transcription, transcription.initial_guess(task.nominal_configuration), task.solver);

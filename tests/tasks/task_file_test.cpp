@@ -15,9 +15,9 @@
 
 #include "torq/algorithms/kinematics.hpp"
 #include "torq/common/error.hpp"
+#include "torq/common/text_file.hpp"
 #include "torq/model/data.hpp"
 #include "torq/spatial/mrp.hpp"
-#include "torq/common/text_file.hpp"
 #include "torq/tasks/task.hpp"
 #include "transcription/test_problems.hpp"
 
@@ -646,8 +646,7 @@ TEST(ShippedTasks, TalosJumpWithEveryLinkClear) {
   const std::size_t from = text.find("\nclearance:"), to = text.find("\nsolver:");
   ASSERT_NE(from, std::string::npos);
   ASSERT_NE(to, std::string::npos);
-  const Task task = parse_task(text.substr(0, from) + "\nclearance: {links: all}" +
-                                   text.substr(to),
+  const Task task = parse_task(text.substr(0, from) + "\nclearance: {links: all}" + text.substr(to),
                                path, std::string(TORQ_SOURCE_DIR) + "/tasks");
   // The ankles that end at the soles are held clear in flight only, and so is the
   // ankle-roll link, whose box reaches below the sole beside it in the nominal stance.

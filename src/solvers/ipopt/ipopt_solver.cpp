@@ -87,7 +87,7 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
   setter.set("mu_strategy",
              std::string(options.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive"));
   if (options.mu_oracle) setter.set("mu_oracle", std::string(mu_oracle_name(*options.mu_oracle)));
-  if (options.linear_solver == kTorqLinearSolver) {
+  if (is_torq_linear_solver(options.linear_solver)) {
     // torq's solver takes MA27's place (knot_linear_solver.hpp); MA27's companion scaling
     // routine (MC19) is not there, and a knot-wise elimination needs none.
     setter.set("linear_solver", std::string("ma27"));
@@ -217,8 +217,12 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
       new detail::TranscriptionNlp(transcription, initial_guess, result, options.on_iteration);
   const auto start = std::chrono::steady_clock::now();
   std::optional<detail::KnotLinearSolverScope> knot_solver;
-  if (options.linear_solver == kTorqLinearSolver)
-    knot_solver.emplace(transcription, options.on_kkt_factorization);
+  if (is_torq_linear_solver(options.linear_solver))
+    knot_solver.emplace(transcription,
+                        options.linear_solver == kTorqPivotedLinearSolver
+                            ? KktElimination::Pivoted
+                            : KktElimination::Riccati,
+                        options.on_kkt_factorization);
   const ApplicationReturnStatus status = application->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   result.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

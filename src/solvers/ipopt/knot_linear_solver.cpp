@@ -45,6 +45,7 @@ struct KnotLinearSolverScope::Context {
   const KktLayout* layout = nullptr;  // the one of the analysed system
   std::vector<int> rows, columns;     // its pattern, 0-based
   std::function<void(const KktMatrixView&)> on_factorization;
+  KktElimination elimination = KktElimination::Riccati;
   std::unique_ptr<KnotKktSolver> solver;
   std::string error;
   int factorizations = 0;
@@ -99,7 +100,7 @@ void analyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint
   }
   context->layout = layout;
   try {
-    context->solver = std::make_unique<KnotKktSolver>(*layout, rows, columns);
+    context->solver = std::make_unique<KnotKktSolver>(*layout, rows, columns, context->elimination);
   } catch (const std::exception& error) {
     context->error = std::string("torq linear solver: ") + error.what();
     info[kFlag] = -1;
@@ -151,9 +152,11 @@ void solve(ipfint*, double*, ipfint*, ipfint*, ipfint*, double*, ipfint*, double
 }  // namespace
 
 KnotLinearSolverScope::KnotLinearSolverScope(
-    const Transcription& transcription, std::function<void(const KktMatrixView&)> on_factorization)
+    const Transcription& transcription, KktElimination elimination,
+    std::function<void(const KktMatrixView&)> on_factorization)
     : context_(std::make_unique<Context>()) {
   context_->on_factorization = std::move(on_factorization);
+  context_->elimination = elimination;
   context_->main_layout = ipopt_kkt_layout(transcription, false);
   context_->restoration_layout = ipopt_kkt_layout(transcription, true);
   current = context_.get();

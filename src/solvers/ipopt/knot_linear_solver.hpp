@@ -27,8 +27,8 @@ KktLayout ipopt_kkt_layout(const Transcription& transcription, bool restoration)
 class KnotLinearSolverScope {
  public:
   /// Makes torq's solver Ipopt's MA27 for this thread until the scope ends.
-  explicit KnotLinearSolverScope(const Transcription& transcription,
-                                 std::function<void(const KktMatrixView&)> on_factorization = {});
+  KnotLinearSolverScope(const Transcription& transcription, KktElimination elimination,
+                        std::function<void(const KktMatrixView&)> on_factorization = {});
   ~KnotLinearSolverScope();
   KnotLinearSolverScope(const KnotLinearSolverScope&) = delete;
   KnotLinearSolverScope& operator=(const KnotLinearSolverScope&) = delete;

@@ -100,6 +100,7 @@ const std::vector<std::string>& available_linear_solvers() {
     for (const char* name : {"ma27", "ma57", "ma77", "ma86", "ma97"})
       if (hsl_solver_loads(name) && linear_solver_works(name)) names.push_back(name);
     names.push_back(kTorqLinearSolver);  // built with torq: always there
+    names.push_back(kTorqPivotedLinearSolver);
     return names;
   }();
   return available;

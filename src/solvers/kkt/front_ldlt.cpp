@@ -18,6 +18,7 @@ void FrontFactorization::reserve(int dimension) {
 namespace {
 
 constexpr double kNegligible = 1e-13;
+constexpr double kCancellation = 1e-12;
 
 // Swaps positions i and j of the symmetric matrix: rows over every column (the eliminated
 // columns carry L's rows along) and columns over the trailing rows.
@@ -102,11 +103,13 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
           best = std::abs(a(i, c));
           r = i;
         }
-      if (r < 0) continue;
+      if (r < 0 || !(best > negligible)) continue;
       const double acc = a(c, c), arr = a(r, r), acr = a(r, c);
       const double det = acc * arr - acr * acr;
-      if (!(std::abs(det) > negligible * std::max({std::abs(acc), std::abs(arr), std::abs(acr)})))
-        continue;
+      // A determinant lost to cancellation (relative to its two products) is no pivot; its
+      // size against the front's largest entry is not the test: a pure-state row couples to
+      // the controls by h^2 M^-1 while a bound's barrier term puts 1e8 on the diagonal.
+      if (!(std::abs(det) > kCancellation * (std::abs(acc * arr) + acr * acr))) continue;
       const double gc = column_max(a, c, p, c, r), gr = column_max(a, r, p, c, r);
       const double bound = std::abs(det) / threshold;
       if (std::abs(arr) * gc + std::abs(acr) * gr <= bound &&

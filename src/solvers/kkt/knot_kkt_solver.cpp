@@ -142,6 +142,7 @@ struct KnotKktSolver::Impl {
   KktFactorizationStatus factorize(const double* values_in);
   bool pivoted = true;  // KktElimination::Pivoted
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
+  KktFactorizationStatus pair_links_with_state(int k);
   // KktElimination::Riccati
   KktFactorizationStatus factorize_stage(int k);
   void solve_once(double* rhs);
@@ -676,26 +677,10 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   Stage& prev = stages[k - 1];
   const int mL = static_cast<int>(prev.link_rows.size());
   const int np = prev.n_ext;
-  auto QE = s.link_qr.topLeftCorner(mL, nS);
-  QE = prev.link_next.leftCols(nS);
-  if (nS > 0) {
-    detail::householder_qr(QE, s.link_tau.data(), s.link_permutation.data(), s.link_norms.data(),
-                           false, 0);
-    const double largest = QE.diagonal().cwiseAbs().maxCoeff();
-    if (!(QE.diagonal().cwiseAbs().minCoeff() > kLinkTolerance * largest)) {
-      diagnosis = "stage " + std::to_string(k) +
-                  ": the link rows from the previous stage do not determine its state";
-      return KktFactorizationStatus::Singular;
-    }
-  }
-  auto QtJ = s.link_rest.topLeftCorner(mL, np);
-  QtJ = prev.link_jacobian.leftCols(np);
-  detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ, reflector_work.data());
-  auto F = s.state_from_previous.topLeftCorner(nS, np);
-  F = -QtJ.topRows(nS);
-  QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(F);
-  inertia.positive += nS;
-  inertia.negative += nS;
+  if (pair_links_with_state(k) == KktFactorizationStatus::Singular)
+    return KktFactorizationStatus::Singular;
+  const auto QtJ = s.link_rest.topLeftCorner(mL, np);
+  const auto F = s.state_from_previous.topLeftCorner(nS, np);
 
   // 10. Rows deferred to the previous stage: the pure-state rows through s = F w + f, and the
   //     link rows beyond the state's count (e.g. v = 0 at the last knot).
@@ -1001,6 +986,37 @@ KktFactorizationStatus KnotKktSolver::Impl::condense_inequalities(int k, Eigen::
   return KktFactorizationStatus::Success;
 }
 
+// The incoming link rows pair with stage k's state S: with their block E = Q [R; 0] in S
+// (Householder QR) and J in the previous stage's variables w, S = F w + f with
+// F = -R^-1 (Q^T J)_top; the pairs are nS positive and nS negative pivots. Q^T J stays in
+// link_rest: its bottom rows (more link rows than state) go on to the previous stage.
+KktFactorizationStatus KnotKktSolver::Impl::pair_links_with_state(int k) {
+  Stage& s = stages[k];
+  const Stage& prev = stages[k - 1];
+  const int nS = s.num_state, mL = static_cast<int>(prev.link_rows.size()), np = prev.n_ext;
+  auto QE = s.link_qr.topLeftCorner(mL, nS);
+  QE = prev.link_next.leftCols(nS);
+  if (nS > 0) {
+    detail::householder_qr(QE, s.link_tau.data(), s.link_permutation.data(), s.link_norms.data(),
+                           false, 0);
+    const double largest = QE.diagonal().cwiseAbs().maxCoeff();
+    if (!(QE.diagonal().cwiseAbs().minCoeff() > kLinkTolerance * largest)) {
+      diagnosis = "stage " + std::to_string(k) +
+                  ": the link rows from the previous stage do not determine its state";
+      return KktFactorizationStatus::Singular;
+    }
+  }
+  auto QtJ = s.link_rest.topLeftCorner(mL, np);
+  QtJ = prev.link_jacobian.leftCols(np);
+  detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ, reflector_work.data());
+  auto F = s.state_from_previous.topLeftCorner(nS, np);
+  F = -QtJ.topRows(nS);
+  QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(F);
+  inertia.positive += nS;
+  inertia.negative += nS;
+  return KktFactorizationStatus::Success;
+}
+
 KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   Stage& s = stages[k];
   const int n = s.n_ext, nS = s.num_state, nU = n - nS;
@@ -1023,26 +1039,8 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
     Stage& prev = stages[k - 1];
     mL = static_cast<int>(prev.link_rows.size());
     np = prev.n_ext;
-    auto QE = s.link_qr.topLeftCorner(mL, nS);
-    QE = prev.link_next.leftCols(nS);
-    if (nS > 0) {
-      detail::householder_qr(QE, s.link_tau.data(), s.link_permutation.data(), s.link_norms.data(),
-                             false, 0);
-      const double largest = QE.diagonal().cwiseAbs().maxCoeff();
-      if (!(QE.diagonal().cwiseAbs().minCoeff() > kLinkTolerance * largest)) {
-        diagnosis = "stage " + std::to_string(k) +
-                    ": the link rows from the previous stage do not determine its state";
-        return KktFactorizationStatus::Singular;
-      }
-    }
-    auto QtJ = s.link_rest.topLeftCorner(mL, np);
-    QtJ = prev.link_jacobian.leftCols(np);
-    detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ, reflector_work.data());
-    auto F = s.state_from_previous.topLeftCorner(nS, np);
-    F = -QtJ.topRows(nS);
-    QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(F);
-    inertia.positive += nS;
-    inertia.negative += nS;
+    if (pair_links_with_state(k) == KktFactorizationStatus::Singular)
+      return KktFactorizationStatus::Singular;
   }
 
   // 3. The front: [controls, own rows, delayed] fully summed, then the previous stage's

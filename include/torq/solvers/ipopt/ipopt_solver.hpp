@@ -56,9 +56,16 @@ struct IpoptOptions {
   std::map<std::string, double> numeric_options;
 };
 
-/// The linear solver name that selects torq's knot-structured KKT solver
-/// (solvers/kkt/knot_kkt_solver.hpp), which the adapter offers to Ipopt in MA27's place.
+/// The linear solver names that select torq's knot-structured KKT solver
+/// (solvers/kkt/knot_kkt_solver.hpp), which the adapter offers to Ipopt in MA27's place: with
+/// the Riccati elimination, or with the threshold-pivoted fronts (KktElimination).
 inline constexpr const char* kTorqLinearSolver = "torq";
+inline constexpr const char* kTorqPivotedLinearSolver = "torq-pivoted";
+
+/// Whether `name` selects torq's KKT solver.
+inline bool is_torq_linear_solver(const std::string& name) {
+  return name == kTorqLinearSolver || name == kTorqPivotedLinearSolver;
+}
 
 /// The linear solvers this Ipopt build can use, torq's among them, found once per process by trying
 /// each on a one-variable problem (HSL and Pardiso solvers are loaded at run time, if at all).

@@ -18,7 +18,7 @@
 //
 // The factorization is a backward elimination, stage by stage from the last, chosen by
 // `KktElimination`:
-// - Pivoted (the default): each stage's inequality rows and slacks are condensed into its
+// - Pivoted: each stage's inequality rows and slacks are condensed into its
 //   Hessian (2 x 2 pivots); the incoming link rows (block E in this stage's state, of full
 //   column rank) are paired with the state by a QR of E, which makes the state an affine
 //   function of the previous stage's variables. The stage's "front" (its controls, its own
@@ -29,7 +29,7 @@
 //   link rows the QR did not pair. The Schur complement on the previous stage's variables is
 //   its cost-to-go. No pivot is smaller than the threshold allows, so the recursion does not
 //   lose the inertia or the accuracy when the cost-to-go grows large.
-// - Riccati: the generalized Riccati recursion (Vanroye et al., FATROP, IROS 2023), as an
+// - Riccati (the default): the generalized Riccati recursion (Vanroye et al., FATROP, IROS 2023), as an
 //   exact block elimination: the stage's equality rows and the rows deferred to it are split
 //   by a rank-revealing QR of their block in the controls, the rows of full rank there are
 //   eliminated with a null-space basis, the rest (pure-state rows: contact placements depend
@@ -38,7 +38,11 @@
 //   certificate; otherwise its eigen-decomposition counts the inertia); the link rows then
 //   substitute the state. Faster (Cholesky and no pivot search), but on ill-conditioned
 //   iterates (TALOS: cost-to-go of 1e8-1e9 against reduced Hessians with eigenvalues near
-//   0.1) its updates cancel and the inertia and the residual go wrong.
+//   0.1) its updates cancel and the inertia and the residual go wrong. The pivoted
+//   elimination's weakness is the converse: a pure-state row (a contact placement, q only)
+//   has no pivot among a front's controls, since the state is substituted, not pivoted on;
+//   at the paper's resolutions such rows are delayed from front to front and the fronts grow
+//   to a thousand variables.
 // Rows that remain at the first stage are dependent: the matrix is singular. Every step is a
 // congruence with an invertible pivot block, so the inertia is the sum of the pivots'.
 #include <Eigen/Core>
@@ -82,7 +86,7 @@ class KnotKktSolver {
   /// naming the entry, if the pattern does not have the structure described above.
   KnotKktSolver(const KktLayout& layout, const std::vector<int>& rows,
                 const std::vector<int>& columns,
-                KktElimination elimination = KktElimination::Pivoted);
+                KktElimination elimination = KktElimination::Riccati);
   ~KnotKktSolver();
   KnotKktSolver(const KnotKktSolver&) = delete;
   KnotKktSolver& operator=(const KnotKktSolver&) = delete;
