@@ -2,7 +2,7 @@
 // Ipopt factorizes on real iterates of the reference tasks (at the paper's resolutions, both
 // formulations), and of the ANYmal jump at 51 to 801 knots (the cost per knot must stay
 // flat). Each matrix is factorized and solved by MUMPS and by torq's two eliminations
-// (pivoted, the default, and Riccati), interleaved, repeated; the minimum time of each is
+// (Riccati, the default, and pivoted), interleaved, repeated; the minimum time of each is
 // printed with the inertia each reports and their relative residuals.
 //
 //   torq_kkt_bench [--repetitions N] [--task NAME]... [--iterations N] [--rate HZ]
@@ -154,11 +154,11 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
         "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %7.1f %8.1f %7d %7d%s %9.1e %9.1e %6.1f  "
         "%9.2f %7d%s %9.1e\n",
         name.c_str(), dynamics_formulation_name(dynamics).data(), knots, i, m.layout.stage.size(),
-        t.mumps_ms, t.pivoted.factor_ms, t.pivoted.ms, t.mumps_ms / t.pivoted.ms,
-        1000 * t.pivoted.ms / knots, t.mumps_negative, t.pivoted.negative,
-        t.pivoted.certified ? " " : "*", t.mumps_residual, t.pivoted.residual,
-        t.mumps_factor_entries / 1e6, t.riccati.ms, t.riccati.negative,
-        t.riccati.certified ? " " : "*", t.riccati.residual);
+        t.mumps_ms, t.riccati.factor_ms, t.riccati.ms, t.mumps_ms / t.riccati.ms,
+        1000 * t.riccati.ms / knots, t.mumps_negative, t.riccati.negative,
+        t.riccati.certified ? " " : "*", t.mumps_residual, t.riccati.residual,
+        t.mumps_factor_entries / 1e6, t.pivoted.ms, t.pivoted.negative,
+        t.pivoted.certified ? " " : "*", t.pivoted.residual);
     std::fflush(stdout);
   }
 }
@@ -211,11 +211,11 @@ int main(int argc, char** argv) {
       settings.repetitions);
   std::printf(
       "inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where the matrix has "
-      "not a minimizer's inertia)\ntorq:     the pivoted elimination (the default); riccati: "
-      "the Riccati elimination, factorization + solve\n\n");
+      "not a minimizer's inertia)\ntorq:     the Riccati elimination (the default); pivoted: "
+      "the pivoted elimination, factorization + solve; res -1: singular\n\n");
   std::printf("%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s\n",
               "task", "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio",
-              "us/knot", "neg M", "neg T", "res M", "res T", "fill M", "riccati", "neg R", "res R");
+              "us/knot", "neg M", "neg T", "res M", "res T", "fill M", "pivoted", "neg P", "res P");
   for (const std::string& name : settings.tasks)
     for (DynamicsFormulation dynamics :
          {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})
