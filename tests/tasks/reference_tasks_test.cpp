@@ -608,6 +608,35 @@ TEST_P(AnymalJumpWithEffortCost, EndsWithTheBaseAtAStandingHeight) {
   EXPECT_TRUE(links_above_ground(kAnymal, task, solution));
 }
 
+/// The plan `make demo` makes (the shipped ANYmal jump at its own 100 Hz, both
+/// formulations): without clearance its right front knee went 6.3 cm below the ground; now
+/// every link stays above it, by forward kinematics of the collision shapes.
+class DemoPlan : public ::testing::TestWithParam<DynamicsFormulation> {};
+
+TEST_P(DemoPlan, KeepsEveryLinkAboveTheGround) {
+  Task task = load_task(std::string(TORQ_SOURCE_DIR) + "/tasks/anymal_jump.yaml");
+  task.problem.dynamics = GetParam();
+  task.solver.max_cpu_time_s = 240;
+  Transcription transcription(task.model(), task.problem);
+  const SolveResult result = solve_with_ipopt(
+      transcription, transcription.initial_guess(task.nominal_configuration), task.solver);
+  std::cout << "[ solve    ] anymal_jump at 100 Hz, " << dynamics_formulation_name(GetParam())
+            << ": " << solve_status_name(result.status) << ", " << result.iterations
+            << " iterations, " << result.solve_time_s << " s\n";
+  ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
+  const ::testing::AssertionResult above =
+      links_above_ground(kAnymal, task, transcription.variables().unpack(result.x));
+  EXPECT_TRUE(above);
+  if (above) std::cout << "[ ground   ] " << above.message() << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(BothFormulations, DemoPlan,
+                         ::testing::Values(DynamicsFormulation::Forward,
+                                           DynamicsFormulation::Inverse),
+                         [](const auto& info) {
+                           return std::string(dynamics_formulation_name(info.param));
+                         });
+
 INSTANTIATE_TEST_SUITE_P(BothFormulations, AnymalJumpWithEffortCost,
                          ::testing::Values(DynamicsFormulation::Forward,
                                            DynamicsFormulation::Inverse),
