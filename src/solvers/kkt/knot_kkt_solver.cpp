@@ -143,6 +143,8 @@ struct KnotKktSolver::Impl {
   bool pivoted = true;  // KktElimination::Pivoted
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   KktFactorizationStatus pair_links_with_state(int k);
+  static void recover_inequalities(const Stage& s, const Eigen::Ref<const VectorXd>& w,
+                                   double* rhs);
   // KktElimination::Riccati
   KktFactorizationStatus factorize_stage(int k);
   void solve_once(double* rhs);
@@ -901,20 +903,7 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     for (int r : s.condensed_own)
       rhs[s.own_rows[r]] = (s.own_jacobian.row(r).head(s.n).dot(w.head(s.n)) - s.condensed_rhs[r]) /
                            s.own_regularization[r];
-    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
-      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i],
-                   delta = s.inequality_regularization[i];
-      const double jw = s.inequality_jacobian.row(i).dot(w.head(s.n));
-      const double yd = s.condensed[i] * (jw - s.inequality_rhs[i]) +
-                        c * s.slack_rhs[i] / (c * c + delta * sigma);
-      rhs[s.inequality_rows[i]] = yd;
-      // The slack from whichever of its two rows is better conditioned: the slack row
-      // (sigma ds + c dy = r_s) when sigma dominates, since dividing the inequality row's
-      // cancellation by c would leave an error that sigma multiplies (barrier terms of 1e10).
-      rhs[s.slacks[i]] = std::abs(sigma) >= std::abs(c)
-                             ? (s.slack_rhs[i] - c * yd) / sigma
-                             : (s.inequality_rhs[i] + delta * yd - jw) / c;
-    }
+    recover_inequalities(s, w, rhs);
   }
 }
 
@@ -1245,17 +1234,26 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
       for (int i = 0; i < mL; ++i) rhs[prev.link_rows[i]] = top[i];
     }
     for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = wk[j];
-    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
-      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i],
-                   delta = s.inequality_regularization[i];
-      const double jw = s.inequality_jacobian.row(i).dot(wk.head(s.n));
-      const double yd = s.condensed[i] * (jw - s.inequality_rhs[i]) +
-                        c * s.slack_rhs[i] / (c * c + delta * sigma);
-      rhs[s.inequality_rows[i]] = yd;
-      rhs[s.slacks[i]] = std::abs(sigma) >= std::abs(c)
-                             ? (s.slack_rhs[i] - c * yd) / sigma
-                             : (s.inequality_rhs[i] + delta * yd - jw) / c;
-    }
+    recover_inequalities(s, wk, rhs);
+  }
+}
+
+// With a stage's primal solution w, its inequality rows' multipliers and slacks (condensed
+// by condense_inequalities) into rhs.
+void KnotKktSolver::Impl::recover_inequalities(const Stage& s, const Eigen::Ref<const VectorXd>& w,
+                                               double* rhs) {
+  for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+    const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i],
+                 delta = s.inequality_regularization[i];
+    const double jw = s.inequality_jacobian.row(i).dot(w.head(s.n));
+    const double yd =
+        s.condensed[i] * (jw - s.inequality_rhs[i]) + c * s.slack_rhs[i] / (c * c + delta * sigma);
+    rhs[s.inequality_rows[i]] = yd;
+    // The slack from whichever of its two rows is better conditioned: the slack row
+    // (sigma ds + c dy = r_s) when sigma dominates, since dividing the inequality row's
+    // cancellation by c would leave an error that sigma multiplies (barrier terms of 1e10).
+    rhs[s.slacks[i]] = std::abs(sigma) >= std::abs(c) ? (s.slack_rhs[i] - c * yd) / sigma
+                                                      : (s.inequality_rhs[i] + delta * yd - jw) / c;
   }
 }
 
