@@ -9,6 +9,7 @@
 //                  [--all-matrices] [--torq-only] [--dump DIR] [--no-sweep]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -48,6 +49,8 @@ struct Settings {
 
 using Matrix = test::CapturedKktMatrix;
 
+constexpr int kPivotedKnots = 250;  // the pivoted elimination is timed up to this many knots
+
 struct TorqTiming {
   double ms = 1e300, factor_ms = 1e300;
   int negative = 0;
@@ -80,7 +83,7 @@ void time_torq(KnotKktSolver& torq, const Matrix& m, const Eigen::VectorXd& b, T
   t.residual = status != KktFactorizationStatus::Singular ? test::relative_residual(m, x, b) : -1;
 }
 
-Timing time_matrix(const Matrix& m, int repetitions, bool torq_only) {
+Timing time_matrix(const Matrix& m, int repetitions, bool torq_only, bool pivoted_too) {
   const int n = static_cast<int>(m.layout.stage.size());
   test::MumpsFactorization mumps(n, m.rows, m.columns);
   KnotKktSolver pivoted(m.layout, m.rows, m.columns, KktElimination::Pivoted);
@@ -101,7 +104,7 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only) {
     t.mumps_negative = mumps.negative_eigenvalues();
     t.mumps_factor_entries = mumps.factor_entries();
     t.mumps_residual = test::relative_residual(m, x, b);
-    time_torq(pivoted, m, b, t.pivoted);
+    if (pivoted_too) time_torq(pivoted, m, b, t.pivoted);
     time_torq(riccati, m, b, t.riccati);
   }
   return t;
@@ -148,7 +151,10 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
       for (std::size_t e = 0; e < m.rows.size(); ++e)
         out << m.rows[e] << " " << m.columns[e] << " " << m.values[e] << "\n";
     }
-    const Timing t = time_matrix(m, settings.repetitions, settings.torq_only);
+    // The pivoted elimination's fronts grow with the knots (README): beyond a few hundred
+    // knots one factorization takes minutes, or stops at its cap on delays.
+    const bool pivoted_too = task.problem.num_knots <= kPivotedKnots;
+    const Timing t = time_matrix(m, settings.repetitions, settings.torq_only, pivoted_too);
     const int knots = task.problem.num_knots;
     std::printf(
         "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %7.1f %8.1f %7d %7d%s %9.1e %9.1e %6.1f  "
@@ -157,7 +163,7 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
         t.mumps_ms, t.riccati.factor_ms, t.riccati.ms, t.mumps_ms / t.riccati.ms,
         1000 * t.riccati.ms / knots, t.mumps_negative, t.riccati.negative,
         t.riccati.certified ? " " : "*", t.mumps_residual, t.riccati.residual,
-        t.mumps_factor_entries / 1e6, t.pivoted.ms, t.pivoted.negative,
+        t.mumps_factor_entries / 1e6, pivoted_too ? t.pivoted.ms : NAN, t.pivoted.negative,
         t.pivoted.certified ? " " : "*", t.pivoted.residual);
     std::fflush(stdout);
   }
@@ -212,7 +218,8 @@ int main(int argc, char** argv) {
   std::printf(
       "inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where the matrix has "
       "not a minimizer's inertia)\ntorq:     the Riccati elimination (the default); pivoted: "
-      "the pivoted elimination, factorization + solve; res -1: singular\n\n");
+      "the pivoted elimination, factorization + solve (nan: not timed, over 250 knots); res -1: "
+      "singular\n\n");
   std::printf("%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s\n",
               "task", "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio",
               "us/knot", "neg M", "neg T", "res M", "res T", "fill M", "pivoted", "neg P", "res P");

@@ -912,6 +912,8 @@ namespace {
 // column. Ipopt runs MUMPS with 1e-6 (raised when its solves are inaccurate) and MA27 with
 // 1e-8; the knot order leaves fewer pivots to chance than a general ordering does.
 constexpr double kPivotThreshold = 1e-6;
+// At most this many delayed variables per variable and row of the stage receiving them.
+constexpr int kMaxDelayedPerStage = 8;
 
 template <typename M>
 void ensure_size(M& m, int rows, int cols) {
@@ -1035,6 +1037,15 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   // 3. The front: [controls, own rows, delayed] fully summed, then the previous stage's
   //    primal variables, with the state substituted.
   const int nf = nU + own + nd, N = nf + np;
+  // Delays that keep growing from front to front (pure-state rows at fine resolutions, which
+  // find no pivot among the controls) make each front cost O(N^3): stop rather than take
+  // hours over one factorization.
+  if (nd > kMaxDelayedPerStage * std::max(1, s.n_max + own)) {
+    diagnosis = "stage " + std::to_string(k) + ": " + std::to_string(nd) +
+                " delayed pivots (the pivoted elimination cannot pair pure-state rows at this "
+                "resolution; the Riccati elimination or MUMPS can)";
+    return KktFactorizationStatus::Singular;
+  }
   s.nf = nf;
   ensure_size(s.front, N, N);
   if (static_cast<int>(s.pivots.order.size()) < N) s.pivots.reserve(N);
