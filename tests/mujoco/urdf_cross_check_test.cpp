@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "mujoco/cross_check.hpp"
 #include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/inverse_dynamics.hpp"
 #include "torq/algorithms/kinematics.hpp"
@@ -39,12 +40,6 @@ namespace {
 
 using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
-
-// Relative: |torq - MuJoCo| / max(1, |MuJoCo|). The observed agreement is ~1e-15 for the
-// iiwa and ~1e-11 for ANYmal, whose link inertias have products of inertia: MuJoCo stores
-// each inertia in its principal axes, and its 3x3 eigen-solver reproduces them only to ~1e-11.
-constexpr double kTolerance = 1e-8;
-constexpr int kStates = 20;
 
 // ---------------------------------------------------------------------------------------
 // URDF rewriting for MuJoCo (tinyxml2, independent of torq's own URDF reader)
@@ -314,18 +309,6 @@ MjModelPtr load_mujoco_model(const std::string& urdf_text, const std::string& na
   return m;
 }
 
-/// Keeps only rigid-body dynamics: no armature (it would add to M), no damping, stiffness or
-/// friction loss (passive forces are not in qfrc_bias anyway), no constraints.
-void disable_everything_but_rigid_body_dynamics(mjModel* m) {
-  for (int k = 0; k < m->nv; ++k) {
-    m->dof_armature[k] = 0;
-    m->dof_damping[k] = 0;
-    m->dof_frictionloss[k] = 0;
-  }
-  for (int j = 0; j < m->njnt; ++j) m->jnt_stiffness[j] = 0;
-  m->opt.disableflags |= mjDSBL_CONSTRAINT | mjDSBL_PASSIVE;
-}
-
 /// Where each torq body's joint coordinates live in MuJoCo's qpos and qvel, matched by joint
 /// name (the floating base: MuJoCo's free joint on the body of the same name).
 struct CoordinateMap {
@@ -395,10 +378,14 @@ struct CrossCheckedRobot {
                             name)),
         d(mj_makeData(m.get())),
         map(map_coordinates(robot.model, m.get())) {
-    disable_everything_but_rigid_body_dynamics(m.get());
+    test::disable_everything_but_rigid_body_dynamics(m.get());
   }
 
   const Model<double>& model() const { return robot.model; }
+  const mjModel* mujoco_model() const { return m.get(); }
+  void set_state(const VectorX<double>& q, const VectorX<double>& v) const {
+    set_mujoco_state(model(), map, q, v, m.get(), d.get());
+  }
 
   /// MuJoCo's M at the state last set, in torq's coordinate order.
   MatrixX<double> mujoco_mass_matrix() const {
@@ -419,17 +406,6 @@ struct CrossCheckedRobot {
   }
 };
 
-double relative_error(const MatrixX<double>& torq_value, const MatrixX<double>& mujoco_value) {
-  return (torq_value - mujoco_value).norm() / std::max(1.0, mujoco_value.norm());
-}
-
-VectorX<double> random_velocity(int nv, std::mt19937& rng) {
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  VectorX<double> v(nv);
-  for (int k = 0; k < nv; ++k) v[k] = unit(rng);
-  return v;
-}
-
 // ---------------------------------------------------------------------------------------
 // Tests
 // ---------------------------------------------------------------------------------------
@@ -441,86 +417,27 @@ class MujocoUrdfCrossCheck : public ::testing::TestWithParam<std::string> {
 };
 
 TEST_P(MujocoUrdfCrossCheck, SameCoordinatesAndGravity) {
-  const Model<double>& model = robot_->model();
-  const mjModel* m = robot_->m.get();
-  EXPECT_EQ(m->nv, model.nv);
-  EXPECT_EQ(m->nq, model.nq + (model.floating_base ? 1 : 0));  // quaternion vs MRP
-  EXPECT_EQ(m->njnt, model.num_bodies() - 1);                  // every MuJoCo joint is matched
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(m->opt.gravity[k], model.gravity.linear[k]);
+  test::expect_same_coordinates_and_gravity(*robot_);
 }
-
-TEST_P(MujocoUrdfCrossCheck, TotalMass) {
-  // torq drops links welded to the world (they do not move: the iiwa's iiwa_link_0), so
-  // compare with the mass of MuJoCo's bodies that are not welded to the world.
-  const mjModel* m = robot_->m.get();
-  double moving_mass = 0;
-  for (int b = 1; b < m->nbody; ++b)
-    if (m->body_weldid[b] != 0) moving_mass += m->body_mass[b];
-  EXPECT_NEAR(robot_->model().total_mass(), moving_mass, 1e-12 * moving_mass);
-}
-
-TEST_P(MujocoUrdfCrossCheck, MassMatrix) {
-  const Model<double>& model = robot_->model();
-  Data<double> data(model);
-  std::mt19937 rng(11);
-  for (int trial = 0; trial < kStates; ++trial) {
-    const VectorX<double> q = random_configuration(model, rng);
-    const VectorX<double> v = random_velocity(model.nv, rng);
-    set_mujoco_state(model, robot_->map, q, v, robot_->m.get(), robot_->d.get());
-    const MatrixX<double> M_mujoco = robot_->mujoco_mass_matrix();
-    const MatrixX<double> M_torq = mass_matrix(model, data, q);
-    EXPECT_LE(relative_error(M_torq, M_mujoco), kTolerance)
-        << "state " << trial << ", q = " << q.transpose() << "\ntorq - MuJoCo:\n"
-        << M_torq - M_mujoco;
-  }
-}
-
-TEST_P(MujocoUrdfCrossCheck, NonlinearEffects) {
-  const Model<double>& model = robot_->model();
-  Data<double> data(model);
-  std::mt19937 rng(12);
-  for (int trial = 0; trial < kStates; ++trial) {
-    const VectorX<double> q = random_configuration(model, rng);
-    const VectorX<double> v = random_velocity(model.nv, rng);
-    set_mujoco_state(model, robot_->map, q, v, robot_->m.get(), robot_->d.get());
-    const VectorX<double> h_mujoco = robot_->mujoco_bias_forces();
-    const VectorX<double> h_torq = nonlinear_effects(model, data, q, v);
-    EXPECT_LE(relative_error(h_torq, h_mujoco), kTolerance)
-        << "state " << trial << ", q = " << q.transpose() << ", v = " << v.transpose()
-        << "\ntorq   " << h_torq.transpose() << "\nMuJoCo " << h_mujoco.transpose();
-  }
-}
+TEST_P(MujocoUrdfCrossCheck, TotalMass) { test::expect_same_total_mass(*robot_); }
+TEST_P(MujocoUrdfCrossCheck, MassMatrix) { test::expect_same_mass_matrix(*robot_); }
+TEST_P(MujocoUrdfCrossCheck, NonlinearEffects) { test::expect_same_nonlinear_effects(*robot_); }
 
 INSTANTIATE_TEST_SUITE_P(BundledRobots, MujocoUrdfCrossCheck,
                          ::testing::Values("iiwa14", "anymal_b"),
                          [](const auto& info) { return info.param; });
 
-// M and h do not see every joint placement error (e.g. a wrong offset of a massless frame),
-// so compare a foot's world placement too. LF_FOOT is a link on a fixed joint: torq keeps it
-// as a frame of LF_SHANK, MuJoCo (fusestatic="false") as a body welded to LF_SHANK through
-// LF_ADAPTER.
+// LF_FOOT is a link on a fixed joint: torq keeps it as a frame of LF_SHANK, MuJoCo
+// (fusestatic="false") as a body welded to LF_SHANK through LF_ADAPTER.
 TEST(MujocoUrdfCrossCheckAnymal, LeftFrontFootPlacement) {
   const CrossCheckedRobot robot("anymal_b");
-  const Model<double>& model = robot.model();
-  Data<double> data(model);
-  const int frame = model.frame_index("LF_FOOT");
   const int body = mj_name2id(robot.m.get(), mjOBJ_BODY, "LF_FOOT");
   ASSERT_GE(body, 0) << "MuJoCo fused LF_FOOT away";
-  std::mt19937 rng(13);
-  for (int trial = 0; trial < kStates; ++trial) {
-    const VectorX<double> q = random_configuration(model, rng);
-    set_mujoco_state(model, robot.map, q, VectorX<double>::Zero(model.nv), robot.m.get(),
-                     robot.d.get());
-    forward_kinematics(model, data, q);
-    const SE3<double> oMf = frame_placement(model, data, frame);
-    const Eigen::Map<const Eigen::Vector3d> position(robot.d->xpos + 3 * body);
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rotation(robot.d->xmat +
-                                                                                  9 * body);
-    EXPECT_LE((oMf.translation - position).norm(), 1e-12)
-        << "state " << trial << ": torq " << oMf.translation.transpose() << ", MuJoCo "
-        << position.transpose();
-    EXPECT_LE((oMf.rotation - rotation).norm(), 1e-12) << "state " << trial;
-  }
+  test::expect_same_frame_placement(robot, "LF_FOOT",
+                                    [&](const mjtNum*& position, const mjtNum*& rotation) {
+                                      position = robot.d->xpos + 3 * body;
+                                      rotation = robot.d->xmat + 9 * body;
+                                    });
 }
 
 }  // namespace
