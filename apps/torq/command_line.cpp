@@ -1,7 +1,10 @@
 #include "command_line.hpp"
 
 #include <charconv>
+#include <filesystem>
 #include <system_error>
+
+#include "torq/common/error.hpp"
 
 namespace torq::cli {
 
@@ -32,6 +35,17 @@ std::optional<std::uint32_t> parse_seed(std::string_view text) {
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (text.empty() || error != std::errc() || end != text.data() + text.size()) return std::nullopt;
   return value;
+}
+
+std::filesystem::path create_output_directory(const std::string& out) {
+  namespace fs = std::filesystem;
+  const fs::path directory(out);
+  std::error_code error;
+  fs::create_directories(directory, error);
+  if (error || !fs::is_directory(directory))
+    throw InputError(out + ": --out: cannot create the output directory" +
+                     (error ? ": " + error.message() : ""));
+  return directory;
 }
 
 }  // namespace torq::cli

@@ -1,6 +1,7 @@
 #pragma once
 // Command-line plumbing shared by the commands: usage errors and an argument reader.
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -59,5 +60,10 @@ Option split_option(const std::string& argument);
 
 /// The whole of `text` as a decimal integer in [0, 2^32 - 1] (a std::mt19937 seed).
 std::optional<std::uint32_t> parse_seed(std::string_view text);
+
+/// Creates the --out directory DIR (and its parents) before any work starts, so that a bad
+/// --out fails at once rather than after minutes of solving or simulating. Throws
+/// InputError naming it.
+std::filesystem::path create_output_directory(const std::string& out);
 
 }  // namespace torq::cli

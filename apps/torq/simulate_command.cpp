@@ -165,17 +165,6 @@ VectorX<double> read_gain(const Json& file, const JsonLocation& root, const char
   return gains;
 }
 
-std::filesystem::path output_directory(const std::string& out) {
-  namespace fs = std::filesystem;
-  const fs::path directory(out);
-  std::error_code error;
-  fs::create_directories(directory, error);
-  if (error || !fs::is_directory(directory))
-    throw InputError(out + ": --out: cannot create the output directory" +
-                     (error ? ": " + error.message() : ""));
-  return directory;
-}
-
 }  // namespace
 
 void print_simulate_command_summary(std::ostream& out) {
@@ -217,7 +206,7 @@ int run_simulate_command(std::vector<std::string> arguments) {
   const std::string simulation_text =
       to_text(simulation::simulation_json(plan, playback, summary, path));
   const std::string csv = simulation::tracking_csv(plan, playback);
-  const std::filesystem::path directory = output_directory(settings.out);
+  const std::filesystem::path directory = create_output_directory(settings.out);
   const std::string simulation_path = (directory / "simulation.json").string();
   const std::string tracking_path = (directory / "tracking.csv").string();
   write_file_atomically(simulation_path, simulation_text);

@@ -180,19 +180,6 @@ std::string format_number(double value, int precision = 3) {
   return out.str();
 }
 
-/// Creates DIR before the solve starts, so that a bad --out fails at once rather than after
-/// minutes of solving.
-std::filesystem::path prepare_output_directory(const std::string& out) {
-  namespace fs = std::filesystem;
-  const fs::path directory(out);
-  std::error_code error;
-  fs::create_directories(directory, error);
-  if (error || !fs::is_directory(directory))
-    throw InputError(out + ": --out: cannot create the output directory" +
-                     (error ? ": " + error.message() : ""));
-  return directory;
-}
-
 }  // namespace
 
 void print_solve_command_summary(std::ostream& out) {
@@ -213,7 +200,7 @@ int run_solve_command(std::vector<std::string> arguments) {
                                     ? read_solution_as_guess(*settings.initial_guess, transcription)
                                     : transcription.initial_guess(task.nominal_configuration);
   check_ipopt_options(task.solver);  // a bad option must not leave an --out directory behind
-  const std::filesystem::path directory = prepare_output_directory(settings.out);
+  const std::filesystem::path directory = create_output_directory(settings.out);
 
   std::cout << "task " << task.name << ": " << task.robot_model << ", " << task.problem.num_knots
             << " knots (" << task.duration << " s at " << task.rate << " Hz), "
