@@ -148,6 +148,7 @@ struct KnotKktSolver::Impl {
   // KktElimination::Riccati
   KktFactorizationStatus factorize_stage(int k);
   void solve_once(double* rhs);
+  void gather(const double* rhs);  // both eliminations
   // KktElimination::Pivoted
   KktFactorizationStatus factorize_front(int k);
   void solve_pivoted(double* rhs);
@@ -716,26 +717,40 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   return status;
 }
 
-void KnotKktSolver::Impl::solve_once(double* rhs) {
-  const int K = layout.num_stages;
-  // Gather.
+// The right-hand side per stage: the primal part, with the condensed inequality rows'
+// contribution, the inequality and slack rows, and the incoming link rows. Eliminating the
+// slack row (sigma ds + c dy = r_s) and the inequality row (J dw + c ds - delta dy = r_d)
+// gives dy = D (J dw - r_d + c r_s / sigma)... written without dividing by sigma:
+// D c r_s / sigma = c r_s / (c^2 + delta sigma).
+void KnotKktSolver::Impl::gather(const double* rhs) {
   for (Stage& s : stages) {
     s.g.setZero();
     for (int j = 0; j < s.n; ++j) s.g[j] = rhs[s.primal[j]];
+    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+      s.inequality_rhs[i] = rhs[s.inequality_rows[i]];
+      s.slack_rhs[i] = rhs[s.slacks[i]];
+      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i];
+      const double t = s.condensed[i] * s.inequality_rhs[i] -
+                       c * s.slack_rhs[i] / (c * c + s.inequality_regularization[i] * sigma);
+      s.g.head(s.n) += t * s.inequality_jacobian.row(i).transpose();
+    }
+  }
+  for (int k = 1; k < layout.num_stages; ++k)
+    for (std::size_t r = 0; r < stages[k - 1].link_rows.size(); ++r)
+      stages[k].c_link[r] = rhs[stages[k - 1].link_rows[r]];
+}
+
+void KnotKktSolver::Impl::solve_once(double* rhs) {
+  const int K = layout.num_stages;
+  gather(rhs);
+  for (Stage& s : stages) {
     for (std::size_t i = 0; i < s.active_own.size(); ++i) s.b[i] = rhs[s.own_rows[s.active_own[i]]];
     for (int r : s.condensed_own) {  // a^T w - delta y = b_r: H w + a y = g gains a b_r / delta
       s.condensed_rhs[r] = rhs[s.own_rows[r]];
       s.g.head(s.n) += (s.condensed_rhs[r] / s.own_regularization[r]) *
                        s.own_jacobian.row(r).head(s.n).transpose();
     }
-    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
-      s.inequality_rhs[i] = rhs[s.inequality_rows[i]];
-      s.slack_rhs[i] = rhs[s.slacks[i]];
-    }
   }
-  for (int k = 1; k < K; ++k)
-    for (std::size_t r = 0; r < stages[k - 1].link_rows.size(); ++r)
-      stages[k].c_link[r] = rhs[stages[k - 1].link_rows[r]];
 
   // Backward: reduce the right-hand side as the factorization reduced the matrix.
   for (int k = K - 1; k >= 0; --k) {
@@ -743,15 +758,6 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     const int n = s.n_ext, nS = s.num_state, nU = n - nS, r = s.rank, nb = nU - r, m = s.num_rows,
               p = m - r;
     auto g = s.g.head(n);
-    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
-      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i];
-      // Eliminating the slack row (sigma ds + c dy = r_s) and the inequality row
-      // (J dw + c ds - delta dy = r_d) gives dy = D (J dw - r_d + c r_s / sigma)... written
-      // without dividing by sigma: D c r_s / sigma = c r_s / (c^2 + delta sigma).
-      const double t = s.condensed[i] * s.inequality_rhs[i] -
-                       c * s.slack_rhs[i] / (c * c + s.inequality_regularization[i] * sigma);
-      g.head(s.n) += t * s.inequality_jacobian.row(i).transpose();
-    }
     // Permute the controls.
     {
       auto tmp = s.rho.head(nU);
@@ -1115,23 +1121,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
 
 void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
   const int K = layout.num_stages;
-  for (Stage& s : stages) {
-    s.g.setZero();
-    for (int j = 0; j < s.n; ++j) s.g[j] = rhs[s.primal[j]];
-    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
-      s.inequality_rhs[i] = rhs[s.inequality_rows[i]];
-      s.slack_rhs[i] = rhs[s.slacks[i]];
-    }
-    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
-      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i];
-      const double t = s.condensed[i] * s.inequality_rhs[i] -
-                       c * s.slack_rhs[i] / (c * c + s.inequality_regularization[i] * sigma);
-      s.g.head(s.n) += t * s.inequality_jacobian.row(i).transpose();
-    }
-  }
-  for (int k = 1; k < K; ++k)
-    for (std::size_t r = 0; r < stages[k - 1].link_rows.size(); ++r)
-      stages[k].c_link[r] = rhs[stages[k - 1].link_rows[r]];
+  gather(rhs);
 
   // Backward: each front's forward substitution, its rest handed to the previous front.
   for (int k = K - 1; k >= 0; --k) {
