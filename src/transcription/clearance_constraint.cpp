@@ -186,9 +186,7 @@ void ClearanceConstraint::add_hessian(const VectorX<double>& x,
       q_value_, body_, weight, offset, Vector3<double>::UnitZ());
   const int n = static_cast<int>(support_coordinates_.size());
   auto local = TranscriptionContext::work_block(context_.local_hessian, n, n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      local(i, j) = full(support_coordinates_[i], support_coordinates_[j]);
+  detail::gather_local_hessian(full, support_coordinates_, local);
   hessian_.write(local, hessian);
 }
 

@@ -51,9 +51,7 @@ void FrameConstraint::add_hessian(const VectorX<double>& x,
   const MatrixX<double>& full = frame_function_hessian(q_value_, multipliers.head<3>());
   const int n = static_cast<int>(support_coordinates_.size());
   auto local = TranscriptionContext::work_block(context_.local_hessian, n, n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      local(i, j) = full(support_coordinates_[i], support_coordinates_[j]);
+  detail::gather_local_hessian(full, support_coordinates_, local);
   hessian_.write(local, hessian);
 }
 

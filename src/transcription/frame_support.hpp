@@ -38,4 +38,13 @@ inline std::vector<int> local_coordinates(const std::vector<VariableBlock>& runs
   return indices;
 }
 
+/// The rows and columns `coordinates` (of local_coordinates) of an nq x nq Hessian, as the
+/// local matrix a LocalHessian over the runs writes.
+inline void gather_local_hessian(const MatrixX<double>& full, const std::vector<int>& coordinates,
+                                 Eigen::Ref<MatrixX<double>> local) {
+  const int n = static_cast<int>(coordinates.size());
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) local(i, j) = full(coordinates[i], coordinates[j]);
+}
+
 }  // namespace torq::detail
