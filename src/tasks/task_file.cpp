@@ -439,13 +439,15 @@ class TaskReader {
   /// ankle-roll links have boxes that bound the ankle's meshes and reach 12 mm below the
   /// sole: in stance the sole's placement decides where they are, and their rows could not
   /// hold.
-  int contact_grounding(int link, const std::vector<ClearancePoint>& points, double margin) const {
+  /// `nominal` holds the forward kinematics of the nominal configuration.
+  int contact_grounding(int link, const std::vector<ClearancePoint>& points, double margin,
+                        const Data<double>& nominal) const {
     if (contact_frames_.empty()) return -1;
-    const Placement frame = frame_placement_at(task_.nominal_configuration, link);
-    Vector3<double> lowest = frame.position;
-    double height = frame.position.z();
+    const SE3<double> frame = frame_placement(model(), nominal, link);
+    Vector3<double> lowest = frame.translation;
+    double height = frame.translation.z();
     for (const ClearancePoint& point : points) {
-      const Vector3<double> world = frame.position + frame.rotation * point.position;
+      const Vector3<double> world = frame.act(point.position);
       if (world.z() - point.radius < height) {
         height = world.z() - point.radius;
         lowest = world;
@@ -456,7 +458,7 @@ class TaskReader {
     double nearest_distance = std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < contact_frames_.size(); ++c) {
       const Vector3<double> contact =
-          frame_placement_at(task_.nominal_configuration, contact_frames_[c]).position;
+          frame_placement(model(), nominal, contact_frames_[c]).translation;
       const double distance = (contact - lowest).head<2>().norm();
       if (distance < nearest_distance) {
         nearest_distance = distance;
@@ -500,13 +502,15 @@ class TaskReader {
       margin = clearance["margin"].number_in(-1e6, 1e6, "a height in metres");
     const std::vector<int> knots =
         clearance["at"].defined() ? read_knots(clearance["at"]) : read_knots_all();
+    Data<double> nominal(model());
+    forward_kinematics(model(), nominal, task_.nominal_configuration);
     for (int link : links) {
       LinkClearance link_clearance;
       link_clearance.frame = model().frames[link].name;
       link_clearance.margin = margin;
       if (const std::vector<VisualShape>* shapes = collision_shapes(link))
         link_clearance.points = clearance_points(*shapes);
-      const int grounded_with = contact_grounding(link, link_clearance.points, margin);
+      const int grounded_with = contact_grounding(link, link_clearance.points, margin, nominal);
       for (int k : knots) {
         bool resting = false;
         for (std::size_t c = 0; c < task_.problem.contacts.size(); ++c)
