@@ -143,6 +143,7 @@ struct KnotKktSolver::Impl {
   bool pivoted = true;  // KktElimination::Pivoted
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   KktFactorizationStatus pair_links_with_state(int k);
+  void substitute_state(int k, const Eigen::Ref<const MatrixXd>& V, Eigen::Ref<MatrixXd> out);
   static void recover_inequalities(const Stage& s, const Eigen::Ref<const VectorXd>& w,
                                    double* rhs);
   // KktElimination::Riccati
@@ -700,20 +701,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   prev.num_deferred_in = deferred;
 
   // 11. The cost-to-go of the previous stage: F^T V F + X F + F^T X^T.
-  auto P = prev.cost_to_go.topLeftCorner(np, np);
-  auto VF = s.work_value_f.topLeftCorner(nS, np);
-  VF.noalias() = V * F;
-  P.noalias() = F.transpose() * VF;
-  if (prev.has_cross_hessian) {
-    auto XF = s.cross_work.topLeftCorner(np, np);
-    // Only the touched block of X: P += X F + F^T X^T over its rows.
-    const int r0 = prev.cross_row0, nr = prev.cross_rows, c0 = prev.cross_col0,
-              nc = prev.cross_cols;
-    auto XFr = XF.topRows(nr);
-    XFr.noalias() = prev.cross_hessian.block(r0, c0, nr, nc) * F.middleRows(c0, nc);
-    P.middleRows(r0, nr) += XFr;
-    P.middleCols(r0, nr) += XFr.transpose();
-  }
+  substitute_state(k, V, prev.cost_to_go.topLeftCorner(np, np));
   return status;
 }
 
@@ -1014,6 +1002,26 @@ KktFactorizationStatus KnotKktSolver::Impl::pair_links_with_state(int k) {
   return KktFactorizationStatus::Success;
 }
 
+// With stage k's state S = F w + f (pair_links_with_state), a Hessian V over S and the
+// previous stage's cross Hessian X (between w and S) become out = F^T V F + X F + F^T X^T
+// over the previous stage's variables w. Only the touched block of X is multiplied.
+void KnotKktSolver::Impl::substitute_state(int k, const Eigen::Ref<const MatrixXd>& V,
+                                           Eigen::Ref<MatrixXd> out) {
+  Stage& s = stages[k];
+  const Stage& prev = stages[k - 1];
+  const int nS = s.num_state, np = prev.n_ext;
+  const auto F = s.state_from_previous.topLeftCorner(nS, np);
+  auto VF = s.work_value_f.topLeftCorner(nS, np);
+  VF.noalias() = V * F;
+  out.noalias() = F.transpose() * VF;
+  if (!prev.has_cross_hessian) return;
+  const int r0 = prev.cross_row0, nr = prev.cross_rows, c0 = prev.cross_col0, nc = prev.cross_cols;
+  auto XFr = s.cross_work.topLeftCorner(nr, np);
+  XFr.noalias() = prev.cross_hessian.block(r0, c0, nr, nc) * F.middleRows(c0, nc);
+  out.middleRows(r0, nr) += XFr;
+  out.middleCols(r0, nr) += XFr.transpose();
+}
+
 KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   Stage& s = stages[k];
   const int n = s.n_ext, nS = s.num_state, nU = n - nS;
@@ -1065,25 +1073,12 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   for (int r = 0; r < own; ++r) A(nU + r, nU + r) = -s.own_regularization[r];
   A.block(nU + own, nU + own, nd, nd) = s.delayed_block.topLeftCorner(nd, nd);
   if (k > 0) {
-    Stage& prev = stages[k - 1];
     const auto F = s.state_from_previous.topLeftCorner(nS, np);
     // The fully summed variables' coupling with the state, through F.
     A.block(nf, 0, np, nU).noalias() = F.transpose() * H.block(0, nS, nS, nU);
     A.block(nf, nU, np, own).noalias() = F.transpose() * Jo.leftCols(nS).transpose();
     A.block(nf, nU + own, np, nd).noalias() = F.transpose() * Dp.leftCols(nS).transpose();
-    // F^T Hss F + X F + F^T X^T.
-    auto VF = s.work_value_f.topLeftCorner(nS, np);
-    VF.noalias() = H.topLeftCorner(nS, nS) * F;
-    A.bottomRightCorner(np, np).noalias() = F.transpose() * VF;
-    if (prev.has_cross_hessian) {
-      auto XF = s.cross_work.topLeftCorner(np, np);
-      const int r0 = prev.cross_row0, nr = prev.cross_rows, c0 = prev.cross_col0,
-                nc = prev.cross_cols;
-      auto XFr = XF.topRows(nr);
-      XFr.noalias() = prev.cross_hessian.block(r0, c0, nr, nc) * F.middleRows(c0, nc);
-      A.block(nf + r0, nf, nr, np) += XFr;
-      A.block(nf, nf + r0, np, nr) += XFr.transpose();
-    }
+    substitute_state(k, H.topLeftCorner(nS, nS), A.bottomRightCorner(np, np));
   }
   A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
 
