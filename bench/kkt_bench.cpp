@@ -56,6 +56,7 @@ struct TorqTiming {
   int negative = 0;
   bool certified = false;
   double residual = 0;
+  std::string diagnosis;  // why the factorization stopped, when it did
 };
 
 struct Timing {
@@ -81,6 +82,7 @@ void time_torq(KnotKktSolver& torq, const Matrix& m, const Eigen::VectorXd& b, T
   t.certified = status == KktFactorizationStatus::Success;
   t.negative = t.certified ? torq.num_dual() : torq.inertia().negative;
   t.residual = status != KktFactorizationStatus::Singular ? test::relative_residual(m, x, b) : -1;
+  t.diagnosis = torq.diagnosis();
 }
 
 Timing time_matrix(const Matrix& m, int repetitions, bool torq_only, bool pivoted_too) {
@@ -165,6 +167,9 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
         t.riccati.certified ? " " : "*", t.mumps_residual, t.riccati.residual,
         t.mumps_factor_entries / 1e6, pivoted_too ? t.pivoted.ms : NAN, t.pivoted.negative,
         t.pivoted.certified ? " " : "*", t.pivoted.residual);
+    for (const auto& [elimination, timing] : {std::pair{"Riccati", &t.riccati}, {"pivoted", &t.pivoted}})
+      if (timing->residual < 0 && !timing->diagnosis.empty())
+        std::printf("    %s: singular, %s\n", elimination, timing->diagnosis.c_str());
     std::fflush(stdout);
   }
 }

@@ -44,9 +44,10 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
   --scaling physical|gradient  scale the NLP by physical magnitudes (torques by their
                                limits, forces by the weight, then rows by their largest
                                derivative) or by Ipopt's gradient-based rule alone
-  --linear-solver NAME         torq (torq's knot-structured KKT solver, in Ipopt) or
-                               one this Ipopt offers (here: mumps; HSL solvers when a
-                               libhsl is installed)
+  --linear-solver NAME         torq (torq's knot-structured KKT solver, in Ipopt;
+                               torq-pivoted and torq-riccati: one of its eliminations
+                               alone) or one this Ipopt offers (here: mumps; HSL solvers
+                               when a libhsl is installed)
   --print-level N              Ipopt's own console output, 0..12 (default 0)
   --ipopt-option NAME=VALUE    any other Ipopt option; repeatable (VALUE typed as an
                                integer, a number or a word)
@@ -235,8 +236,12 @@ int run_solve_command(std::vector<std::string> arguments) {
   std::cout << "status: " << solve_status_name(result.status) << " (" << result.message << ")\n"
             << "  iterations " << result.iterations << ", solve time " << std::fixed
             << std::setprecision(3) << result.solve_time_s << " s (" << per_iteration * 1e3
-            << " ms per iteration)" << std::defaultfloat << "\n"
-            << "  objective " << format_number(result.objective) << ", constraint violation "
+            << " ms per iteration)" << std::defaultfloat << "\n";
+  if (result.factorizations)
+    std::cout << "  torq's KKT solver: " << *result.factorizations << " factorizations, "
+              << std::fixed << std::setprecision(3) << result.factorization_time_s
+              << " s in them" << std::defaultfloat << "\n";
+  std::cout << "  objective " << format_number(result.objective) << ", constraint violation "
             << format_number(result.constraint_violation) << ", max dynamics defect "
             << format_number(max_dynamics_defect) << "\n"
             << "  wrote " << solution_path.string() << " and " << log_path.string() << "\n";

@@ -318,10 +318,13 @@ TEST_P(KnotKktElimination, ManyStages) {
     EXPECT_EQ(check(seed, options, GetParam()), KktFactorizationStatus::Success) << "seed " << seed;
 }
 
-INSTANTIATE_TEST_SUITE_P(BothEliminations, KnotKktElimination,
-                         ::testing::Values(KktElimination::Pivoted, KktElimination::Riccati),
+INSTANTIATE_TEST_SUITE_P(EveryElimination, KnotKktElimination,
+                         ::testing::Values(KktElimination::Pivoted, KktElimination::Riccati,
+                                           KktElimination::Automatic),
                          [](const ::testing::TestParamInfo<KktElimination>& info) {
-                           return info.param == KktElimination::Pivoted ? "Pivoted" : "Riccati";
+                           return info.param == KktElimination::Pivoted   ? "Pivoted"
+                                  : info.param == KktElimination::Riccati ? "Riccati"
+                                                                          : "Automatic";
                          });
 
 TEST(KnotKktSolver, RejectsAPatternWithoutTheStructure) {

@@ -48,8 +48,11 @@ TEST_P(KnotLinearSolverOnRealIterates, AgreesWithMumps) {
       test::capture_kkt_matrices(coarse_task(c.task, c.rate), c.dynamics, 1);
   ASSERT_GE(matrices.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i)
-    for (KktElimination elimination : {KktElimination::Riccati, KktElimination::Pivoted}) {
-      SCOPED_TRACE(elimination == KktElimination::Riccati ? "Riccati" : "pivoted");
+    for (KktElimination elimination :
+         {KktElimination::Riccati, KktElimination::Pivoted, KktElimination::Automatic}) {
+      SCOPED_TRACE(elimination == KktElimination::Riccati   ? "Riccati"
+                   : elimination == KktElimination::Pivoted ? "pivoted"
+                                                            : "automatic");
       const test::CapturedKktMatrix& m = matrices[i];
       const int n = static_cast<int>(m.layout.stage.size());
       test::MumpsFactorization mumps(n, m.rows, m.columns);
@@ -87,6 +90,36 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(info.param.task) + "_" +
              std::string(dynamics_formulation_name(info.param.dynamics));
     });
+
+// At the arm's own 150 Hz the pivoted elimination finds no pivot for the end-effector
+// targets (pure-state rows: they reach the controls only through h^2 M^-1) down to the
+// first knot and stops; the automatic elimination then takes the Riccati recursion's
+// factorization, with MUMPS's inertia and a residual as small.
+TEST(AutomaticElimination, FallsBackToRiccatiWhereThePivotedStops) {
+  const std::vector<test::CapturedKktMatrix> matrices =
+      test::capture_kkt_matrices(coarse_task("iiwa_circle", 150), DynamicsFormulation::Inverse, 1);
+  ASSERT_FALSE(matrices.empty());
+  const test::CapturedKktMatrix& m = matrices.front();
+  const int n = static_cast<int>(m.layout.stage.size());
+  KnotKktSolver pivoted(m.layout, m.rows, m.columns, KktElimination::Pivoted);
+  ASSERT_EQ(pivoted.factorize(m.values.data()), KktFactorizationStatus::Singular)
+      << "the premise: the pivoted elimination alone stops on this matrix";
+  test::MumpsFactorization mumps(n, m.rows, m.columns);
+  ASSERT_TRUE(mumps.factorize(m.values.data()));
+  KnotKktSolver automatic(m.layout, m.rows, m.columns, KktElimination::Automatic);
+  const KktFactorizationStatus status = automatic.factorize(m.values.data());
+  ASSERT_NE(status, KktFactorizationStatus::Singular) << automatic.diagnosis();
+  EXPECT_EQ(status == KktFactorizationStatus::Success ? automatic.num_dual()
+                                                      : automatic.inertia().negative,
+            mumps.negative_eigenvalues());
+  Eigen::VectorXd b(n);
+  for (int j = 0; j < n; ++j) b[j] = std::cos(0.5 + j);
+  Eigen::VectorXd x_torq = b, x_mumps = b;
+  automatic.solve(x_torq.data());
+  mumps.solve(x_mumps.data());
+  EXPECT_LE(test::relative_residual(m, x_torq, b),
+            std::max(1e-9, test::relative_residual(m, x_mumps, b)));
+}
 
 class KnotLinearSolverFullSolve : public ::testing::TestWithParam<RealIterateCase> {};
 

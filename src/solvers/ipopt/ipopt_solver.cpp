@@ -218,10 +218,7 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
   const auto start = std::chrono::steady_clock::now();
   std::optional<detail::KnotLinearSolverScope> knot_solver;
   if (is_torq_linear_solver(options.linear_solver))
-    knot_solver.emplace(transcription,
-                        options.linear_solver == kTorqPivotedLinearSolver
-                            ? KktElimination::Pivoted
-                            : KktElimination::Riccati,
+    knot_solver.emplace(transcription, torq_elimination(options.linear_solver),
                         options.on_kkt_factorization);
   const ApplicationReturnStatus status = application->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   result.solve_time_s =

@@ -45,7 +45,7 @@ struct KnotLinearSolverScope::Context {
   const KktLayout* layout = nullptr;  // the one of the analysed system
   std::vector<int> rows, columns;     // its pattern, 0-based
   std::function<void(const KktMatrixView&)> on_factorization;
-  KktElimination elimination = KktElimination::Riccati;
+  KktElimination elimination = KktElimination::Automatic;
   std::unique_ptr<KnotKktSolver> solver;
   std::string error;
   int factorizations = 0;

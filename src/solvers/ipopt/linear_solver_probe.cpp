@@ -101,6 +101,7 @@ const std::vector<std::string>& available_linear_solvers() {
       if (hsl_solver_loads(name) && linear_solver_works(name)) names.push_back(name);
     names.push_back(kTorqLinearSolver);  // built with torq: always there
     names.push_back(kTorqPivotedLinearSolver);
+    names.push_back(kTorqRiccatiLinearSolver);
     return names;
   }();
   return available;

@@ -140,7 +140,9 @@ struct KnotKktSolver::Impl {
        const std::vector<int>& columns_in, KktElimination elimination);
   void analyse();
   KktFactorizationStatus factorize(const double* values_in);
-  bool pivoted = true;  // KktElimination::Pivoted
+  KktFactorizationStatus factorize_once(const double* values_in);
+  KktElimination elimination = KktElimination::Automatic;
+  bool pivoted = true;  // the elimination of the last factorization: pivoted, or Riccati
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   KktFactorizationStatus pair_links_with_state(int k);
   void substitute_state(int k, const Eigen::Ref<const MatrixXd>& V, Eigen::Ref<MatrixXd> out);
@@ -160,7 +162,8 @@ KnotKktSolver::Impl::Impl(const KktLayout& layout_in, const std::vector<int>& ro
     : layout(layout_in),
       rows(rows_in),
       columns(columns_in),
-      pivoted(elimination == KktElimination::Pivoted) {
+      elimination(elimination),
+      pivoted(elimination != KktElimination::Riccati) {
   dimension = static_cast<int>(layout.stage.size());
   if (static_cast<int>(layout.kind.size()) != dimension)
     throw std::invalid_argument("KKT layout: stage and kind differ in size");
@@ -445,7 +448,25 @@ void KnotKktSolver::Impl::analyse() {
   correction.setZero(dimension);
 }
 
+// Automatic: the pivoted elimination, whose threshold pivots keep the inertia and the
+// accuracy on the ill-conditioned iterates of the legged robots (where the Riccati
+// recursion's updates cancel: residuals of 1e18 and more on the ANYmal's forward-dynamics
+// and restoration-phase matrices); where it stops (a row that finds no pivot down to the
+// first knot, as the arm's end-effector targets do), the Riccati elimination.
 KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
+  if (elimination != KktElimination::Automatic) return factorize_once(values_in);
+  pivoted = true;
+  const KktFactorizationStatus status = factorize_once(values_in);
+  if (status != KktFactorizationStatus::Singular) return status;
+  const std::string pivoted_diagnosis = diagnosis;
+  pivoted = false;
+  const KktFactorizationStatus riccati = factorize_once(values_in);
+  if (riccati == KktFactorizationStatus::Singular)
+    diagnosis = "pivoted: " + pivoted_diagnosis + "; Riccati: " + diagnosis;
+  return riccati;
+}
+
+KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* values_in) {
   factorized = false;
   diagnosis.clear();
   inertia = {};

@@ -57,14 +57,23 @@ struct IpoptOptions {
 };
 
 /// The linear solver names that select torq's knot-structured KKT solver
-/// (solvers/kkt/knot_kkt_solver.hpp), which the adapter offers to Ipopt in MA27's place: with
-/// the Riccati elimination, or with the threshold-pivoted fronts (KktElimination).
+/// (solvers/kkt/knot_kkt_solver.hpp), which the adapter offers to Ipopt in MA27's place:
+/// the automatic choice, or one elimination alone (KktElimination).
 inline constexpr const char* kTorqLinearSolver = "torq";
 inline constexpr const char* kTorqPivotedLinearSolver = "torq-pivoted";
+inline constexpr const char* kTorqRiccatiLinearSolver = "torq-riccati";
 
 /// Whether `name` selects torq's KKT solver.
 inline bool is_torq_linear_solver(const std::string& name) {
-  return name == kTorqLinearSolver || name == kTorqPivotedLinearSolver;
+  return name == kTorqLinearSolver || name == kTorqPivotedLinearSolver ||
+         name == kTorqRiccatiLinearSolver;
+}
+
+/// The elimination a torq linear solver name selects.
+inline KktElimination torq_elimination(const std::string& name) {
+  return name == kTorqPivotedLinearSolver   ? KktElimination::Pivoted
+         : name == kTorqRiccatiLinearSolver ? KktElimination::Riccati
+                                            : KktElimination::Automatic;
 }
 
 /// The linear solvers this Ipopt build can use, torq's among them, found once per process by trying

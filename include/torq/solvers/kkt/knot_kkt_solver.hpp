@@ -76,8 +76,9 @@ enum class KktFactorizationStatus {
   Singular,      // dependent rows, or a singular reduced Hessian
 };
 
-/// How the stages are eliminated (see above).
-enum class KktElimination { Pivoted, Riccati };
+/// How the stages are eliminated (see above). Automatic: pivoted, and where the pivoted
+/// elimination stops (a row with no acceptable pivot down to the first stage), Riccati.
+enum class KktElimination { Pivoted, Riccati, Automatic };
 
 class KnotKktSolver {
  public:
@@ -86,7 +87,7 @@ class KnotKktSolver {
   /// naming the entry, if the pattern does not have the structure described above.
   KnotKktSolver(const KktLayout& layout, const std::vector<int>& rows,
                 const std::vector<int>& columns,
-                KktElimination elimination = KktElimination::Riccati);
+                KktElimination elimination = KktElimination::Automatic);
   ~KnotKktSolver();
   KnotKktSolver(const KnotKktSolver&) = delete;
   KnotKktSolver& operator=(const KnotKktSolver&) = delete;
