@@ -11,23 +11,38 @@ enum class ReferenceFrame {
 
 namespace detail {
 
-/// The joint Jacobian columns of body i, from data.oMi[i].
+/// The six joint Jacobian columns of a floating base i, from data.oMi[i].
+template <typename S>
+void floating_base_jacobian_columns(const Model<S>& model, Data<S>& data, int i) {
+  const SE3<S>& oMi = data.oMi[i];
+  // v_B moves the base origin along world axes; w_B rotates it about its own axes.
+  auto J = data.joint_jacobian_world.template middleCols<6>(model.idx_v[i]);
+  J.setZero();
+  J.template topLeftCorner<3, 3>().setIdentity();
+  for (int k = 0; k < 3; ++k) {
+    const Vector3<S> w = oMi.rotation.col(k);
+    J.col(3 + k) << oMi.translation.cross(w), w;
+  }
+}
+
+/// The joint Jacobian columns of body i, from data.oMi[i]. The floating base, once per
+/// tree, is a call of its own, so that the one-DoF case stays small enough to inline.
 template <typename S>
 void joint_jacobian_columns(const Model<S>& model, Data<S>& data, int i) {
-  const int iv = model.idx_v[i];
-  const SE3<S>& oMi = data.oMi[i];
   if (model.joint_types[i] == JointType::FloatingBaseMRP) {
-    // v_B moves the base origin along world axes; w_B rotates it about its own axes.
-    auto J = data.joint_jacobian_world.template middleCols<6>(iv);
-    J.setZero();
-    J.template topLeftCorner<3, 3>().setIdentity();
-    for (int k = 0; k < 3; ++k) {
-      const Vector3<S> w = oMi.rotation.col(k);
-      J.col(3 + k) << oMi.translation.cross(w), w;
-    }
+    floating_base_jacobian_columns(model, data, i);
+    return;
+  }
+  // oMi.act(S) for S = [0; axis] (revolute) or [axis; 0] (prismatic), written in place.
+  const SE3<S>& oMi = data.oMi[i];
+  const Vector3<S> axis = oMi.rotation * model.joint_axes[i];
+  auto column = data.joint_jacobian_world.col(model.idx_v[i]);
+  if (model.joint_types[i] == JointType::Revolute) {
+    column.template head<3>() = oMi.translation.cross(axis);
+    column.template tail<3>() = axis;
   } else {
-    data.joint_jacobian_world.col(iv) =
-        oMi.act(one_dof_motion_subspace(model.joint_types[i], model.joint_axes[i])).vector();
+    column.template head<3>() = axis;
+    column.template tail<3>().setZero();
   }
 }
 
@@ -52,9 +67,7 @@ void compute_supporting_joint_jacobians(const Model<S>& model, Data<S>& data,
   // Bodies are numbered depth first: i supports body when body is in [i, subtree_end[i]].
   for (int i = 1; i <= body; ++i) {
     if (body > data.subtree_end[i]) continue;
-    data.liMi[i] = joint_local_placement(model, i, q);
-    const int p = model.parents[i];
-    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+    place_body(model, data, q, i);
     detail::joint_jacobian_columns(model, data, i);
   }
 }

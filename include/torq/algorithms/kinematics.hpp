@@ -5,31 +5,59 @@
 
 namespace torq {
 
-/// parentMbody of body i at configuration q.
+/// Sets out to parentMbody of body i at configuration q. In place: a returned placement is
+/// copied through memory, and the next product's loads of it wait for the stores.
 template <typename S>
-SE3<S> joint_local_placement(const Model<S>& model, int i, const ConstVectorRef<S>& q) {
+void set_joint_local_placement(const Model<S>& model, int i, const ConstVectorRef<S>& q,
+                               SE3<S>& out) {
   const SE3<S>& P = model.joint_placements[i];
   const int iq = model.idx_q[i];
   switch (model.joint_types[i]) {
     case JointType::Revolute:
-      return {P.rotation * rotation_about_axis(model.joint_axes[i], q[iq]), P.translation};
+      out.rotation.noalias() = P.rotation * rotation_about_axis(model.joint_axes[i], q[iq]);
+      out.translation = P.translation;
+      return;
     case JointType::Prismatic:
-      return {P.rotation, P.translation + P.rotation * (model.joint_axes[i] * q[iq])};
+      out.rotation = P.rotation;
+      out.translation.noalias() = P.translation + P.rotation * (model.joint_axes[i] * q[iq]);
+      return;
     case JointType::FloatingBaseMRP:
-      return P * floating_base_placement<S>(q.template segment<6>(iq));
+      out = P * floating_base_placement<S>(q.template segment<6>(iq));
+      return;
   }
-  return P;
+}
+
+/// parentMbody of body i at configuration q.
+template <typename S>
+SE3<S> joint_local_placement(const Model<S>& model, int i, const ConstVectorRef<S>& q) {
+  SE3<S> placement;
+  set_joint_local_placement(model, i, q, placement);
+  return placement;
+}
+
+/// data.liMi[i] and data.oMi[i] at q, the parent's data.oMi already placed; written in
+/// place (set_joint_local_placement says why).
+template <typename S>
+void place_body(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q, int i) {
+  SE3<S>& liMi = data.liMi[i];
+  set_joint_local_placement(model, i, q, liMi);
+  const int p = model.parents[i];
+  SE3<S>& oMi = data.oMi[i];
+  if (p > 0) {
+    const SE3<S>& oMp = data.oMi[p];
+    oMi.rotation.noalias() = oMp.rotation * liMi.rotation;
+    oMi.translation.noalias() = oMp.rotation * liMi.translation;
+    oMi.translation += oMp.translation;
+  } else {
+    oMi = liMi;
+  }
 }
 
 /// Fills data.liMi and data.oMi.
 template <typename S>
 void forward_kinematics(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q) {
   check_size(q.size(), model.nq, "q");
-  for (int i = 1; i < model.num_bodies(); ++i) {
-    data.liMi[i] = joint_local_placement(model, i, q);
-    const int p = model.parents[i];
-    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
-  }
+  for (int i = 1; i < model.num_bodies(); ++i) place_body(model, data, q, i);
 }
 
 /// Fills data.oMf from data.oMi (call forward_kinematics first).
