@@ -16,7 +16,9 @@
 //                   not depend on the state)
 //   rnea            inverse_dynamics(q, v, a)
 //   aba             forward_dynamics(q, v, tau), tau of size nv
-//   crba            mass_matrix(q)
+//   crba            mass_matrix(q), upper triangle (as Pinocchio's crba fills it, the state of
+//                   ../shared/bench/pinocchio-side-by-side.md)
+//   crba_both       mass_matrix(q), both triangles
 #include "robot_fixture.hpp"
 #include "torq/algorithms/forward_dynamics.hpp"
 #include "torq/algorithms/inverse_dynamics.hpp"
@@ -77,9 +79,10 @@ void bench_aba(benchmark::State& st, const RobotSpec& spec) {
   });
 }
 
+template <torq::MassMatrixTriangles triangles>
 void bench_crba(benchmark::State& st, const RobotSpec& spec) {
   run(st, spec, [](const Fixture& fx, Data<double>& data, const State& s) {
-    benchmark::DoNotOptimize(torq::mass_matrix(fx.model, data, s.q).data());
+    benchmark::DoNotOptimize(torq::mass_matrix(fx.model, data, s.q, triangles).data());
     benchmark::ClobberMemory();
   });
 }
@@ -93,8 +96,13 @@ const bool registered = [] {
                               std::to_string(kStatePoolSize) + " random states per robot");
   using Fn = void (*)(benchmark::State&, const RobotSpec&);
   const std::pair<const char*, Fn> algorithms[] = {
-      {"fk", bench_fk},     {"jacobian", bench_jacobian}, {"frame_jacobian", bench_frame_jacobian},
-      {"rnea", bench_rnea}, {"aba", bench_aba},           {"crba", bench_crba},
+      {"fk", bench_fk},
+      {"jacobian", bench_jacobian},
+      {"frame_jacobian", bench_frame_jacobian},
+      {"rnea", bench_rnea},
+      {"aba", bench_aba},
+      {"crba", bench_crba<torq::MassMatrixTriangles::Upper>},
+      {"crba_both", bench_crba<torq::MassMatrixTriangles::Both>},
   };
   for (const auto& [name, fn] : algorithms) register_for_every_robot(name, fn);
   return true;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "torq/model/model.hpp"
+#include "torq/spatial/inertial_parameters.hpp"
 
 namespace torq {
 
@@ -34,8 +35,9 @@ struct Data {
   std::vector<S> D_inv;
   std::vector<S> u;
 
-  // Mass matrix (composite-rigid-body algorithm) work space.
-  std::vector<Inertia<S>> composite_inertia;
+  // Mass matrix (composite-rigid-body algorithm) work space: world-frame inertias, then
+  // their sums over each subtree.
+  std::vector<InertialParameters<S>> composite_inertia;
 
   // Joint Jacobian columns: the motion of each joint's child body for unit velocity,
   // as a spatial velocity in world coordinates at the world origin.
