@@ -35,6 +35,23 @@ TEST_P(MassMatrixFactorization, ReproducesTheMassMatrixAndSolvesWithIt) {
   EXPECT_LT((B - expected).norm(), 1e-10 * (1 + expected.norm()));
 }
 
+// The factorization reads M's upper triangle alone: the factor from
+// mass_matrix(q, Upper), the strict lower triangle filled with garbage, is the full one's.
+TEST_P(MassMatrixFactorization, FactorizesFromTheUpperTriangleAlone) {
+  const Model<double>& model = GetParam().model;
+  Data<double> full(model), upper(model);
+  std::mt19937 rng(114);
+  const auto s = test::random_state(model, rng);
+  mass_matrix(model, full, s.q);
+  factorize_mass_matrix(model, full);
+  upper.mass_matrix.setConstant(1e6);
+  mass_matrix(model, upper, s.q, MassMatrixTriangles::Upper);
+  factorize_mass_matrix(model, upper);
+  for (int i = 0; i < model.nv; ++i)
+    for (int j = i; j >= 0; j = full.dof_parent[j])
+      EXPECT_EQ(upper.mass_matrix_ltl(i, j), full.mass_matrix_ltl(i, j)) << i << ", " << j;
+}
+
 /// The transposed solve, X^T <- X^T M^-1 for several matrices at once, against a dense
 /// solve: dense right-hand sides, and ones with rows past each coordinate's subtree zero
 /// (the identity and random matrices with that pattern).

@@ -13,16 +13,21 @@
 namespace torq {
 
 /// Factorizes data.mass_matrix (call mass_matrix or inverse_dynamics_derivatives first)
-/// into data.mass_matrix_ltl; data.mass_matrix is left unchanged.
+/// into data.mass_matrix_ltl; data.mass_matrix is left unchanged and only its upper
+/// triangle is read (MassMatrixTriangles::Upper suffices).
 template <typename S>
 void factorize_mass_matrix(const Model<S>& model, Data<S>& data) {
   using std::sqrt;
   MatrixX<S>& H = data.mass_matrix_ltl;
-  H = data.mass_matrix;
   const std::vector<int>& parent = data.dof_parent;
+  // Only the entries of L's pattern are read and written: M_ik, i = k or an ancestor of k.
+  for (int k = 0; k < model.nv; ++k)
+    for (int i = k; i >= 0; i = parent[i]) H(k, i) = data.mass_matrix(i, k);
   for (int k = model.nv - 1; k >= 0; --k) {
     H(k, k) = sqrt(H(k, k));
-    for (int i = parent[k]; i >= 0; i = parent[i]) H(k, i) /= H(k, k);
+    // One division: a division per entry would sit in the chain of dependent updates.
+    const S inverse_diagonal = S(1) / H(k, k);
+    for (int i = parent[k]; i >= 0; i = parent[i]) H(k, i) *= inverse_diagonal;
     for (int i = parent[k]; i >= 0; i = parent[i])
       for (int j = i; j >= 0; j = parent[j]) H(i, j) -= H(k, i) * H(k, j);
   }
