@@ -8,6 +8,7 @@
 #include "support/robots.hpp"
 #include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/forward_dynamics.hpp"
+#include "torq/algorithms/forward_dynamics_derivatives.hpp"
 #include "torq/algorithms/inverse_dynamics.hpp"
 #include "torq/algorithms/mass_matrix.hpp"
 
@@ -77,6 +78,27 @@ TEST_P(DynamicsIdentities, ForwardDynamicsSolvesTheEquationsOfMotion) {
     const VectorX<double> h = nonlinear_effects(model, data, s.q, s.v);
     const VectorX<double> expected = M.ldlt().solve(s.tau - h);
     EXPECT_LT(relative_error(forward_dynamics(model, data, s.q, s.v, s.tau), expected), 1e-9);
+  }
+}
+
+// forward_dynamics_derivatives computes ddq from the factor of M and the bias forces, not
+// by the articulated-body algorithm: both agree, with contact forces and without.
+TEST_P(DynamicsIdentities, ForwardDynamicsDerivativesReturnForwardDynamics) {
+  const Model<double>& model = GetParam().model;
+  Data<double> data(model), reference(model);
+  std::mt19937 rng(11);
+  const int n = static_cast<int>(model.frames.size());
+  const std::vector<Contact> contacts = {{n - 1, ContactType::Point},
+                                         {n - 2, ContactType::Surface}};
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto s = test::random_state(model, rng);
+    const VectorX<double> lambda = VectorX<double>::Random(contact_dimension(contacts)) * 20;
+    forward_dynamics_derivatives(model, data, s.q, s.v, s.tau, {}, VectorX<double>());
+    EXPECT_LT(relative_error(data.ddq, forward_dynamics(model, reference, s.q, s.v, s.tau)), 1e-9);
+    forward_dynamics_derivatives(model, data, s.q, s.v, s.tau, contacts, lambda);
+    EXPECT_LT(relative_error(data.ddq,
+                             forward_dynamics(model, reference, s.q, s.v, s.tau, contacts, lambda)),
+              1e-9);
   }
 }
 

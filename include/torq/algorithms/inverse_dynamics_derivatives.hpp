@@ -60,24 +60,35 @@ DofKind dof_kind(const Model<S>& model, const Data<S>& data, int dof) {
 
 namespace detail {
 
-/// inverse_dynamics_derivatives; with kinematics_done, the kinematics at (q, v) and the
-/// contact wrenches are taken from data (forward dynamics computed them).
+/// What detail::inverse_dynamics_derivatives takes from data instead of computing it.
+enum class DerivativeInputs {
+  None,
+  /// The kinematics at (q, v), the contact wrenches and M (forward_dynamics_derivatives
+  /// computed them): data.mass_matrix is not written.
+  KinematicsAndMassMatrix,
+};
+
+/// inverse_dynamics_derivatives, reusing what `inputs` says data already holds.
 template <typename S>
 void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
                                   const ConstVectorRef<S>& v, const ConstVectorRef<S>& a,
                                   ContactList contacts, const ConstVectorRef<S>& lambda,
-                                  bool kinematics_done) {
+                                  DerivativeInputs inputs) {
   using detail::DofKind;
-  if (kinematics_done) {
+  const bool reuse = inputs == DerivativeInputs::KinematicsAndMassMatrix;
+  if (reuse) {
     check_size(a.size(), model.nv, "a");
     inverse_dynamics_after_kinematics(model, data, a, !contacts.empty());
   } else {
     inverse_dynamics(model, data, q, v, a, contacts, lambda);
   }
   const int nb = model.num_bodies();
-  // Inverse dynamics placed the bodies (data.oMi): the joint Jacobian columns follow.
-  for (int k = 1; k < nb; ++k) detail::joint_jacobian_columns(model, data, k);
+  // Inverse dynamics placed the bodies (data.oMi): the joint Jacobian columns follow (the
+  // mass-matrix pass of a reusing caller computed them already).
+  if (!reuse)
+    for (int k = 1; k < nb; ++k) detail::joint_jacobian_columns(model, data, k);
   const int nv = model.nv;
+  const bool with_contacts = !contacts.empty();
 
   // World-frame body quantities: velocity, acceleration (with gravity), inertia, subtree
   // force (inverse dynamics already summed data.f over each subtree) and the
@@ -89,10 +100,12 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     data.of[k] = oMi.act(data.f[k]);
     data.oI[k] = model.inertias[k].transformed_by(oMi).matrix();
     const Force<S> momentum = Force<S>::FromVector(data.oI[k] * data.ov[k].vector());
-    data.oB[k] = -data.oI[k] * detail::motion_cross_matrix(data.ov[k]) +
-                 detail::force_cross_matrix_of_motion(momentum) -
-                 detail::motion_cross_matrix(data.ov[k]).transpose() * data.oI[k];
-    data.oC[k].setZero();
+    // B = -I [v]x + [I v]x*-of-motion - [v]x^T I, and [v]x^T I = (I [v]x)^T as I is
+    // symmetric: one 6x6 product instead of two.
+    const Matrix6<S> I_cross_v = data.oI[k] * detail::motion_cross_matrix(data.ov[k]);
+    data.oB[k] = detail::force_cross_matrix_of_motion(momentum) - I_cross_v - I_cross_v.transpose();
+    // The contact terms C are zero without contacts, and then never read.
+    if (with_contacts) data.oC[k].setZero();
   }
   // Point contacts: the force keeps its world direction while its point moves, which is
   // not a transport of the wrench. Deviation for a twist S = [s; w]: [w x f; p x (w x f)].
@@ -115,7 +128,7 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     if (p > 0) {
       data.oI[p] += data.oI[k];
       data.oB[p] += data.oB[k];
-      data.oC[p] += data.oC[k];
+      if (with_contacts) data.oC[p] += data.oC[k];
     }
   }
 
@@ -135,7 +148,7 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     const Motion<S> Sj = Motion<S>::FromVector(Sw.col(j));
     IcS.col(j).noalias() = data.oI[b] * Sw.col(j);
     BcTS.col(j).noalias() = data.oB[b].transpose() * Sw.col(j);
-    CcTS.col(j).noalias() = data.oC[b].transpose() * Sw.col(j);
+    if (with_contacts) CcTS.col(j).noalias() = data.oC[b].transpose() * Sw.col(j);
     Motion<S> vp, ap;
     Motion<S> c;
     switch (detail::dof_kind(model, data, j)) {
@@ -164,8 +177,8 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     U.col(j) = u.vector();
     W.col(j) = w.vector();
     Cv.col(j) = c.vector();
-    Gq.col(j) = Sj.cross(data.of[b]).vector() - data.oI[b] * W.col(j) - data.oB[b] * U.col(j) +
-                data.oC[b] * Sw.col(j);
+    Gq.col(j) = Sj.cross(data.of[b]).vector() - data.oI[b] * W.col(j) - data.oB[b] * U.col(j);
+    if (with_contacts) Gq.col(j).noalias() += data.oC[b] * Sw.col(j);
     Gv.col(j).noalias() = data.oB[b] * Sw.col(j) + data.oI[b] * Cv.col(j);
   }
 
@@ -186,8 +199,8 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
           in_subtree && !(kind_j == DofKind::BaseRotation &&
                           detail::dof_kind(model, data, i) == DofKind::BaseTranslation);
       if (transported)
-        data.dtau_dq(i, j) =
-            -IcS.col(i).dot(W.col(j)) - BcTS.col(i).dot(U.col(j)) + CcTS.col(i).dot(Sw.col(j));
+        data.dtau_dq(i, j) = -IcS.col(i).dot(W.col(j)) - BcTS.col(i).dot(U.col(j)) +
+                             (with_contacts ? CcTS.col(i).dot(Sw.col(j)) : S(0));
       else
         data.dtau_dq(i, j) = Sw.col(i).dot(Gq.col(j));
       if (in_subtree)
@@ -195,7 +208,8 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
       else
         data.dtau_dv(i, j) = Sw.col(i).dot(Gv.col(j));
       // M_ij = S_i . I_c S_j over the deeper of the two subtrees.
-      data.mass_matrix(i, j) = in_subtree ? IcS.col(i).dot(Sw.col(j)) : Sw.col(i).dot(IcS.col(j));
+      if (!reuse)
+        data.mass_matrix(i, j) = in_subtree ? IcS.col(i).dot(Sw.col(j)) : Sw.col(i).dot(IcS.col(j));
     }
   }
 
@@ -212,7 +226,8 @@ template <typename S>
 void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
                                   const ConstVectorRef<S>& v, const ConstVectorRef<S>& a,
                                   ContactList contacts, const ConstVectorRef<S>& lambda) {
-  detail::inverse_dynamics_derivatives(model, data, q, v, a, contacts, lambda, false);
+  detail::inverse_dynamics_derivatives(model, data, q, v, a, contacts, lambda,
+                                       detail::DerivativeInputs::None);
 }
 
 /// J_c^T (nv x dim lambda), so that dtau/dlambda = -J_c^T: the point-contact rows of the
