@@ -46,7 +46,7 @@ struct Data {
   // Results.
   VectorX<S> tau;                // inverse dynamics (generalized forces, nv)
   VectorX<S> ddq;                // forward dynamics (vdot, nv)
-  MatrixX<S> mass_matrix;        // nv x nv, both triangles filled
+  MatrixX<S> mass_matrix;        // nv x nv; both triangles but where a routine says upper
   VectorX<S> nonlinear_effects;  // h(q, v)
   VectorX<S> gravity_torque;     // g(q)
   Vector3<S> center_of_mass = Vector3<S>::Zero();
