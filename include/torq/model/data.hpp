@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "torq/model/model.hpp"
+#include "torq/spatial/inertial_parameters.hpp"
 
 namespace torq {
 
@@ -34,8 +35,9 @@ struct Data {
   std::vector<S> D_inv;
   std::vector<S> u;
 
-  // Mass matrix (composite-rigid-body algorithm) work space.
-  std::vector<Inertia<S>> composite_inertia;
+  // Mass matrix (composite-rigid-body algorithm) work space: world-frame inertias, then
+  // their sums over each subtree.
+  std::vector<InertialParameters<S>> composite_inertia;
 
   // Joint Jacobian columns: the motion of each joint's child body for unit velocity,
   // as a spatial velocity in world coordinates at the world origin.
@@ -44,7 +46,7 @@ struct Data {
   // Results.
   VectorX<S> tau;                // inverse dynamics (generalized forces, nv)
   VectorX<S> ddq;                // forward dynamics (vdot, nv)
-  MatrixX<S> mass_matrix;        // nv x nv, both triangles filled
+  MatrixX<S> mass_matrix;        // nv x nv; both triangles but where a routine says upper
   VectorX<S> nonlinear_effects;  // h(q, v)
   VectorX<S> gravity_torque;     // g(q)
   Vector3<S> center_of_mass = Vector3<S>::Zero();
