@@ -133,6 +133,15 @@ foreach(tests torq_tasks_tests torq_apps_tests torq_simulation_tests)
   endif()
 endforeach()
 
+# --- experiments (torq experiment) ------------------------------------------------------
+# The run scheduler is compiled into the apps tests too, which check it without the command
+# line around it.
+if(TARGET torq_apps_tests)
+  target_sources(torq_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/torq/run_scheduler.cpp)
+  target_include_directories(torq_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/torq)
+  target_link_libraries(torq_apps_tests PRIVATE torq_io)
+endif()
+
 # --- the viewer (torq view) ---------------------------------------------------------------
 # The page's JavaScript lives in viewer/ with its npm packages pinned by package-lock.json.
 # The build copies it to the build tree, installs the packages there (npm ci, again only when
