@@ -134,10 +134,11 @@ foreach(tests torq_tasks_tests torq_apps_tests torq_simulation_tests)
 endforeach()
 
 # --- experiments (torq experiment) ------------------------------------------------------
-# The run scheduler is compiled into the apps tests too, which check it without the command
-# line around it.
+# The run scheduler and the trajectory comparison are compiled into the apps tests too, which
+# check them without the command line around them.
 if(TARGET torq_apps_tests)
-  target_sources(torq_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/torq/run_scheduler.cpp)
+  target_sources(torq_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/torq/run_scheduler.cpp
+                 ${CMAKE_SOURCE_DIR}/apps/torq/trajectory_rmse.cpp)
   target_include_directories(torq_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/torq)
   target_link_libraries(torq_apps_tests PRIVATE torq_io)
 endif()
