@@ -134,13 +134,18 @@ foreach(tests torq_tasks_tests torq_apps_tests torq_simulation_tests)
 endforeach()
 
 # --- experiments (torq experiment) ------------------------------------------------------
-# The run scheduler and the trajectory comparison are compiled into the apps tests too, which
-# check them without the command line around them.
+# The experiments read the shipped task files (default: this source tree's tasks/) and write
+# derived ones with yaml-cpp. Their run scheduler, trajectory comparison and figures are
+# compiled into the apps tests too, which check them without the command line around them.
+target_link_libraries(torq_cli PRIVATE yaml-cpp)
+target_compile_definitions(torq_cli PRIVATE TORQ_TASKS_DIR="${CMAKE_SOURCE_DIR}/tasks")
 if(TARGET torq_apps_tests)
   target_sources(torq_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/torq/run_scheduler.cpp
-                 ${CMAKE_SOURCE_DIR}/apps/torq/trajectory_rmse.cpp)
+                 ${CMAKE_SOURCE_DIR}/apps/torq/trajectory_rmse.cpp ${CMAKE_SOURCE_DIR}/apps/torq/figures.cpp
+                 ${CMAKE_SOURCE_DIR}/apps/torq/experiment_support.cpp)
   target_include_directories(torq_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/torq)
-  target_link_libraries(torq_apps_tests PRIVATE torq_io)
+  target_link_libraries(torq_apps_tests PRIVATE torq_io yaml-cpp)
+  add_dependencies(torq_apps_tests torq_cli)
 endif()
 
 # --- the viewer (torq view) ---------------------------------------------------------------

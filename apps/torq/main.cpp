@@ -7,6 +7,7 @@
 
 #include "command_line.hpp"
 #include "compare_command.hpp"
+#include "experiment_command.hpp"
 #include "model_command.hpp"
 #include "simulate_command.hpp"
 #include "solve_command.hpp"
@@ -33,6 +34,7 @@ void print_help(std::ostream& out) {
   torq::cli::print_compare_command_summary(out);
   torq::cli::print_view_command_summary(out);
   torq::cli::print_simulate_command_summary(out);
+  torq::cli::print_experiment_command_summary(out);
   out << "\nRun 'torq model --help' or 'torq solve --help' for the commands and their "
          "options.\n\n"
          "exit codes: 0 success, 1 bad input (a file or a value), 2 bad command line,\n"
@@ -58,6 +60,7 @@ int run(std::vector<std::string> arguments) {
   if (command == "compare") return torq::cli::run_compare_command(std::move(arguments));
   if (command == "view") return torq::cli::run_view_command(std::move(arguments));
   if (command == "simulate") return torq::cli::run_simulate_command(std::move(arguments));
+  if (command == "experiment") return torq::cli::run_experiment_command(std::move(arguments));
   if (torq::cli::looks_like_option(command)) throw UsageError("unknown option '" + command + "'");
   throw UsageError("unknown command '" + command + "'");
 }
