@@ -12,7 +12,7 @@ APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxm
 # npm conflicts with Debian's npm package.
 NODE_PACKAGES := nodejs npm
 
-.PHONY: deps build test demo bench models clean
+.PHONY: deps build test demo bench experiments models clean
 
 # Installs the Debian packages the build, tests, demo and benchmarks need. Quiet and
 # quick when everything is already there.
@@ -62,6 +62,17 @@ bench: deps
 	$(BUILD_DIR)/bin/torq_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(BUILD_DIR)/bin/torq_kkt_bench
 	$(BUILD_DIR)/bin/torq_solve_bench --repetitions $(SOLVE_REPETITIONS)
+
+# The paper's experiments at its settings (torq experiment all: 10 trials per timed run,
+# 100-20 Hz, every barrier strategy, linear solver and Hessian of Table I): about a day on
+# this 2-core machine, most of it Table I's 1440 solves (README, "Reproducing the paper's
+# experiments"). Interrupted, the same command resumes; EXPERIMENT_JOBS > 1 is faster but
+# the runs then share the cores, which the times show.
+EXPERIMENTS_DIR ?= $(BUILD_DIR)/experiments
+EXPERIMENT_JOBS ?= 1
+experiments: deps
+	$(MAKE) build
+	$(BUILD_DIR)/bin/torq experiment all --resume --jobs $(EXPERIMENT_JOBS) --out $(EXPERIMENTS_DIR)
 
 # Regenerates the bundled model files in models/ from the reference files in ../shared/robots.
 models: deps

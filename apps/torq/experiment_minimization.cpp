@@ -136,7 +136,8 @@ void run_minimization_experiment(const ExperimentContext& context) {
                       scientific(objective, 6) + " [" + scientific(theirs.objective, 6) + "]",
                       std::to_string(s.iterations) + " [" + fixed(theirs.iterations, 0) + "]",
                       fixed(s.min_time_s, 3) + " [" + fixed(theirs.time_s, 3) + "]",
-                      std::to_string(feasible_at), scientific(final_infeasibility, 2),
+                      feasible_at < 0 ? "—" : std::to_string(feasible_at),
+                      scientific(final_infeasibility, 2),
                       fixed(extremes.lowest_base_z, 3), fixed(extremes.largest_joint, 2)});
     }
     // Each formulation's curve over the longest log's iterations, padded with gaps.

@@ -94,6 +94,7 @@ void run_rmse_experiment(const ExperimentContext& context) {
     std::vector<std::vector<std::string>> rows;
     std::vector<double> coarse_rates;
     std::map<std::string, std::optional<io::Solution>> baselines;
+    std::map<std::string, std::vector<double>> solved_q;  // joint-position RMSE of solved runs only
     for (const char* dynamics : {"forward", "inverse"})
       baselines[dynamics] = read_plan(outcomes[index.at({baseline, dynamics})]);
     for (int rate : sweep_rates(context)) {
@@ -114,6 +115,7 @@ void run_rmse_experiment(const ExperimentContext& context) {
                                                          {"contact forces (N)", rmse.contact_forces}})
           curves[quantity][dynamics].push_back(value);
         const bool both_solved = outcome.solved() && outcomes[index.at({baseline, dynamics})].solved();
+        solved_q[dynamics].push_back(both_solved ? rmse.joint_positions : std::nan(""));
         row.push_back(std::isnan(rmse.joint_positions)
                           ? status
                           : fixed(rmse.joint_positions, 3) + " / " + fixed(rmse.joint_velocities, 2) +
@@ -131,26 +133,30 @@ void run_rmse_experiment(const ExperimentContext& context) {
     md << "## " << study.name << ": " << study.description << "\n\n"
        << markdown_table({"rate", "forward: q / v / tau / lambda", "inverse: q / v / tau / lambda"}, rows)
        << "\n";
+    // The paper's order: positions, velocities, torques, forces.
     std::vector<Panel> panels;
-    for (const auto& [quantity, by_dynamics] : curves)
+    for (const char* quantity : {"joint positions (rad)", "joint velocities (rad/s)", "torques (N m)",
+                                 "contact forces (N)"})
       panels.push_back(line_panel(study.name + ": " + quantity, "rate (Hz)", "RMSE", coarse_rates,
-                                  by_dynamics, false));
+                                  curves[quantity], false));
     md << write_figure(context, "rmse-" + study.name, panels) << "\n";
 
     // Findings, from the numbers above.
-    const auto& q = curves["joint positions (rad)"];
+    const auto& q = solved_q;
     int inverse_lower = 0, pairs = 0;
     for (std::size_t i = 0; i < coarse_rates.size(); ++i) {
       if (std::isnan(q.at("forward")[i]) || std::isnan(q.at("inverse")[i])) continue;
       ++pairs;
       if (q.at("inverse")[i] < q.at("forward")[i]) ++inverse_lower;
     }
-    md << "Findings (" << study.name << "): the inverse-dynamics joint-position RMSE was below the "
+    md << "Findings (" << study.name << ", runs whose solve and baseline both solved): the "
+          "inverse-dynamics joint-position RMSE was below the "
        << "forward one at " << inverse_lower << " of " << pairs
        << " rates [paper: below at every rate]; from one rate to the next coarser one it rose "
        << rises(q.at("inverse")) << " times for inverse and " << rises(q.at("forward"))
        << " times for forward dynamics [paper: it grows as the rate falls, faster for forward]. ";
-    if (baselines["forward"] && baselines["inverse"]) {
+    if (outcomes[index.at({baseline, "forward"})].solved() &&
+        outcomes[index.at({baseline, "inverse"})].solved()) {
       const TrajectoryRmse between = trajectory_rmse(*baselines["forward"], *baselines["inverse"]);
       md << "The two formulations' " << baseline << " Hz solutions themselves differ by "
          << fixed(between.joint_positions, 3) << " rad in joint positions"

@@ -11,6 +11,25 @@
 #include "torq/common/error.hpp"
 
 namespace torq::cli {
+namespace {
+
+/// Which formulation's plans were tracked more closely, rate by rate.
+std::string simulation_comparison(const std::map<std::string, std::vector<double>>& joint_rmse) {
+  int inverse_closer = 0, pairs = 0;
+  const std::vector<double>& forward = joint_rmse.at("forward");
+  const std::vector<double>& inverse = joint_rmse.at("inverse");
+  for (std::size_t i = 0; i < forward.size(); ++i) {
+    if (std::isnan(forward[i]) || std::isnan(inverse[i])) continue;
+    ++pairs;
+    if (inverse[i] < forward[i]) ++inverse_closer;
+  }
+  return "The inverse-dynamics plan was tracked more closely (joint-position RMSE) at " +
+         std::to_string(inverse_closer) + " of " + std::to_string(pairs) +
+         " rates where both were played back [the paper: both formulations' plans consistent "
+         "enough to run on the robots, compared at one rate only].";
+}
+
+}  // namespace
 
 void run_simulation_experiment(const ExperimentContext& context) {
   // table2's plans: its runs on disk are reused (resumed), missing ones solved now into
@@ -41,6 +60,7 @@ void run_simulation_experiment(const ExperimentContext& context) {
                 "run"});
   std::map<std::string, std::vector<double>> joint_rmse, base_error;
   std::map<std::pair<int, std::string>, std::string> cells;
+  std::map<std::pair<int, std::string>, std::pair<double, double>> values;  // RMSE, base error
   int followed_count = 0, played = 0;
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const SweepPoint& point = sweep.points[plan_of_run[r]];
@@ -67,8 +87,7 @@ void run_simulation_experiment(const ExperimentContext& context) {
         summary ? std::string(followed ? "followed" : "not followed") + ", " + fixed(rmse, 3) + " rad, " +
                       fixed(100 * position, 1) + " cm, " + fixed(angle, 1) + " deg"
                 : records[r].status;
-    joint_rmse[point.dynamics].push_back(rmse);
-    base_error[point.dynamics].push_back(position);
+    values[{point.rate_hz, point.dynamics}] = {rmse, position};
   }
 
   std::vector<std::vector<std::string>> rows;
@@ -79,12 +98,13 @@ void run_simulation_experiment(const ExperimentContext& context) {
     for (const char* dynamics : {"forward", "inverse"}) {
       const auto cell = cells.find({rate, dynamics});
       row.push_back(cell != cells.end() ? cell->second : "no plan");
+      const auto value = values.find({rate, dynamics});
+      const bool played_back = value != values.end();
+      joint_rmse[dynamics].push_back(played_back ? value->second.first : std::nan(""));
+      base_error[dynamics].push_back(played_back ? value->second.second : std::nan(""));
     }
     rows.push_back(row);
   }
-  // A plan that did not solve has no point: pad its curves so that they line up with the rates.
-  for (auto* curves : {&joint_rmse, &base_error})
-    for (const char* dynamics : {"forward", "inverse"}) (*curves)[dynamics].resize(rates.size(), std::nan(""));
 
   std::ostringstream md;
   md << report_preamble(context, "Simulation: table2's plans played back in MuJoCo")
@@ -99,7 +119,9 @@ void run_simulation_experiment(const ExperimentContext& context) {
                       line_panel("base position error at the end", "rate (Hz)", "error (m)", rates, base_error, false)})
      << "\n## Findings\n\n"
      << followed_count << " of " << played << " plans played back were followed by the simulated "
-        "robot (torq simulate's verdict).\n";
+        "robot (torq simulate's verdict: base within 5 cm and 5 degrees at the end, every lift-off "
+        "and touch-down on time, no other link on the ground). "
+     << simulation_comparison(joint_rmse) << "\n";
   write_report(context, csv, md.str());
 }
 

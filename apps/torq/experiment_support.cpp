@@ -109,8 +109,15 @@ TrialSummary summarize_trials(const std::vector<const SolveOutcome*>& trials) {
       summary.status = trial->status();
       summary.iterations = trial->iterations();
     }
-    if (!trial->solved()) continue;
+    if (!trial->solved()) {
+      // Until a trial solves, the time is that of the unsolved runs (a time limit, say).
+      if (summary.status != "solved" && !std::isnan(trial->solve_time_s()) &&
+          (std::isnan(summary.min_time_s) || trial->solve_time_s() < summary.min_time_s))
+        summary.min_time_s = trial->solve_time_s();
+      continue;
+    }
     if (summary.status != "solved") {
+      summary.min_time_s = std::nan("");
       summary.first = trial;
       summary.status = "solved";
       summary.iterations = trial->iterations();

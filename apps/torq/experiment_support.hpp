@@ -92,8 +92,9 @@ std::vector<SolveOutcome> run_solves(const ExperimentContext& context,
                                      const std::vector<RunSpec>& runs);
 
 /// The trials of one configuration: solved when any trial solved; the minimum solve time over
-/// the solved trials (the paper's rule: timing noise is only ever positive); the iterations
-/// of the first solved trial (a solve is deterministic, so all trials agree).
+/// the solved trials (the paper's rule: timing noise is only ever positive; over all trials
+/// when none solved); the iterations of the first solved trial (a solve is deterministic, so
+/// all trials agree).
 struct TrialSummary {
   std::string status;
   int iterations = -1;

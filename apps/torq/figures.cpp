@@ -114,19 +114,21 @@ void draw_panel(std::ostringstream& svg, const Panel& panel, double x0) {
     const char* colour = kColours[s % kColours.size()];
     std::ostringstream path;
     bool pen_down = false;
+    int segments = 0;  // a lone point is a marker, not a line
     for (std::size_t i = 0; i < series.x.size(); ++i) {
       const double v = series.y[i];
       if (!std::isfinite(v) || (panel.log_y && v <= 0)) {
         pen_down = false;
         continue;
       }
+      if (pen_down) ++segments;
       path << (pen_down ? " L" : " M") << x.map(series.x[i]) << "," << y.map(v);
       pen_down = true;
       if (series.x.size() <= 30)
         svg << "<circle cx=\"" << x.map(series.x[i]) << "\" cy=\"" << y.map(v)
             << "\" r=\"3\" fill=\"" << colour << "\"/>\n";
     }
-    if (!path.str().empty())
+    if (segments > 0)
       svg << "<path d=\"" << path.str() << "\" fill=\"none\" stroke=\"" << colour
           << "\" stroke-width=\"1.5\"/>\n";
     svg << "<text x=\"" << x.pixel_high - 8 << "\" y=\"" << y.pixel_high + 16 + 14 * s
