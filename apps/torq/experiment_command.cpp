@@ -155,6 +155,20 @@ int run_experiment_command(std::vector<std::string> arguments) {
   const ExperimentSettings settings = parse_arguments(std::move(arguments));
   if (!fs::is_directory(settings.tasks))
     throw InputError(settings.tasks + ": --tasks: expected the folder of the shipped task files");
+  // Every task file the experiments read, before anything is written.
+  std::vector<std::string> needed;
+  if (*settings.name != "table1") needed.push_back("anymal_jump");
+  if (*settings.name == "table1" || *settings.name == "all") {
+    const std::vector<std::string> table1 =
+        settings.table1_tasks.empty()
+            ? std::vector<std::string>{"iiwa_circle", "anymal_jump", "talos_jump"}
+            : settings.table1_tasks;
+    needed.insert(needed.end(), table1.begin(), table1.end());
+  }
+  for (const std::string& task : needed)
+    if (!fs::is_regular_file(fs::path(settings.tasks) / (task + ".yaml")))
+      throw InputError((fs::path(settings.tasks) / (task + ".yaml")).string() +
+                       ": --tasks: expected this task file");
   ExperimentContext context;
   context.out = create_output_directory(settings.out);
   context.tasks = fs::absolute(settings.tasks);

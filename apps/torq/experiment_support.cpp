@@ -222,8 +222,11 @@ std::string report_preamble(const ExperimentContext& context, const std::string&
   char date[64];
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
   // The tasks folder's checkout is the commit the runs' tasks came from.
-  const std::string commit = first_output_line(
-      "git -C '" + context.tasks.string() + "' rev-parse --short HEAD 2>/dev/null");
+  const std::string git = "git -C '" + context.tasks.string() + "' ";
+  std::string commit = first_output_line(git + "rev-parse --short HEAD 2>/dev/null");
+  if (!commit.empty() &&
+      !first_output_line(git + "status --porcelain --untracked-files=no 2>/dev/null").empty())
+    commit += " with uncommitted changes";
   out << "# " << title << "\n\n"
       << "`torq experiment " << context.name << (context.quick ? " --quick" : "")
       << "`: " << context.trials << (context.trials == 1 ? " trial" : " trials")

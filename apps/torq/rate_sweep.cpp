@@ -105,8 +105,7 @@ std::string rate_sweep_findings(const RateSweep& sweep, const SweepSummaries& su
   text << (unsolved == 0 ? "; every configuration solved."
                          : "; " + std::to_string(unsolved) +
                                " configuration(s) did not solve (their status is in the table).");
-  text << " So on torq the paper's finding that inverse dynamics is faster at the coarser "
-          "rates "
+  text << " So on torq the paper's finding that inverse dynamics is the faster formulation "
        << (faster.all() ? "holds at every rate"
                         : faster.hits * 2 > faster.pairs ? "holds at most rates, not all"
                                                          : "does not hold")

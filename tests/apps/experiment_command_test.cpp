@@ -190,6 +190,13 @@ TEST(ExperimentCommand, BadCommandLines) {
   EXPECT_EQ(no_tasks.exit_code, 1) << no_tasks;
   EXPECT_TRUE(Contains(no_tasks.err, "--tasks"));
   EXPECT_FALSE(fs::exists(dir.file("out")));
+  // A tasks folder without the ANYmal's task: named, and nothing written.
+  fs::create_directories(dir.file("empty"));
+  const test::CliResult missing =
+      run_torq({"experiment", "table2", "--tasks", dir.file("empty"), "--out", dir.file("out")});
+  EXPECT_EQ(missing.exit_code, 1) << missing;
+  EXPECT_TRUE(Contains(missing.err, "anymal_jump.yaml: --tasks: expected this task file"));
+  EXPECT_FALSE(fs::exists(dir.file("out")));
 }
 
 }  // namespace
