@@ -147,7 +147,7 @@ void run_minimization_experiment(const ExperimentContext& context) {
     md << "## " << variants[v].name << ": " << variants[v].description << "\n\n"
        << markdown_table({"dynamics", "status", "objective [paper]", "iterations [paper]",
                           "time (s) [paper]", "first iteration with infeasibility < 1e-3",
-                          "final infeasibility", "lowest base z (m)", "largest |joint| (rad)"},
+                          "final infeasibility", "lowest base z (m)", "largest joint angle (rad)"},
                          rows)
        << "\n";
     Panel infeasibility = line_panel(variants[v].name + ": feasibility error", "iteration",
