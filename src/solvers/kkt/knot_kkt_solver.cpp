@@ -452,18 +452,26 @@ void KnotKktSolver::Impl::analyse() {
 // accuracy on the ill-conditioned iterates of the legged robots (where the Riccati
 // recursion's updates cancel: residuals of 1e18 and more on the ANYmal's forward-dynamics
 // and restoration-phase matrices); where it stops (a row that finds no pivot down to the
-// first knot, as the arm's end-effector targets do), the Riccati elimination.
+// first knot, as the arm's end-effector targets do), the Riccati elimination, if it
+// certifies a minimizer's inertia. An uncertified Riccati count is not taken: on the
+// matrices where the pivoted elimination stops, it is mostly the cancellation's, and the
+// caller's regularization (the answer to a singular matrix) serves the solve better
+// (ANYmal jump, 100 Hz, inverse: 16 iterations, against 37 when such counts are taken).
 KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   if (elimination != KktElimination::Automatic) return factorize_once(values_in);
   pivoted = true;
   const KktFactorizationStatus status = factorize_once(values_in);
   if (status != KktFactorizationStatus::Singular) return status;
   const std::string pivoted_diagnosis = diagnosis;
+  const KktInertia pivoted_inertia = inertia;
   pivoted = false;
-  const KktFactorizationStatus riccati = factorize_once(values_in);
-  if (riccati == KktFactorizationStatus::Singular)
-    diagnosis = "pivoted: " + pivoted_diagnosis + "; Riccati: " + diagnosis;
-  return riccati;
+  if (factorize_once(values_in) == KktFactorizationStatus::Success)
+    return KktFactorizationStatus::Success;
+  pivoted = true;
+  factorized = false;
+  inertia = pivoted_inertia;
+  diagnosis = pivoted_diagnosis + " (and the Riccati elimination certifies no minimizer's inertia)";
+  return KktFactorizationStatus::Singular;
 }
 
 KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* values_in) {

@@ -77,7 +77,8 @@ enum class KktFactorizationStatus {
 };
 
 /// How the stages are eliminated (see above). Automatic: pivoted, and where the pivoted
-/// elimination stops (a row with no acceptable pivot down to the first stage), Riccati.
+/// elimination stops (a row with no acceptable pivot down to the first stage), Riccati if
+/// it certifies a minimizer's inertia; otherwise the matrix is reported singular.
 enum class KktElimination { Pivoted, Riccati, Automatic };
 
 class KnotKktSolver {
