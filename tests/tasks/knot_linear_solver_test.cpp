@@ -36,6 +36,31 @@ struct RealIterateCase {
   DynamicsFormulation dynamics;
 };
 
+// torq's factorization of `m` with `elimination` against MUMPS's: the same inertia, and a
+// solution with a residual as small as MUMPS's (these matrices are ill-conditioned: barrier
+// terms; MUMPS's own residual, unrefined, is 1e-9 to 1e-6 on them) or below `floor`, equal
+// to MUMPS's.
+void expect_agrees_with_mumps(const test::CapturedKktMatrix& m, KktElimination elimination,
+                              double floor) {
+  const int n = static_cast<int>(m.layout.stage.size());
+  test::MumpsFactorization mumps(n, m.rows, m.columns);
+  ASSERT_TRUE(mumps.factorize(m.values.data()));
+  KnotKktSolver torq(m.layout, m.rows, m.columns, elimination);
+  const KktFactorizationStatus status = torq.factorize(m.values.data());
+  ASSERT_NE(status, KktFactorizationStatus::Singular) << torq.diagnosis();
+  EXPECT_EQ(status == KktFactorizationStatus::Success ? torq.num_dual() : torq.inertia().negative,
+            mumps.negative_eigenvalues());
+  Eigen::VectorXd b(n);
+  for (int j = 0; j < n; ++j) b[j] = std::sin(1.0 + j);
+  Eigen::VectorXd x_torq = b, x_mumps = b;
+  torq.solve(x_torq.data());
+  mumps.solve(x_mumps.data());
+  EXPECT_LE(test::relative_residual(m, x_torq, b),
+            std::max(floor, test::relative_residual(m, x_mumps, b)));
+  EXPECT_LE((x_torq - x_mumps).cwiseAbs().maxCoeff(),
+            1e-5 * std::max(1.0, x_mumps.cwiseAbs().maxCoeff()));
+}
+
 class KnotLinearSolverOnRealIterates : public ::testing::TestWithParam<RealIterateCase> {};
 
 // The matrices of the first two iterations (before the multipliers make the Hessian
@@ -53,29 +78,8 @@ TEST_P(KnotLinearSolverOnRealIterates, AgreesWithMumps) {
       SCOPED_TRACE(elimination == KktElimination::Riccati   ? "Riccati"
                    : elimination == KktElimination::Pivoted ? "pivoted"
                                                             : "automatic");
-      const test::CapturedKktMatrix& m = matrices[i];
-      const int n = static_cast<int>(m.layout.stage.size());
-      test::MumpsFactorization mumps(n, m.rows, m.columns);
-      ASSERT_TRUE(mumps.factorize(m.values.data()));
-      KnotKktSolver torq(m.layout, m.rows, m.columns, elimination);
-      const KktFactorizationStatus status = torq.factorize(m.values.data());
-      ASSERT_NE(status, KktFactorizationStatus::Singular) << torq.diagnosis();
-      const int torq_negative =
-          status == KktFactorizationStatus::Success ? torq.num_dual() : torq.inertia().negative;
-      EXPECT_EQ(torq_negative, mumps.negative_eigenvalues()) << "matrix " << i;
-      Eigen::VectorXd b(n);
-      for (int j = 0; j < n; ++j) b[j] = std::sin(1.0 + j);
-      Eigen::VectorXd x_torq = b, x_mumps = b;
-      torq.solve(x_torq.data());
-      mumps.solve(x_mumps.data());
-      // These matrices are ill-conditioned (barrier terms): MUMPS's own residual, without
-      // refinement, is 1e-9 to 1e-6 on them. torq's must be as small, or below 1e-7.
-      EXPECT_LE(test::relative_residual(m, x_torq, b),
-                std::max(1e-7, test::relative_residual(m, x_mumps, b)))
-          << "matrix " << i;
-      EXPECT_LE((x_torq - x_mumps).cwiseAbs().maxCoeff(),
-                1e-5 * std::max(1.0, x_mumps.cwiseAbs().maxCoeff()))
-          << "matrix " << i;
+      SCOPED_TRACE("matrix " + std::to_string(i));
+      expect_agrees_with_mumps(matrices[i], elimination, 1e-7);
     }
 }
 
@@ -100,25 +104,10 @@ TEST(AutomaticElimination, FallsBackToRiccatiWhereThePivotedStops) {
       test::capture_kkt_matrices(coarse_task("iiwa_circle", 150), DynamicsFormulation::Inverse, 1);
   ASSERT_FALSE(matrices.empty());
   const test::CapturedKktMatrix& m = matrices.front();
-  const int n = static_cast<int>(m.layout.stage.size());
   KnotKktSolver pivoted(m.layout, m.rows, m.columns, KktElimination::Pivoted);
   ASSERT_EQ(pivoted.factorize(m.values.data()), KktFactorizationStatus::Singular)
       << "the premise: the pivoted elimination alone stops on this matrix";
-  test::MumpsFactorization mumps(n, m.rows, m.columns);
-  ASSERT_TRUE(mumps.factorize(m.values.data()));
-  KnotKktSolver automatic(m.layout, m.rows, m.columns, KktElimination::Automatic);
-  const KktFactorizationStatus status = automatic.factorize(m.values.data());
-  ASSERT_NE(status, KktFactorizationStatus::Singular) << automatic.diagnosis();
-  EXPECT_EQ(status == KktFactorizationStatus::Success ? automatic.num_dual()
-                                                      : automatic.inertia().negative,
-            mumps.negative_eigenvalues());
-  Eigen::VectorXd b(n);
-  for (int j = 0; j < n; ++j) b[j] = std::cos(0.5 + j);
-  Eigen::VectorXd x_torq = b, x_mumps = b;
-  automatic.solve(x_torq.data());
-  mumps.solve(x_mumps.data());
-  EXPECT_LE(test::relative_residual(m, x_torq, b),
-            std::max(1e-9, test::relative_residual(m, x_mumps, b)));
+  expect_agrees_with_mumps(m, KktElimination::Automatic, 1e-9);
 }
 
 class KnotLinearSolverFullSolve : public ::testing::TestWithParam<RealIterateCase> {};
