@@ -2,8 +2,9 @@
 // Ipopt factorizes on real iterates of the reference tasks (at the paper's resolutions, both
 // formulations), and of the ANYmal jump at 51 to 801 knots (the cost per knot must stay
 // flat). Each matrix is factorized and solved by MUMPS and by torq's two eliminations
-// (Riccati, the default, and pivoted), interleaved, repeated; the minimum time of each is
-// printed with the inertia each reports and their relative residuals.
+// (Riccati and pivoted; the default, automatic, is the pivoted one unless that stops),
+// interleaved, repeated; the minimum time of each is printed with the inertia each reports
+// and their relative residuals.
 //
 //   torq_kkt_bench [--repetitions N] [--task NAME]... [--iterations N] [--rate HZ]
 //                  [--all-matrices] [--torq-only] [--dump DIR] [--no-sweep]
@@ -167,7 +168,8 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
         t.riccati.certified ? " " : "*", t.mumps_residual, t.riccati.residual,
         t.mumps_factor_entries / 1e6, pivoted_too ? t.pivoted.ms : NAN, t.pivoted.negative,
         t.pivoted.certified ? " " : "*", t.pivoted.residual);
-    for (const auto& [elimination, timing] : {std::pair{"Riccati", &t.riccati}, {"pivoted", &t.pivoted}})
+    for (const auto& [elimination, timing] :
+         {std::pair{"Riccati", &t.riccati}, {"pivoted", &t.pivoted}})
       if (timing->residual < 0 && !timing->diagnosis.empty())
         std::printf("    %s: singular, %s\n", elimination, timing->diagnosis.c_str());
     std::fflush(stdout);
@@ -222,7 +224,7 @@ int main(int argc, char** argv) {
       settings.repetitions);
   std::printf(
       "inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where the matrix has "
-      "not a minimizer's inertia)\ntorq:     the Riccati elimination (the default); pivoted: "
+      "not a minimizer's inertia)\ntorq:     the Riccati elimination; pivoted: "
       "the pivoted elimination, factorization + solve (nan: not timed, over 250 knots); res -1: "
       "singular\n\n");
   std::printf("%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s\n",

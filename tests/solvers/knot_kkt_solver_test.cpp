@@ -322,9 +322,7 @@ INSTANTIATE_TEST_SUITE_P(EveryElimination, KnotKktElimination,
                          ::testing::Values(KktElimination::Pivoted, KktElimination::Riccati,
                                            KktElimination::Automatic),
                          [](const ::testing::TestParamInfo<KktElimination>& info) {
-                           return info.param == KktElimination::Pivoted   ? "Pivoted"
-                                  : info.param == KktElimination::Riccati ? "Riccati"
-                                                                          : "Automatic";
+                           return std::string(kkt_elimination_name(info.param));
                          });
 
 TEST(KnotKktSolver, RejectsAPatternWithoutTheStructure) {

@@ -75,9 +75,7 @@ TEST_P(KnotLinearSolverOnRealIterates, AgreesWithMumps) {
   for (std::size_t i = 0; i < 2; ++i)
     for (KktElimination elimination :
          {KktElimination::Riccati, KktElimination::Pivoted, KktElimination::Automatic}) {
-      SCOPED_TRACE(elimination == KktElimination::Riccati   ? "Riccati"
-                   : elimination == KktElimination::Pivoted ? "pivoted"
-                                                            : "automatic");
+      SCOPED_TRACE(kkt_elimination_name(elimination));
       SCOPED_TRACE("matrix " + std::to_string(i));
       expect_agrees_with_mumps(matrices[i], elimination, 1e-7);
     }

@@ -1282,6 +1282,18 @@ void KnotKktSolver::Impl::recover_inequalities(const Stage& s, const Eigen::Ref<
   }
 }
 
+const char* kkt_elimination_name(KktElimination elimination) {
+  switch (elimination) {
+    case KktElimination::Pivoted:
+      return "Pivoted";
+    case KktElimination::Riccati:
+      return "Riccati";
+    case KktElimination::Automatic:
+      return "Automatic";
+  }
+  return "unknown";
+}
+
 KnotKktSolver::KnotKktSolver(const KktLayout& layout, const std::vector<int>& rows,
                              const std::vector<int>& columns, KktElimination elimination)
     : impl_(std::make_unique<Impl>(layout, rows, columns, elimination)) {}

@@ -29,7 +29,7 @@
 //   link rows the QR did not pair. The Schur complement on the previous stage's variables is
 //   its cost-to-go. No pivot is smaller than the threshold allows, so the recursion does not
 //   lose the inertia or the accuracy when the cost-to-go grows large.
-// - Riccati (the default): the generalized Riccati recursion (Vanroye et al., FATROP, IROS 2023), as an
+// - Riccati: the generalized Riccati recursion (Vanroye et al., FATROP, IROS 2023), as an
 //   exact block elimination: the stage's equality rows and the rows deferred to it are split
 //   by a rank-revealing QR of their block in the controls, the rows of full rank there are
 //   eliminated with a null-space basis, the rest (pure-state rows: contact placements depend
@@ -43,6 +43,8 @@
 //   has no pivot among a front's controls, since the state is substituted, not pivoted on;
 //   at the paper's resolutions such rows are delayed from front to front and the fronts grow
 //   to a thousand variables.
+// - Automatic (the default): pivoted, and where it stops, Riccati if it certifies a
+//   minimizer's inertia (below).
 // Rows that remain at the first stage are dependent: the matrix is singular. Every step is a
 // congruence with an invertible pivot block, so the inertia is the sum of the pivots'.
 #include <Eigen/Core>
@@ -80,6 +82,9 @@ enum class KktFactorizationStatus {
 /// elimination stops (a row with no acceptable pivot down to the first stage), Riccati if
 /// it certifies a minimizer's inertia; otherwise the matrix is reported singular.
 enum class KktElimination { Pivoted, Riccati, Automatic };
+
+/// "Pivoted", "Riccati" or "Automatic".
+const char* kkt_elimination_name(KktElimination elimination);
 
 class KnotKktSolver {
  public:
