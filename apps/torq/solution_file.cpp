@@ -101,6 +101,7 @@ std::string solution_json(const Task& task, const Transcription& transcription,
   }
   json["targets"] = targets;
   json["limits"] = limits_of(task.problem, model);
+  json["solver"] = option_word_text(kSolverWords, task.solver_backend);
   json["status"] = std::string(solve_status_name(result.status));
   json["message"] = result.message;
   json["iterations"] = result.iterations;

@@ -13,6 +13,7 @@
 #include "torq/common/error.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/tasks/option_words.hpp"
+#include "torq/tasks/solve_task.hpp"
 #include "torq/tasks/task.hpp"
 
 namespace torq::cli {
@@ -23,14 +24,19 @@ constexpr const char* kCommand = "torq solve";
 constexpr int kNotSolved = 4;
 
 void print_solve_help(std::ostream& out) {
-  out << R"(usage: torq solve TASK.yaml [--dynamics forward|inverse]
+  out << R"(usage: torq solve TASK.yaml [--solver ipopt|torq] [--dynamics forward|inverse]
                   [--hessian exact|limited-memory] [solver options] [--out DIR]
 
 Transcribes the task (README.md, "Task files") into a nonlinear program and solves it with
-Ipopt, printing one line per iteration. Writes DIR/solution.json (FORMULATION.md) and
+Ipopt or torq's own interior-point method, printing one line per iteration. Writes DIR/solution.json (FORMULATION.md) and
 DIR/solver_log.csv, then prints a summary. Options given here override the task's
 `solver:` section.
 
+  --solver ipopt|torq          Ipopt (default), or torq's interior-point method on its
+                               knot-structured KKT solver (exact Hessian, monotone barrier;
+                               it takes --tolerance, --max-iterations, --max-time as wall
+                               time, --print-level, and --linear-solver torq-pivoted or
+                               torq-riccati; the Ipopt-only options are errors)
   --dynamics forward|inverse   dynamics defects from forward dynamics (velocity defects) or
                                inverse dynamics (torque defects); default: the task's, else
                                inverse
@@ -65,6 +71,7 @@ line.
 
 struct SolveSettings {
   std::optional<std::string> task_path;
+  std::optional<SolverBackend> solver;
   std::optional<DynamicsFormulation> dynamics;
   std::optional<HessianApproximation> hessian;
   std::optional<double> tolerance, max_time;
@@ -118,7 +125,9 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
     }
     const Option option = split_option(argument);
     const std::string& name = option.name;
-    if (name == "--dynamics") {
+    if (name == "--solver") {
+      settings.solver = word_of(args, option, kSolverWords);
+    } else if (name == "--dynamics") {
       settings.dynamics = word_of(args, option, kDynamicsWords);
     } else if (name == "--hessian") {
       settings.hessian = word_of(args, option, kHessianWords);
@@ -160,6 +169,7 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
 }
 
 void apply(const SolveSettings& settings, Task& task) {
+  if (settings.solver) task.solver_backend = *settings.solver;
   if (settings.dynamics) task.problem.dynamics = *settings.dynamics;
   IpoptOptions& options = task.solver;
   if (settings.hessian) options.hessian = *settings.hessian;
@@ -184,7 +194,8 @@ std::string format_number(double value, int precision = 3) {
 }  // namespace
 
 void print_solve_command_summary(std::ostream& out) {
-  out << "  solve TASK.yaml         transcribe a task and solve it with Ipopt (solution.json)\n";
+  out << "  solve TASK.yaml         transcribe a task and solve it with Ipopt or torq's own\n"
+      << "                          interior-point method (solution.json)\n";
 }
 
 int run_solve_command(std::vector<std::string> arguments) {
@@ -200,13 +211,14 @@ int run_solve_command(std::vector<std::string> arguments) {
   const VectorX<double> guess = settings.initial_guess
                                     ? read_solution_as_guess(*settings.initial_guess, transcription)
                                     : transcription.initial_guess(task.nominal_configuration);
-  check_ipopt_options(task.solver);  // a bad option must not leave an --out directory behind
+  check_solver_options(task);  // a bad option must not leave an --out directory behind
   const std::filesystem::path directory = create_output_directory(settings.out);
 
   std::cout << "task " << task.name << ": " << task.robot_model << ", " << task.problem.num_knots
             << " knots (" << task.duration << " s at " << task.rate << " Hz), "
             << dynamics_formulation_name(task.problem.dynamics) << " dynamics, "
-            << option_word_text(kHessianWords, task.solver.hessian) << " Hessian\n"
+            << option_word_text(kHessianWords, task.solver.hessian) << " Hessian, solver "
+            << option_word_text(kSolverWords, task.solver_backend) << "\n"
             << "  " << transcription.num_variables() << " variables, "
             << transcription.num_constraints() << " constraints, "
             << transcription.jacobian_rows().size() << " Jacobian and "
@@ -222,7 +234,7 @@ int run_solve_command(std::vector<std::string> arguments) {
       return true;
     };
   }
-  const SolveResult result = solve_with_ipopt(transcription, guess, task.solver);
+  const SolveResult result = solve_task(task, transcription, guess);
   const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
 
   const std::filesystem::path solution_path = directory / "solution.json";
@@ -239,8 +251,8 @@ int run_solve_command(std::vector<std::string> arguments) {
             << " ms per iteration)" << std::defaultfloat << "\n";
   if (result.factorizations)
     std::cout << "  torq's KKT solver: " << *result.factorizations << " factorizations, "
-              << std::fixed << std::setprecision(3) << result.factorization_time_s
-              << " s in them" << std::defaultfloat << "\n";
+              << std::fixed << std::setprecision(3) << result.factorization_time_s << " s in them"
+              << std::defaultfloat << "\n";
   std::cout << "  objective " << format_number(result.objective) << ", constraint violation "
             << format_number(result.constraint_violation) << ", max dynamics defect "
             << format_number(max_dynamics_defect) << "\n"

@@ -605,10 +605,12 @@ class TaskReader {
   }
 
   void read_solver(const YamlField& solver) {
-    solver.expect_map({"dynamics", "hessian", "tolerance", "max_iterations", "max_time",
+    solver.expect_map({"solver", "dynamics", "hessian", "tolerance", "max_iterations", "max_time",
                        "mu_strategy", "mu_oracle", "linear_solver", "print_level", "scaling",
                        "options"});
     IpoptOptions& options = task_.solver;
+    if (solver["solver"].defined())
+      task_.solver_backend = read_word(solver["solver"], kSolverWords);
     if (solver["dynamics"].defined())
       task_.problem.dynamics = read_word(solver["dynamics"], kDynamicsWords);
     if (solver["hessian"].defined()) options.hessian = read_word(solver["hessian"], kHessianWords);

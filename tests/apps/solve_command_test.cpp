@@ -476,5 +476,58 @@ TEST_F(SolveCommand, ASolveThatFailsWritesItsStatus) {
   expect_log_matches_csv(solution["log"], test::read_file(out() + "/solver_log.csv"));
 }
 
+TEST_F(SolveCommand, TorqsInteriorPointMethodSolvesWhatIpoptSolves) {
+  const std::string task_path = task(kIiwaTask);
+  for (const char* dynamics : {"forward", "inverse"}) {
+    SCOPED_TRACE(dynamics);
+    const std::string ipopt_out = out(std::string("ipopt-") + dynamics);
+    const std::string torq_out = out(std::string("torq-") + dynamics);
+    ASSERT_EQ(solve(task_path, ipopt_out, {"--dynamics", dynamics}).exit_code, kSolved);
+    const test::CliResult result =
+        solve(task_path, torq_out, {"--dynamics", dynamics, "--solver", "torq"});
+    ASSERT_EQ(result.exit_code, kSolved) << result;
+    EXPECT_TRUE(Contains(result.out, "solver torq"));
+    EXPECT_TRUE(Contains(result.out, "torq's KKT solver:"));
+    const json ipopt = read_json(ipopt_out + "/solution.json");
+    const json torq = read_json(torq_out + "/solution.json");
+    EXPECT_EQ(ipopt["solver"], "ipopt");
+    EXPECT_EQ(torq["solver"], "torq");
+    EXPECT_EQ(torq["status"], "solved");
+    EXPECT_LT(torq["constraint_violation"].get<double>(), 1e-6);
+    // Both find the least effort of the task (solved to 1e-8, the optima agree closely).
+    EXPECT_NEAR(torq["objective"].get<double>(), ipopt["objective"].get<double>(),
+                1e-6 * ipopt["objective"].get<double>());
+    expect_log_matches_csv(torq["log"], test::read_file(torq_out + "/solver_log.csv"));
+  }
+  // The task file chooses the solver too.
+  const test::CliResult from_file =
+      solve(task(std::string(kEasyTask) + "solver: {solver: torq}\n", "torq.yaml"), out("file"));
+  ASSERT_EQ(from_file.exit_code, kSolved) << from_file;
+  EXPECT_EQ(read_json(out("file") + "/solution.json")["solver"], "torq");
+}
+
+TEST_F(SolveCommand, IpoptOnlyOptionsWithTorqsSolverAreBadInputAndWriteNothing) {
+  const std::string task_path = task(kEasyTask);
+  const std::vector<std::vector<std::string>> cases = {
+      {"--hessian", "limited-memory"},
+      {"--mu-strategy", "adaptive"},
+      {"--scaling", "physical"},
+      {"--linear-solver", "mumps", "--ipopt-option", "max_iter=3"},
+  };
+  for (std::vector<std::string> arguments : cases) {
+    SCOPED_TRACE(arguments[0]);
+    arguments.insert(arguments.end(), {"--solver", "torq"});
+    const test::CliResult result = solve(task_path, out(), arguments);
+    ASSERT_TRUE(result.exited) << result;
+    EXPECT_EQ(result.exit_code, kInputError) << result;
+    EXPECT_TRUE(Contains(result.err, "torq: error: solver torq: ")) << result.err;
+    EXPECT_FALSE(std::filesystem::exists(out())) << "created the --out directory";
+  }
+  const test::CliResult unknown = solve(task_path, out(), {"--solver", "knitro"});
+  EXPECT_EQ(unknown.exit_code, kUsageError) << unknown;
+  EXPECT_TRUE(Contains(unknown.err, "--solver: expected ipopt or torq, got 'knitro'"))
+      << unknown.err;
+}
+
 }  // namespace
 }  // namespace torq

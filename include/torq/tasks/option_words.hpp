@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/tasks/task.hpp"
 #include "torq/transcription/dynamics_formulation.hpp"
 
 namespace torq {
@@ -17,6 +18,8 @@ struct OptionWord {
   Value value;
 };
 
+inline constexpr std::array<OptionWord<SolverBackend>, 2> kSolverWords{
+    {{"ipopt", SolverBackend::Ipopt}, {"torq", SolverBackend::Torq}}};
 inline constexpr std::array<OptionWord<DynamicsFormulation>, 2> kDynamicsWords{
     {{"forward", DynamicsFormulation::Forward}, {"inverse", DynamicsFormulation::Inverse}}};
 inline constexpr std::array<OptionWord<HessianApproximation>, 2> kHessianWords{

@@ -14,6 +14,9 @@
 
 namespace torq {
 
+/// Which solver solves a task: Ipopt, or torq's own interior-point method.
+enum class SolverBackend { Ipopt, Torq };
+
 struct Task {
   std::string path;  // the task file, as given
   std::string name;  // `name:` in the file, else the file's stem
@@ -30,6 +33,9 @@ struct Task {
   VectorX<double> nominal_configuration;
 
   TrajectoryProblem problem;
+  SolverBackend solver_backend = SolverBackend::Ipopt;
+  /// Ipopt's options; torq's method takes the settings the two share from here
+  /// (tasks/solve_task.hpp).
   IpoptOptions solver;
 
   const Model<double>& model() const { return robot.model; }

@@ -1,0 +1,47 @@
+#pragma once
+// torq's own primal-dual interior-point method on a transcription, beside Ipopt: the
+// algorithm of Waechter and Biegler (Math. Programming 2006) with its defaults (a filter
+// line search with second-order corrections, inertia correction, the monotone barrier
+// update, a feasibility restoration phase, Ipopt's termination test), on torq's
+// knot-structured KKT solver (solvers/kkt/knot_kkt_solver.hpp), which works knot by knot.
+// Its library (torq_interior_point) depends on neither Ipopt nor MUMPS.
+#include <functional>
+
+#include "torq/solvers/kkt/knot_kkt_solver.hpp"
+#include "torq/solvers/solve_result.hpp"
+#include "torq/transcription/transcription.hpp"
+
+namespace torq {
+
+struct InteriorPointOptions {
+  /// The scaled KKT error at which the solve ends `solved`, as Ipopt's `tol`.
+  double tolerance = 1e-8;
+  /// The unscaled measures a solved point must meet too (Ipopt's constr_viol_tol,
+  /// dual_inf_tol, compl_inf_tol).
+  double constraint_violation_tolerance = 1e-4;
+  double dual_infeasibility_tolerance = 1;
+  double complementarity_tolerance = 1e-4;
+  /// A solve ends `solved_to_acceptable_level` after this many consecutive iterations with
+  /// the KKT error below `acceptable_tolerance` (Ipopt's acceptable_tol, acceptable_iter).
+  double acceptable_tolerance = 1e-6;
+  int acceptable_iterations = 15;
+  int max_iterations = 3000;
+  /// Wall time (not CPU time, which is Ipopt's max_cpu_time).
+  double max_wall_time_s = 1e6;
+  /// The initial barrier parameter (Ipopt's mu_init).
+  double initial_barrier = 0.1;
+  KktElimination elimination = KktElimination::Automatic;
+  /// 0: quiet; 1: one line per iteration on standard output, as Ipopt prints; 2: also
+  /// every factorization of the Newton system (regularization, inertia) and solve residual.
+  int print_level = 0;
+  /// Called after every iteration with its record; returning false stops the solve with
+  /// the status user_stop.
+  std::function<bool(const IterationRecord&)> on_iteration;
+};
+
+/// Solves the transcription from `initial_guess` (every outcome is a status of the result).
+SolveResult solve_with_interior_point(Transcription& transcription,
+                                      const VectorX<double>& initial_guess,
+                                      const InteriorPointOptions& options = {});
+
+}  // namespace torq

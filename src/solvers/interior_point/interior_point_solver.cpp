@@ -1,0 +1,793 @@
+#include "torq/solvers/interior_point/interior_point_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+
+#include "filter.hpp"
+#include "interior_point_nlp.hpp"
+#include "newton_system.hpp"
+#include "torq/algorithms/check.hpp"
+
+namespace torq {
+
+namespace {
+
+using detail::Filter;
+using detail::InteriorPointNlp;
+using detail::NewtonSystem;
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Ipopt's defaults (Waechter and Biegler 2006, and Ipopt's option list).
+constexpr double kBoundPush = 1e-2, kBoundFraction = 1e-2;  // bound_push, bound_frac
+constexpr double kLargestInitialMultiplier = 1e3;           // constr_mult_init_max
+constexpr double kScalingThreshold = 100;                   // s_max
+constexpr double kBarrierTolerance = 10;                    // barrier_tol_factor
+constexpr double kBarrierFactor = 0.2,
+                 kBarrierPower = 1.5;  // mu_linear_decrease_factor, _superlinear_power
+constexpr double kSmallestFractionToBoundary = 0.99;  // tau_min
+constexpr double kMultiplierReset = 1e10;             // kappa_sigma
+// The filter line search.
+constexpr double kThetaDecrease = 1e-5, kPhiDecrease = 1e-8;  // gamma_theta, gamma_phi
+constexpr double kSwitchingFactor = 1, kSwitchingTheta = 1.1,
+                 kSwitchingPhi = 2.3;          // delta, s_theta, s_phi
+constexpr double kArmijo = 1e-8;               // eta_phi
+constexpr double kSmallestStepFactor = 0.05;   // alpha_min_frac
+constexpr int kSecondOrderCorrections = 4;     // max_soc
+constexpr double kSecondOrderDecrease = 0.99;  // kappa_soc
+// Inertia correction.
+constexpr double kFirstRegularization = 1e-4, kSmallestRegularization = 1e-20,
+                 kLargestRegularization = 1e40;
+constexpr double kRegularizationDecrease = 1.0 / 3, kRegularizationIncrease = 8,
+                 kFirstRegularizationIncrease = 100;
+constexpr double kDualRegularization = 1e-8, kDualRegularizationPower = 0.25;
+// A solve whose residual after refinement exceeds this is treated as singular (Ipopt's
+// residual_ratio_singular), and the matrix regularized more, up to a number of times.
+constexpr double kLargestSolveResidual = 1e-5;
+constexpr int kInaccurateSolveRetries = 8;
+
+/// The primal-dual iterate: the free variables, the slacks, the multipliers of g, and the
+/// multipliers of the bounds of x and s (zero where there is no bound).
+struct Iterate {
+  VectorX<double> x, s, y, z_lower, z_upper, v_lower, v_upper;
+};
+
+/// Which entries of a vector have a finite lower or upper bound.
+struct Bounded {
+  std::vector<int> lower, upper;
+  explicit Bounded(const VectorX<double>& lo, const VectorX<double>& up) {
+    for (Eigen::Index i = 0; i < lo.size(); ++i) {
+      if (std::isfinite(lo[i])) lower.push_back(static_cast<int>(i));
+      if (std::isfinite(up[i])) upper.push_back(static_cast<int>(i));
+    }
+  }
+};
+
+/// Moves `value` into the interior of [lower, upper], as Ipopt's bound_push and bound_frac.
+VectorX<double> pushed_into_bounds(VectorX<double> value, const VectorX<double>& lower,
+                                   const VectorX<double>& upper) {
+  for (Eigen::Index i = 0; i < value.size(); ++i) {
+    const double l = lower[i], u = upper[i];
+    const double width = u - l;
+    if (std::isfinite(l)) {
+      double push = kBoundPush * std::max(1.0, std::abs(l));
+      if (std::isfinite(u)) push = std::min(push, kBoundFraction * width);
+      value[i] = std::max(value[i], l + push);
+    }
+    if (std::isfinite(u)) {
+      double push = kBoundPush * std::max(1.0, std::abs(u));
+      if (std::isfinite(l)) push = std::min(push, kBoundFraction * width);
+      value[i] = std::min(value[i], u - push);
+    }
+    if (std::isfinite(l) && std::isfinite(u) && value[i] <= l) value[i] = 0.5 * (l + u);
+  }
+  return value;
+}
+
+/// The largest step in (0, 1] with value + step * direction >= (1 - tau) of the distance to
+/// each bound (the fraction-to-the-boundary rule).
+double largest_step(const VectorX<double>& value, const VectorX<double>& direction,
+                    const VectorX<double>& lower, const VectorX<double>& upper,
+                    const Bounded& bounded, double tau) {
+  double step = 1;
+  for (int i : bounded.lower)
+    if (direction[i] < 0) step = std::min(step, -tau * (value[i] - lower[i]) / direction[i]);
+  for (int i : bounded.upper)
+    if (direction[i] > 0) step = std::min(step, tau * (upper[i] - value[i]) / direction[i]);
+  return step;
+}
+
+/// The same for multipliers, which must stay positive.
+double largest_multiplier_step(const VectorX<double>& value, const VectorX<double>& direction,
+                               const std::vector<int>& indices, double tau) {
+  double step = 1;
+  for (int i : indices)
+    if (direction[i] < 0) step = std::min(step, -tau * value[i] / direction[i]);
+  return step;
+}
+
+class InteriorPointMethod {
+ public:
+  InteriorPointMethod(Transcription& transcription, const VectorX<double>& guess,
+                      const InteriorPointOptions& options)
+      : options_(options),
+        nlp_(transcription, guess),
+        system_(nlp_, options.elimination),
+        n_(nlp_.num_variables()),
+        m_(nlp_.num_rows()),
+        m_c_(nlp_.num_equalities()),
+        m_d_(nlp_.num_inequalities()),
+        x_bounded_(nlp_.variable_lower(), nlp_.variable_upper()),
+        s_bounded_(nlp_.inequality_lower(), nlp_.inequality_upper()),
+        start_(std::chrono::steady_clock::now()) {}
+
+  SolveResult solve(const VectorX<double>& guess);
+
+ private:
+  // Evaluations at a point (x, s), scaled.
+  struct Evaluation {
+    double objective = 0, barrier_objective = 0, theta = 0;
+    VectorX<double> residual;  // [c(x); d(x) - s]
+  };
+  /// Evaluates f and g at (x, s); false if they are not finite or throw.
+  bool evaluate(const VectorX<double>& x, const VectorX<double>& s, Evaluation& evaluation);
+  double barrier_terms(const VectorX<double>& x, const VectorX<double>& s) const;
+
+  /// The starting point: x pushed into its bounds, s into the rows' bounds at x, bound
+  /// multipliers 1, and y the least-squares multipliers (zero if they are large).
+  bool initialize(const VectorX<double>& guess);
+  /// y: the least-squares multipliers at the current iterate, or zero if they are large.
+  void estimate_multipliers();
+  /// The gradient and Jacobian at the current x (after a step was taken).
+  bool evaluate_derivatives();
+  /// The dual residual of the barrier problem (mu = 0: of the NLP) at the current iterate,
+  /// over x then s.
+  VectorX<double> dual_residual(double mu) const;
+  /// Sigma: the barrier terms' diagonal of the Newton system over x then s (bound
+  /// multiplier over distance to the bound, summed over both bounds).
+  VectorX<double> barrier_diagonal() const;
+  /// The gradient of the barrier objective over x then s.
+  VectorX<double> barrier_gradient(double mu) const;
+  /// The largest complementarity residual |distance * multiplier - mu|.
+  double complementarity(double mu) const;
+  /// Ipopt's optimality error of the barrier problem (mu = 0: of the NLP), scaled.
+  double optimality_error(double mu, const VectorX<double>& dual) const;
+  /// The rhs of the Newton system with dual residual `dual_mu` and row residual `rows`.
+  VectorX<double> newton_rhs(const VectorX<double>& dual_mu, const VectorX<double>& rows) const;
+  /// Factorizes the Newton system at the current iterate with inertia correction; false if
+  /// no regularization gives a minimizer's inertia. `inaccurate`: the last factorization
+  /// solved inaccurately, so regularize more.
+  bool factorize_newton_system(double mu, bool inaccurate);
+  bool solve_newton_system(VectorX<double>& rhs);
+  /// The bound multipliers' steps of the primal step (dx, ds).
+  void bound_multiplier_steps(double mu, const VectorX<double>& dx, const VectorX<double>& ds,
+                              Iterate& step) const;
+  double primal_step_limit(const VectorX<double>& dx, const VectorX<double>& ds, double tau) const;
+  /// The filter line search with second-order corrections; true if a step was taken.
+  bool line_search(double mu, const VectorX<double>& dual_mu, const VectorX<double>& direction);
+  /// Whether a trial point is acceptable to the filter and the current iterate; sets
+  /// `f_type` if the step is one of the objective (switching condition holds).
+  bool acceptable(double theta_trial, double phi_trial, double alpha, double slope, double theta,
+                  double phi, bool& f_type) const;
+  void take_step(double mu, const VectorX<double>& direction, double alpha);
+  /// The feasibility restoration, when the line search finds no step: minimum-norm
+  /// Gauss-Newton steps on the constraint violation (the Newton system without the
+  /// Hessian, in the metric of the barrier terms plus a proximity term), kept inside the
+  /// bounds, until a point is acceptable to the filter with a tenth less violation.
+  enum class Restoration { Restored, Stationary, Failed };
+  Restoration restore(double mu);
+  /// Keeps each bound multiplier within a factor kMultiplierReset of mu / distance.
+  void reset_bound_multipliers(double mu);
+
+  /// Unscaled measures of the current iterate.
+  double unscaled_violation() const;
+  void record(int iteration, double dual_infeasibility, double mu);
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  SolveResult finish(SolveStatus status, std::string message, int iterations);
+
+  const InteriorPointOptions& options_;
+  InteriorPointNlp nlp_;
+  NewtonSystem system_;
+  const int n_, m_, m_c_, m_d_;
+  const Bounded x_bounded_, s_bounded_;
+  std::chrono::steady_clock::time_point start_;
+
+  Iterate current_;
+  Evaluation evaluation_;                // at the current iterate
+  VectorX<double> gradient_, jacobian_;  // at the current iterate
+  Filter filter_;
+  double theta_max_ = 0, theta_min_ = 0;
+  double tau_ = kSmallestFractionToBoundary;
+  double regularization_ = 0, last_regularization_ = 0, dual_regularization_ = 0;
+  // Of the last step, for the log.
+  double alpha_primal_ = 0, alpha_dual_ = 0, step_norm_ = 0;
+  int trials_ = 0;
+  std::string evaluation_error_;
+  SolveResult result_;
+  VectorX<double> least_infeasible_;
+  double least_infeasibility_ = kInfinity;
+  int least_infeasible_iteration_ = -1;
+};
+
+bool InteriorPointMethod::evaluate(const VectorX<double>& x, const VectorX<double>& s,
+                                   Evaluation& evaluation) {
+  try {
+    nlp_.set_point(x);
+    evaluation.objective = nlp_.objective();
+    const VectorX<double>& g = nlp_.constraints();
+    evaluation.residual = g;
+    evaluation.residual.tail(m_d_) -= s;
+  } catch (const std::exception& error) {
+    evaluation_error_ = error.what();
+    return false;
+  }
+  if (!std::isfinite(evaluation.objective) || !evaluation.residual.allFinite()) {
+    evaluation_error_ = "a problem function is not finite";
+    return false;
+  }
+  evaluation.theta = evaluation.residual.lpNorm<1>();
+  return true;
+}
+
+double InteriorPointMethod::barrier_terms(const VectorX<double>& x,
+                                          const VectorX<double>& s) const {
+  double sum = 0;
+  for (int i : x_bounded_.lower) sum += std::log(x[i] - nlp_.variable_lower()[i]);
+  for (int i : x_bounded_.upper) sum += std::log(nlp_.variable_upper()[i] - x[i]);
+  for (int i : s_bounded_.lower) sum += std::log(s[i] - nlp_.inequality_lower()[i]);
+  for (int i : s_bounded_.upper) sum += std::log(nlp_.inequality_upper()[i] - s[i]);
+  return -sum;
+}
+
+VectorX<double> InteriorPointMethod::dual_residual(double mu) const {
+  const Iterate& it = current_;
+  VectorX<double> dual(n_ + m_d_);
+  dual.head(n_) = gradient_;
+  for (std::size_t e = 0; e < nlp_.jacobian_rows().size(); ++e)
+    dual[nlp_.jacobian_columns()[e]] +=
+        jacobian_[static_cast<Eigen::Index>(e)] * it.y[nlp_.jacobian_rows()[e]];
+  dual.tail(m_d_) = -it.y.tail(m_d_);
+  if (mu == 0) {
+    dual.head(n_) += it.z_upper - it.z_lower;
+    dual.tail(m_d_) += it.v_upper - it.v_lower;
+    return dual;
+  }
+  for (int i : x_bounded_.lower) dual[i] -= mu / (it.x[i] - nlp_.variable_lower()[i]);
+  for (int i : x_bounded_.upper) dual[i] += mu / (nlp_.variable_upper()[i] - it.x[i]);
+  for (int i : s_bounded_.lower) dual[n_ + i] -= mu / (it.s[i] - nlp_.inequality_lower()[i]);
+  for (int i : s_bounded_.upper) dual[n_ + i] += mu / (nlp_.inequality_upper()[i] - it.s[i]);
+  return dual;
+}
+
+double InteriorPointMethod::complementarity(double mu) const {
+  const Iterate& it = current_;
+  double largest = 0;
+  for (int i : x_bounded_.lower)
+    largest =
+        std::max(largest, std::abs((it.x[i] - nlp_.variable_lower()[i]) * it.z_lower[i] - mu));
+  for (int i : x_bounded_.upper)
+    largest =
+        std::max(largest, std::abs((nlp_.variable_upper()[i] - it.x[i]) * it.z_upper[i] - mu));
+  for (int i : s_bounded_.lower)
+    largest =
+        std::max(largest, std::abs((it.s[i] - nlp_.inequality_lower()[i]) * it.v_lower[i] - mu));
+  for (int i : s_bounded_.upper)
+    largest =
+        std::max(largest, std::abs((nlp_.inequality_upper()[i] - it.s[i]) * it.v_upper[i] - mu));
+  return largest;
+}
+
+double InteriorPointMethod::optimality_error(double mu, const VectorX<double>& dual) const {
+  const Iterate& it = current_;
+  const double bound_multipliers = it.z_lower.lpNorm<1>() + it.z_upper.lpNorm<1>() +
+                                   it.v_lower.lpNorm<1>() + it.v_upper.lpNorm<1>();
+  const int num_bounds = static_cast<int>(x_bounded_.lower.size() + x_bounded_.upper.size() +
+                                          s_bounded_.lower.size() + s_bounded_.upper.size());
+  const double dual_scale = std::max(kScalingThreshold, (it.y.lpNorm<1>() + bound_multipliers) /
+                                                            std::max(1, m_ + num_bounds)) /
+                            kScalingThreshold;
+  const double complementarity_scale =
+      std::max(kScalingThreshold, bound_multipliers / std::max(1, num_bounds)) / kScalingThreshold;
+  const double primal = m_ > 0 ? evaluation_.residual.lpNorm<Eigen::Infinity>() : 0;
+  const double dual_error = dual.size() > 0 ? dual.lpNorm<Eigen::Infinity>() : 0;
+  return std::max({dual_error / dual_scale, primal, complementarity(mu) / complementarity_scale});
+}
+
+VectorX<double> InteriorPointMethod::newton_rhs(const VectorX<double>& dual_mu,
+                                                const VectorX<double>& rows) const {
+  VectorX<double> rhs(system_.dimension());
+  rhs.head(n_ + m_d_) = -dual_mu;
+  rhs.tail(m_) = -rows;
+  return rhs;
+}
+
+bool InteriorPointMethod::factorize_newton_system(double mu, bool inaccurate) {
+  const Iterate& it = current_;
+  const VectorX<double>& hessian = nlp_.hessian_values(1, it.y);
+  const VectorX<double> sigma = barrier_diagonal();
+
+  auto attempt = [&](double delta_w, double delta_c) {
+    const VectorX<double> primal = sigma.array() + delta_w;
+    const VectorX<double> rows = VectorX<double>::Constant(m_, -delta_c);
+    const KktFactorizationStatus status = system_.factorize(hessian, jacobian_, primal, rows);
+    if (options_.print_level >= 2)
+      std::printf("  factorize dw %.2e dc %.2e: %d %s (+%d -%d 0:%d)\n", delta_w, delta_c,
+                  static_cast<int>(status), system_.solver().diagnosis().c_str(),
+                  system_.solver().inertia().positive, system_.solver().inertia().negative,
+                  system_.solver().inertia().zero);
+    return status;
+  };
+  // Ipopt's inertia correction (Waechter and Biegler 2006, Algorithm IC). After an
+  // inaccurate solve the matrix counts as singular: both regularizations, larger than the
+  // last ones.
+  const double first_dual_regularization =
+      kDualRegularization * std::pow(mu, kDualRegularizationPower);
+  const double previous = regularization_;
+  regularization_ = 0;
+  dual_regularization_ = inaccurate ? first_dual_regularization : 0;
+  if (!inaccurate) {
+    const KktFactorizationStatus status = attempt(0, 0);
+    if (status == KktFactorizationStatus::Success) return true;
+    if (status == KktFactorizationStatus::Singular)
+      dual_regularization_ = first_dual_regularization;
+  }
+  if (inaccurate && previous > 0)
+    regularization_ = previous * kRegularizationIncrease;
+  else
+    regularization_ =
+        last_regularization_ == 0
+            ? kFirstRegularization
+            : std::max(kSmallestRegularization, kRegularizationDecrease * last_regularization_);
+  while (regularization_ <= kLargestRegularization) {
+    const KktFactorizationStatus status = attempt(regularization_, dual_regularization_);
+    if (status == KktFactorizationStatus::Success) {
+      last_regularization_ = regularization_;
+      return true;
+    }
+    if (status == KktFactorizationStatus::Singular && dual_regularization_ == 0)
+      dual_regularization_ = first_dual_regularization;
+    regularization_ *=
+        last_regularization_ == 0 ? kFirstRegularizationIncrease : kRegularizationIncrease;
+  }
+  return false;
+}
+
+bool InteriorPointMethod::solve_newton_system(VectorX<double>& rhs) {
+  const double residual = system_.solve(rhs);
+  if (options_.print_level >= 2) std::printf("  solve residual %.2e\n", residual);
+  return std::isfinite(residual) && residual <= kLargestSolveResidual;
+}
+
+void InteriorPointMethod::bound_multiplier_steps(double mu, const VectorX<double>& dx,
+                                                 const VectorX<double>& ds, Iterate& step) const {
+  const Iterate& it = current_;
+  step.z_lower.setZero(n_);
+  step.z_upper.setZero(n_);
+  step.v_lower.setZero(m_d_);
+  step.v_upper.setZero(m_d_);
+  for (int i : x_bounded_.lower) {
+    const double distance = it.x[i] - nlp_.variable_lower()[i];
+    step.z_lower[i] = (mu - it.z_lower[i] * dx[i]) / distance - it.z_lower[i];
+  }
+  for (int i : x_bounded_.upper) {
+    const double distance = nlp_.variable_upper()[i] - it.x[i];
+    step.z_upper[i] = (mu + it.z_upper[i] * dx[i]) / distance - it.z_upper[i];
+  }
+  for (int i : s_bounded_.lower) {
+    const double distance = it.s[i] - nlp_.inequality_lower()[i];
+    step.v_lower[i] = (mu - it.v_lower[i] * ds[i]) / distance - it.v_lower[i];
+  }
+  for (int i : s_bounded_.upper) {
+    const double distance = nlp_.inequality_upper()[i] - it.s[i];
+    step.v_upper[i] = (mu + it.v_upper[i] * ds[i]) / distance - it.v_upper[i];
+  }
+}
+
+double InteriorPointMethod::primal_step_limit(const VectorX<double>& dx, const VectorX<double>& ds,
+                                              double tau) const {
+  return std::min(
+      largest_step(current_.x, dx, nlp_.variable_lower(), nlp_.variable_upper(), x_bounded_, tau),
+      largest_step(current_.s, ds, nlp_.inequality_lower(), nlp_.inequality_upper(), s_bounded_,
+                   tau));
+}
+
+void InteriorPointMethod::take_step(double mu, const VectorX<double>& direction, double alpha) {
+  Iterate step;
+  const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
+  bound_multiplier_steps(mu, dx, ds, step);
+  const double alpha_dual =
+      std::min({largest_multiplier_step(current_.z_lower, step.z_lower, x_bounded_.lower, tau_),
+                largest_multiplier_step(current_.z_upper, step.z_upper, x_bounded_.upper, tau_),
+                largest_multiplier_step(current_.v_lower, step.v_lower, s_bounded_.lower, tau_),
+                largest_multiplier_step(current_.v_upper, step.v_upper, s_bounded_.upper, tau_)});
+  current_.x += alpha * dx;
+  current_.s += alpha * ds;
+  current_.y += alpha * direction.tail(m_);
+  current_.z_lower += alpha_dual * step.z_lower;
+  current_.z_upper += alpha_dual * step.z_upper;
+  current_.v_lower += alpha_dual * step.v_lower;
+  current_.v_upper += alpha_dual * step.v_upper;
+  alpha_primal_ = alpha;
+  alpha_dual_ = alpha_dual;
+  step_norm_ = alpha * direction.head(n_ + m_d_).lpNorm<Eigen::Infinity>();
+}
+
+bool InteriorPointMethod::evaluate_derivatives() {
+  try {
+    nlp_.set_point(current_.x);
+    gradient_ = nlp_.gradient();
+    jacobian_ = nlp_.jacobian_values();
+  } catch (const std::exception& error) {
+    evaluation_error_ = error.what();
+    return false;
+  }
+  if (!gradient_.allFinite() || !jacobian_.allFinite()) {
+    evaluation_error_ = "a derivative is not finite";
+    return false;
+  }
+  return true;
+}
+
+bool InteriorPointMethod::initialize(const VectorX<double>& guess) {
+  Iterate& it = current_;
+  it.x = pushed_into_bounds(nlp_.free_part(guess), nlp_.variable_lower(), nlp_.variable_upper());
+  it.s = VectorX<double>::Zero(m_d_);
+  if (!evaluate(it.x, it.s, evaluation_)) return false;
+  it.s = pushed_into_bounds(evaluation_.residual.tail(m_d_), nlp_.inequality_lower(),
+                            nlp_.inequality_upper());
+  if (!evaluate(it.x, it.s, evaluation_) || !evaluate_derivatives()) return false;
+  auto ones_where = [](const std::vector<int>& indices, int size) {
+    VectorX<double> value = VectorX<double>::Zero(size);
+    for (int i : indices) value[i] = 1;
+    return value;
+  };
+  it.z_lower = ones_where(x_bounded_.lower, n_);
+  it.z_upper = ones_where(x_bounded_.upper, n_);
+  it.v_lower = ones_where(s_bounded_.lower, m_d_);
+  it.v_upper = ones_where(s_bounded_.upper, m_d_);
+
+  estimate_multipliers();
+  theta_max_ = 1e4 * std::max(1.0, evaluation_.theta);
+  theta_min_ = 1e-4 * std::max(1.0, evaluation_.theta);
+  return true;
+}
+
+void InteriorPointMethod::estimate_multipliers() {
+  // The least-squares multipliers: [I J^T; J 0] [w; y] = -[grad f - z; 0].
+  Iterate& it = current_;
+  it.y = VectorX<double>::Zero(m_);
+  const VectorX<double> no_hessian = VectorX<double>::Zero(nlp_.hessian_rows().size());
+  if (m_ == 0 || system_.factorize(no_hessian, jacobian_, VectorX<double>::Ones(n_ + m_d_),
+                                   VectorX<double>::Zero(m_)) != KktFactorizationStatus::Success)
+    return;
+  VectorX<double> rhs = VectorX<double>::Zero(system_.dimension());
+  rhs.head(n_) = -(gradient_ - it.z_lower + it.z_upper);
+  rhs.segment(n_, m_d_) = -(it.v_upper - it.v_lower);
+  if (solve_newton_system(rhs) &&
+      rhs.tail(m_).lpNorm<Eigen::Infinity>() <= kLargestInitialMultiplier)
+    it.y = rhs.tail(m_);
+}
+
+VectorX<double> InteriorPointMethod::barrier_diagonal() const {
+  const Iterate& it = current_;
+  VectorX<double> sigma = VectorX<double>::Zero(n_ + m_d_);
+  for (int i : x_bounded_.lower) sigma[i] += it.z_lower[i] / (it.x[i] - nlp_.variable_lower()[i]);
+  for (int i : x_bounded_.upper) sigma[i] += it.z_upper[i] / (nlp_.variable_upper()[i] - it.x[i]);
+  for (int i : s_bounded_.lower)
+    sigma[n_ + i] += it.v_lower[i] / (it.s[i] - nlp_.inequality_lower()[i]);
+  for (int i : s_bounded_.upper)
+    sigma[n_ + i] += it.v_upper[i] / (nlp_.inequality_upper()[i] - it.s[i]);
+  return sigma;
+}
+
+VectorX<double> InteriorPointMethod::barrier_gradient(double mu) const {
+  const Iterate& it = current_;
+  VectorX<double> gradient = VectorX<double>::Zero(n_ + m_d_);
+  gradient.head(n_) = gradient_;
+  for (int i : x_bounded_.lower) gradient[i] -= mu / (it.x[i] - nlp_.variable_lower()[i]);
+  for (int i : x_bounded_.upper) gradient[i] += mu / (nlp_.variable_upper()[i] - it.x[i]);
+  for (int i : s_bounded_.lower) gradient[n_ + i] -= mu / (it.s[i] - nlp_.inequality_lower()[i]);
+  for (int i : s_bounded_.upper) gradient[n_ + i] += mu / (nlp_.inequality_upper()[i] - it.s[i]);
+  return gradient;
+}
+
+bool InteriorPointMethod::acceptable(double theta_trial, double phi_trial, double alpha,
+                                     double slope, double theta, double phi, bool& f_type) const {
+  f_type = false;
+  if (theta_trial > theta_max_ || !filter_.acceptable(theta_trial, phi_trial)) return false;
+  // Round-off in phi must not reject a step that changes nothing.
+  const double roundoff = 10 * std::numeric_limits<double>::epsilon() * std::abs(phi);
+  const bool switching = slope < 0 && alpha * std::pow(-slope, kSwitchingPhi) >
+                                          kSwitchingFactor * std::pow(theta, kSwitchingTheta);
+  if (theta <= theta_min_ && switching) {
+    f_type = true;
+    return phi_trial - phi - roundoff <= kArmijo * alpha * slope;
+  }
+  return theta_trial <= (1 - kThetaDecrease) * theta ||
+         phi_trial - roundoff <= phi - kPhiDecrease * theta;
+}
+
+bool InteriorPointMethod::line_search(double mu, const VectorX<double>& dual_mu,
+                                      const VectorX<double>& direction) {
+  const Iterate& it = current_;
+  const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
+  const double theta = evaluation_.theta;
+  const double phi = evaluation_.objective + mu * barrier_terms(it.x, it.s);
+  const double slope = barrier_gradient(mu).dot(direction.head(n_ + m_d_));
+  double smallest = kThetaDecrease;
+  if (slope < 0) {
+    smallest = std::min(smallest, kPhiDecrease * theta / -slope);
+    if (theta <= theta_min_)
+      smallest = std::min(smallest, kSwitchingFactor * std::pow(theta, kSwitchingTheta) /
+                                        std::pow(-slope, kSwitchingPhi));
+  }
+  smallest *= kSmallestStepFactor;
+
+  Evaluation trial;
+  auto try_point = [&](const VectorX<double>& step, double alpha, double alpha_test) {
+    const VectorX<double> x = it.x + alpha * step.head(n_);
+    const VectorX<double> s = it.s + alpha * step.segment(n_, m_d_);
+    if (!evaluate(x, s, trial)) return false;
+    const double phi_trial = trial.objective + mu * barrier_terms(x, s);
+    bool f_type = false;
+    if (!acceptable(trial.theta, phi_trial, alpha_test, slope, theta, phi, f_type)) return false;
+    if (!f_type) filter_.add((1 - kThetaDecrease) * theta, phi - kPhiDecrease * theta);
+    take_step(mu, step, alpha);
+    evaluation_ = trial;
+    return true;
+  };
+
+  const double alpha_max = primal_step_limit(dx, ds, tau_);
+  double alpha = alpha_max;
+  for (trials_ = 1;; ++trials_) {
+    if (try_point(direction, alpha, alpha)) return true;
+    // Second-order corrections of the first trial, if it did not reduce the violation.
+    if (trials_ == 1 && std::isfinite(trial.theta) && trial.residual.size() == m_ &&
+        trial.theta >= theta) {
+      VectorX<double> corrected_rows = alpha * evaluation_.residual + trial.residual;
+      double theta_before = trial.theta;
+      for (int correction = 0; correction < kSecondOrderCorrections; ++correction) {
+        VectorX<double> step = newton_rhs(dual_mu, corrected_rows);
+        if (!solve_newton_system(step)) break;
+        const double alpha_correction =
+            primal_step_limit(step.head(n_), step.segment(n_, m_d_), tau_);
+        if (try_point(step, alpha_correction, alpha)) return true;
+        if (trial.residual.size() != m_ || trial.theta > kSecondOrderDecrease * theta_before) break;
+        theta_before = trial.theta;
+        corrected_rows = alpha_correction * corrected_rows + trial.residual;
+      }
+    }
+    trial.theta = kInfinity;
+    trial.residual.resize(0);
+    alpha *= 0.5;
+    if (alpha < smallest) return false;
+  }
+}
+
+InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
+  constexpr int kMaxRestorationSteps = 100;
+  constexpr double kRequiredDecrease = 0.9, kSufficientDecrease = 1e-4;
+  const double theta_start = evaluation_.theta;
+  const double phi_start = evaluation_.objective + mu * barrier_terms(current_.x, current_.s);
+  filter_.add((1 - kThetaDecrease) * theta_start, phi_start - kPhiDecrease * theta_start);
+  const VectorX<double> reference = current_.x;
+  // Ipopt's restoration objective weighs the distance to the start by sqrt(mu) D_R^2.
+  VectorX<double> proximity(n_ + m_d_);
+  for (int i = 0; i < n_; ++i)
+    proximity[i] = std::sqrt(mu) * std::pow(std::min(1.0, 1 / std::abs(reference[i])), 2);
+  proximity.tail(m_d_).setConstant(std::sqrt(mu));
+  const VectorX<double> no_hessian = VectorX<double>::Zero(nlp_.hessian_rows().size());
+  for (int step = 0; step < kMaxRestorationSteps; ++step) {
+    const VectorX<double> sigma = proximity + barrier_diagonal();
+    double delta_c = 0;
+    KktFactorizationStatus status =
+        system_.factorize(no_hessian, jacobian_, sigma, VectorX<double>::Zero(m_));
+    for (delta_c = 1e-8; status != KktFactorizationStatus::Success && delta_c <= 1e2;
+         delta_c *= 100)
+      status =
+          system_.factorize(no_hessian, jacobian_, sigma, VectorX<double>::Constant(m_, -delta_c));
+    if (status != KktFactorizationStatus::Success) return Restoration::Failed;
+    VectorX<double> direction = VectorX<double>::Zero(system_.dimension());
+    direction.tail(m_) = -evaluation_.residual;
+    system_.solve(direction);
+    direction.tail(m_).setZero();  // the multipliers are estimated afresh afterwards
+    const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
+    double alpha = primal_step_limit(dx, ds, tau_);
+    Evaluation trial;
+    bool decreased = false;
+    for (; alpha > 1e-12; alpha *= 0.5) {
+      if (evaluate(current_.x + alpha * dx, current_.s + alpha * ds, trial) &&
+          trial.theta <= (1 - kSufficientDecrease * alpha) * evaluation_.theta) {
+        decreased = true;
+        break;
+      }
+    }
+    if (!decreased) return Restoration::Stationary;
+    take_step(mu, direction, alpha);
+    evaluation_ = trial;
+    reset_bound_multipliers(mu);
+    if (!evaluate_derivatives()) return Restoration::Failed;
+    const double phi = evaluation_.objective + mu * barrier_terms(current_.x, current_.s);
+    if (evaluation_.theta <= kRequiredDecrease * theta_start &&
+        filter_.acceptable(evaluation_.theta, phi)) {
+      estimate_multipliers();
+      return Restoration::Restored;
+    }
+  }
+  return Restoration::Failed;
+}
+
+void InteriorPointMethod::reset_bound_multipliers(double mu) {
+  Iterate& it = current_;
+  auto reset = [&](double& multiplier, double distance) {
+    multiplier = std::max(std::min(multiplier, kMultiplierReset * mu / distance),
+                          mu / (kMultiplierReset * distance));
+  };
+  for (int i : x_bounded_.lower) reset(it.z_lower[i], it.x[i] - nlp_.variable_lower()[i]);
+  for (int i : x_bounded_.upper) reset(it.z_upper[i], nlp_.variable_upper()[i] - it.x[i]);
+  for (int i : s_bounded_.lower) reset(it.v_lower[i], it.s[i] - nlp_.inequality_lower()[i]);
+  for (int i : s_bounded_.upper) reset(it.v_upper[i], nlp_.inequality_upper()[i] - it.s[i]);
+}
+
+double InteriorPointMethod::unscaled_violation() const {
+  double largest = 0;
+  for (int r = 0; r < m_; ++r)
+    largest = std::max(largest, std::abs(evaluation_.residual[r]) / nlp_.row_scales()[r]);
+  return largest;
+}
+
+void InteriorPointMethod::record(int iteration, double dual_infeasibility, double mu) {
+  IterationRecord record;
+  record.iteration = iteration;
+  record.objective = evaluation_.objective / nlp_.objective_scale();
+  record.infeasibility = unscaled_violation();
+  record.time_s = elapsed();
+  result_.log.push_back(record);
+  if (record.infeasibility < least_infeasibility_) {
+    least_infeasibility_ = record.infeasibility;
+    least_infeasible_ = current_.x;
+    least_infeasible_iteration_ = iteration;
+  }
+  if (options_.print_level <= 0) return;
+  if (iteration % 10 == 0)
+    std::printf(
+        "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls\n");
+  std::printf(
+      "%4d %14.7e %7.2e %7.2e %5.1f %7.2e %5s %7.2e %7.2e %3d\n", iteration, record.objective,
+      record.infeasibility, dual_infeasibility, std::log10(mu), step_norm_,
+      regularization_ > 0 ? std::to_string(std::log10(regularization_)).substr(0, 5).c_str() : "-",
+      alpha_dual_, alpha_primal_, trials_);
+  std::fflush(stdout);
+}
+
+SolveResult InteriorPointMethod::finish(SolveStatus status, std::string message, int iterations) {
+  Transcription& transcription = nlp_.transcription();
+  result_.status = status;
+  result_.message = std::move(message);
+  result_.iterations = iterations;
+  auto full_point = [&](const VectorX<double>& free) -> VectorX<double> {
+    // Back inside the original bounds, which the method relaxed.
+    return nlp_.full_point(free)
+        .cwiseMax(transcription.variable_lower_bounds())
+        .cwiseMin(transcription.variable_upper_bounds());
+  };
+  result_.x = full_point(current_.x);
+  result_.constraint_violation = transcription.constraint_violation(result_.x);
+  if (!result_.solved() && least_infeasible_.size() == n_ && least_infeasible_.allFinite()) {
+    const VectorX<double> least = full_point(least_infeasible_);
+    const double violation = transcription.constraint_violation(least);
+    if (violation < result_.constraint_violation) {
+      result_.x = least;
+      result_.constraint_violation = violation;
+      result_.message += "; the point returned is the least infeasible iterate, iteration " +
+                         std::to_string(least_infeasible_iteration_);
+    }
+  }
+  transcription.set_point(result_.x);
+  result_.objective = transcription.objective();
+  result_.factorizations = system_.factorizations();
+  result_.factorization_time_s = system_.factorization_seconds();
+  result_.solve_time_s = elapsed();
+  return std::move(result_);
+}
+
+SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
+  if (!initialize(guess))
+    return finish(SolveStatus::EvaluationError,
+                  "the problem functions failed at the initial point: " + evaluation_error_, 0);
+  double mu = options_.initial_barrier;
+  tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
+  const double smallest_barrier = options_.tolerance / (kBarrierTolerance + 1);
+  int acceptable_count = 0;
+  for (int iteration = 0;; ++iteration) {
+    const VectorX<double> dual = dual_residual(0);
+    const double error = optimality_error(0, dual);
+    const double dual_infeasibility = dual.size() ? dual.lpNorm<Eigen::Infinity>() : 0;
+    record(iteration, dual_infeasibility, mu);
+    if (options_.on_iteration && !options_.on_iteration(result_.log.back()))
+      return finish(SolveStatus::UserStop, "stopped on request", iteration);
+
+    const double violation = unscaled_violation();
+    const double scale = nlp_.objective_scale();
+    if (error <= options_.tolerance && violation <= options_.constraint_violation_tolerance &&
+        dual_infeasibility / scale <= options_.dual_infeasibility_tolerance &&
+        complementarity(0) / scale <= options_.complementarity_tolerance)
+      return finish(SolveStatus::Solved, "optimal solution found", iteration);
+    // Ipopt's acceptable_constr_viol_tol and acceptable_compl_inf_tol.
+    const bool acceptable_point = error <= options_.acceptable_tolerance && violation <= 1e-2 &&
+                                  complementarity(0) / scale <= 1e-2;
+    acceptable_count = acceptable_point ? acceptable_count + 1 : 0;
+    if (options_.acceptable_iterations > 0 && acceptable_count >= options_.acceptable_iterations)
+      return finish(SolveStatus::SolvedToAcceptableLevel, "solved to an acceptable level",
+                    iteration);
+    if (iteration >= options_.max_iterations)
+      return finish(SolveStatus::IterationLimit, "maximum number of iterations exceeded",
+                    iteration);
+    if (elapsed() > options_.max_wall_time_s)
+      return finish(SolveStatus::TimeLimit, "maximum wall time exceeded", iteration);
+
+    // The monotone barrier update (Fiacco-McCormick): a smaller mu once the barrier
+    // problem is solved to within a multiple of mu.
+    VectorX<double> dual_mu = dual_residual(mu);
+    while (mu > smallest_barrier && optimality_error(mu, dual_mu) <= kBarrierTolerance * mu) {
+      mu = std::max(smallest_barrier, std::min(kBarrierFactor * mu, std::pow(mu, kBarrierPower)));
+      tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
+      filter_.clear();
+      dual_mu = dual_residual(mu);
+    }
+
+    // The Newton step; where no regularization corrects the inertia, the solve stays
+    // inaccurate, or the line search finds no acceptable step, the restoration phase (as
+    // Ipopt's emergency mode).
+    VectorX<double> direction;
+    bool accurate = false, factorized = true;
+    for (int attempt = 0; attempt < kInaccurateSolveRetries && !accurate; ++attempt) {
+      factorized = factorize_newton_system(mu, attempt > 0);
+      if (!factorized) break;
+      direction = newton_rhs(dual_mu, evaluation_.residual);
+      accurate = solve_newton_system(direction);
+    }
+    if (!factorized || !accurate || !line_search(mu, dual_mu, direction)) {
+      const std::string reason =
+          !factorized ? "no regularization corrected the Newton system's inertia (" +
+                            system_.solver().diagnosis() + ")"
+          : !accurate ? std::string("the Newton system was solved inaccurately")
+                      : std::string("the line search found no acceptable step");
+      switch (restore(mu)) {
+        case Restoration::Restored:
+          continue;
+        case Restoration::Stationary:
+          if (unscaled_violation() > options_.constraint_violation_tolerance)
+            return finish(SolveStatus::Infeasible, "converged to a point of local infeasibility",
+                          iteration + 1);
+          [[fallthrough]];
+        case Restoration::Failed:
+          return finish(SolveStatus::RestorationFailed,
+                        "restoration phase failed; it started where " + reason, iteration + 1);
+      }
+    }
+    reset_bound_multipliers(mu);
+    if (!evaluate_derivatives())
+      return finish(SolveStatus::EvaluationError,
+                    "the derivatives failed at an accepted point: " + evaluation_error_,
+                    iteration + 1);
+  }
+}
+
+}  // namespace
+
+SolveResult solve_with_interior_point(Transcription& transcription,
+                                      const VectorX<double>& initial_guess,
+                                      const InteriorPointOptions& options) {
+  check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
+  InteriorPointMethod method(transcription, initial_guess, options);
+  return method.solve(initial_guess);
+}
+
+}  // namespace torq

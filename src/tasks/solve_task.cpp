@@ -1,0 +1,49 @@
+#include "torq/tasks/solve_task.hpp"
+
+#include "torq/common/error.hpp"
+
+namespace torq {
+
+InteriorPointOptions interior_point_options(const IpoptOptions& options) {
+  auto reject = [](const std::string& what) {
+    throw InputError("solver torq: " + what +
+                     " is an Ipopt option; torq's interior-point method does not have it "
+                     "(use solver ipopt)");
+  };
+  if (options.hessian != HessianApproximation::Exact) reject("hessian: limited-memory");
+  if (options.mu_strategy != MuStrategy::Monotone || options.mu_oracle)
+    reject("the adaptive barrier strategy (mu_strategy, mu_oracle)");
+  if (options.physical_scaling) reject("scaling: physical");
+  if (options.derivative_test != DerivativeTest::None) reject("the derivative test");
+  if (options.linear_solver != "mumps" && !is_torq_linear_solver(options.linear_solver))
+    reject("linear_solver: " + options.linear_solver);
+  if (!options.string_options.empty() || !options.integer_options.empty() ||
+      !options.numeric_options.empty())
+    reject("a pass-through option (solver.options, --ipopt-option)");
+  InteriorPointOptions result;
+  result.tolerance = options.tolerance;
+  result.max_iterations = options.max_iterations;
+  result.max_wall_time_s = options.max_cpu_time_s;
+  result.print_level = options.print_level;
+  result.on_iteration = options.on_iteration;
+  if (is_torq_linear_solver(options.linear_solver))
+    result.elimination = torq_elimination(options.linear_solver);
+  return result;
+}
+
+void check_solver_options(const Task& task) {
+  if (task.solver_backend == SolverBackend::Torq)
+    interior_point_options(task.solver);
+  else
+    check_ipopt_options(task.solver);
+}
+
+SolveResult solve_task(const Task& task, Transcription& transcription,
+                       const VectorX<double>& initial_guess) {
+  if (task.solver_backend == SolverBackend::Torq)
+    return solve_with_interior_point(transcription, initial_guess,
+                                     interior_point_options(task.solver));
+  return solve_with_ipopt(transcription, initial_guess, task.solver);
+}
+
+}  // namespace torq
