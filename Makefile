@@ -55,7 +55,8 @@ demo: deps
 	  $(DEMO_DIR)/anymal_jump-forward/solution.json --out $(DEMO_DIR)/anymal_jump.html && \
 	exit $$status
 
-# Full solves of the reference tasks: 12 configurations, each repeated (over an hour in all).
+# Full solves of the reference tasks: 18 configurations (Ipopt with both Hessians, torq's
+# interior-point method), interleaved and repeated (over an hour in all).
 SOLVE_REPETITIONS ?= 3
 bench: deps
 	$(MAKE) build

@@ -1,10 +1,13 @@
 // Full solves of the three reference tasks (FORMULATION.md, paper sec. V-A) at the paper's
-// resolutions, as shipped in tasks/: each task with both dynamics formulations and both
-// Hessian options, repeated, timed, and printed as one table beside the paper's best times
+// resolutions, as shipped in tasks/: each task with both dynamics formulations, with Ipopt
+// (both Hessian options) and with torq's interior-point method (exact Hessian), the
+// solvers interleaved within each repetition, timed, and printed as one table beside the
+// paper's best times
 // (Table I: Knitro, the best of three linear solvers and three barrier rules, on a 4 GHz
 // i7-6700K). Not a test: it takes minutes, and its figures depend on the machine.
 //
-//   torq_solve_bench [--repetitions N] [--task NAME]... [--max-time SECONDS]
+//   torq_solve_bench [--repetitions N] [--task NAME]... [--solver ipopt|torq]...
+//                    [--max-time SECONDS]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +21,7 @@
 
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/tasks/option_words.hpp"
+#include "torq/tasks/solve_task.hpp"
 #include "torq/tasks/task.hpp"
 #include "torq/transcription/transcription.hpp"
 
@@ -45,18 +49,35 @@ constexpr ReferenceTask kReferenceTasks[] = {
 
 struct Settings {
   int repetitions = 3;
-  std::vector<std::string> tasks;  // empty: all
+  std::vector<std::string> tasks;      // empty: all
+  std::vector<SolverBackend> solvers;  // empty: both
   double max_time_s = 600;
 };
 
+/// A solver and Hessian option measured on every task: Ipopt with both Hessians, torq's
+/// interior-point method with the exact one (it has no quasi-Newton option).
+struct Variant {
+  SolverBackend solver;
+  HessianApproximation hessian;
+};
+constexpr Variant kVariants[] = {
+    {SolverBackend::Ipopt, HessianApproximation::Exact},
+    {SolverBackend::Ipopt, HessianApproximation::LimitedMemory},
+    {SolverBackend::Torq, HessianApproximation::Exact},
+};
+
 void print_usage(std::ostream& out) {
-  out << "usage: torq_solve_bench [--repetitions N] [--task NAME]... [--max-time SECONDS]\n"
+  out << "usage: torq_solve_bench [--repetitions N] [--task NAME]... [--solver NAME]...\n"
+      << "                        [--max-time SECONDS]\n"
       << "Solves the reference tasks of tasks/ at the paper's resolutions, with both dynamics\n"
-      << "formulations and both Hessian options, and prints a table of times.\n"
+      << "formulations, with Ipopt (both Hessian options) and torq's interior-point method\n"
+      << "(exact Hessian), interleaved, and prints a table of times.\n"
       << "  --repetitions N     solves per case (default 3)\n"
       << "  --task NAME         only this task (iiwa_circle, anymal_jump, talos_jump);\n"
       << "                      repeatable\n"
-      << "  --max-time SECONDS  Ipopt's max_cpu_time per solve (default 600)\n";
+      << "  --solver NAME       only this solver (ipopt, torq); repeatable\n"
+      << "  --max-time SECONDS  time limit per solve (default 600; Ipopt's is CPU time,\n"
+      << "                      torq's wall time)\n";
 }
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -88,6 +109,12 @@ Settings parse_arguments(int argc, char** argv) {
                                        [&](const ReferenceTask& t) { return value == t.name; });
         if (!known) usage_error("--task: unknown task '" + value + "'");
         settings.tasks.push_back(value);
+      } else if (argument == "--solver") {
+        const std::optional<SolverBackend> solver = parse_option_word(kSolverWords, value);
+        if (!solver)
+          usage_error("--solver: expected " + list_option_words(kSolverWords) + ", got '" + value +
+                      "'");
+        settings.solvers.push_back(*solver);
       } else {
         usage_error("unknown option '" + argument + "'");
       }
@@ -110,7 +137,7 @@ std::string cpu_model() {
 }
 
 struct CaseResult {
-  std::string task, dynamics, hessian, status;
+  std::string task, dynamics, solver, hessian, status;
   int iterations = 0;  // of the last repetition (the solves are deterministic)
   bool same_iterations = true;
   double min_s = 0, median_s = 0, paper_s = 0;
@@ -122,41 +149,57 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-CaseResult run_case(const ReferenceTask& reference, DynamicsFormulation dynamics,
-                    HessianApproximation hessian, const Settings& settings) {
+/// Every variant of `settings` on one task and formulation, the variants interleaved in
+/// each repetition so that a change of the machine's load affects them alike.
+std::vector<CaseResult> run_cases(const ReferenceTask& reference, DynamicsFormulation dynamics,
+                                  const Settings& settings) {
   const std::string path = std::string(TORQ_SOURCE_DIR) + "/tasks/" + reference.name + ".yaml";
-  Task task = load_task(path);
-  task.problem.dynamics = dynamics;
-  task.solver.hessian = hessian;
-  task.solver.max_cpu_time_s = settings.max_time_s;
-  task.solver.print_level = 0;
-  CaseResult result;
-  result.task = reference.name;
-  result.dynamics = dynamics_formulation_name(dynamics);
-  result.hessian = option_word_text(kHessianWords, hessian);
-  result.paper_s = dynamics == DynamicsFormulation::Forward ? reference.paper_forward_s
-                                                            : reference.paper_inverse_s;
-  std::vector<double> times;
-  std::optional<int> first_iterations;
-  for (int r = 0; r < settings.repetitions; ++r) {
-    // A fresh transcription per solve: nothing carries over between repetitions.
-    Transcription transcription(task.model(), task.problem);
-    const SolveResult solve = solve_with_ipopt(
-        transcription, transcription.initial_guess(task.nominal_configuration), task.solver);
-    times.push_back(solve.solve_time_s);
-    result.status = solve_status_name(solve.status);
-    result.iterations = solve.iterations;
-    if (first_iterations && *first_iterations != solve.iterations) result.same_iterations = false;
-    first_iterations = solve.iterations;
-    std::fprintf(stderr, "  %s %s %s #%d: %s, %d iterations, %.3f s\n", reference.name,
-                 result.dynamics.c_str(), result.hessian.c_str(), r + 1, result.status.c_str(),
-                 solve.iterations, solve.solve_time_s);
-    // A solve that hit the time limit would only hit it again.
-    if (solve.status == SolveStatus::TimeLimit) break;
+  const Task loaded = load_task(path);
+  std::vector<Variant> variants;
+  for (const Variant& variant : kVariants)
+    if (settings.solvers.empty() || std::find(settings.solvers.begin(), settings.solvers.end(),
+                                              variant.solver) != settings.solvers.end())
+      variants.push_back(variant);
+  std::vector<CaseResult> results(variants.size());
+  std::vector<std::vector<double>> times(variants.size());
+  std::vector<std::optional<int>> first_iterations(variants.size());
+  std::vector<bool> timed_out(variants.size(), false);
+  for (int r = 0; r < settings.repetitions; ++r)
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      if (timed_out[v]) continue;  // a solve that hit the time limit would only hit it again
+      Task task = loaded;
+      task.problem.dynamics = dynamics;
+      task.solver_backend = variants[v].solver;
+      task.solver.hessian = variants[v].hessian;
+      task.solver.max_cpu_time_s = settings.max_time_s;
+      task.solver.print_level = 0;
+      CaseResult& result = results[v];
+      result.task = reference.name;
+      result.dynamics = dynamics_formulation_name(dynamics);
+      result.solver = option_word_text(kSolverWords, variants[v].solver);
+      result.hessian = option_word_text(kHessianWords, variants[v].hessian);
+      result.paper_s = dynamics == DynamicsFormulation::Forward ? reference.paper_forward_s
+                                                                : reference.paper_inverse_s;
+      // A fresh transcription per solve: nothing carries over between repetitions.
+      Transcription transcription(task.model(), task.problem);
+      const SolveResult solve =
+          solve_task(task, transcription, transcription.initial_guess(task.nominal_configuration));
+      times[v].push_back(solve.solve_time_s);
+      result.status = solve_status_name(solve.status);
+      result.iterations = solve.iterations;
+      if (first_iterations[v] && *first_iterations[v] != solve.iterations)
+        result.same_iterations = false;
+      first_iterations[v] = solve.iterations;
+      std::fprintf(stderr, "  %s %s %s %s #%d: %s, %d iterations, %.3f s\n", reference.name,
+                   result.dynamics.c_str(), result.solver.c_str(), result.hessian.c_str(), r + 1,
+                   result.status.c_str(), solve.iterations, solve.solve_time_s);
+      timed_out[v] = solve.status == SolveStatus::TimeLimit;
+    }
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    results[v].min_s = *std::min_element(times[v].begin(), times[v].end());
+    results[v].median_s = median(times[v]);
   }
-  result.min_s = *std::min_element(times.begin(), times.end());
-  result.median_s = median(times);
-  return result;
+  return results;
 }
 
 void print_table(const std::vector<CaseResult>& results, const Settings& settings) {
@@ -171,19 +214,20 @@ void print_table(const std::vector<CaseResult>& results, const Settings& setting
 #endif
   std::printf("flags:       %s\n", TORQ_BUILD_FLAGS);
   std::printf(
-      "solver:      Ipopt, MUMPS, options of the task files; %d repetition(s), "
-      "max %.0f s per solve\n",
+      "solvers:     Ipopt (MUMPS) and torq's interior-point method (torq's KKT solver), "
+      "options of the task files;\n             %d repetition(s), max %.0f s per solve\n",
       settings.repetitions, settings.max_time_s);
   std::printf(
       "paper:       best of Table I (Knitro, MA27/57/97, 3 barrier rules; "
       "i7-6700K at 4.0 GHz)\n\n");
-  std::printf("%-12s %-8s %-15s %-20s %6s %10s %10s %10s %9s\n", "task", "dynamics", "hessian",
-              "status", "iters", "min (s)", "median (s)", "s/iter", "paper (s)");
+  std::printf("%-12s %-8s %-6s %-15s %-27s %6s %10s %10s %10s %9s\n", "task", "dynamics", "solver",
+              "hessian", "status", "iters", "min (s)", "median (s)", "s/iter", "paper (s)");
   for (const CaseResult& r : results) {
     const std::string iterations = std::to_string(r.iterations) + (r.same_iterations ? "" : "*");
-    std::printf("%-12s %-8s %-15s %-20s %6s %10.3f %10.3f %10.4f %9.2f\n", r.task.c_str(),
-                r.dynamics.c_str(), r.hessian.c_str(), r.status.c_str(), iterations.c_str(),
-                r.min_s, r.median_s, r.iterations > 0 ? r.min_s / r.iterations : 0.0, r.paper_s);
+    std::printf("%-12s %-8s %-6s %-15s %-27s %6s %10.3f %10.3f %10.4f %9.2f\n", r.task.c_str(),
+                r.dynamics.c_str(), r.solver.c_str(), r.hessian.c_str(), r.status.c_str(),
+                iterations.c_str(), r.min_s, r.median_s,
+                r.iterations > 0 ? r.min_s / r.iterations : 0.0, r.paper_s);
   }
   if (std::any_of(results.begin(), results.end(),
                   [](const CaseResult& r) { return !r.same_iterations; }))
@@ -206,9 +250,8 @@ int main(int argc, char** argv) {
         continue;
       for (DynamicsFormulation dynamics :
            {DynamicsFormulation::Forward, DynamicsFormulation::Inverse})
-        for (HessianApproximation hessian :
-             {HessianApproximation::Exact, HessianApproximation::LimitedMemory})
-          results.push_back(run_case(reference, dynamics, hessian, settings));
+        for (CaseResult& result : run_cases(reference, dynamics, settings))
+          results.push_back(std::move(result));
     }
   } catch (const std::exception& error) {
     std::cerr << "torq_solve_bench: " << error.what() << "\n";
