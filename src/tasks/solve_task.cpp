@@ -22,6 +22,7 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
     reject("a pass-through option (solver.options, --ipopt-option)");
   InteriorPointOptions result;
   result.tolerance = options.tolerance;
+  result.constraint_violation_tolerance = options.tolerance;
   result.max_iterations = options.max_iterations;
   result.max_wall_time_s = options.max_cpu_time_s;
   result.print_level = options.print_level;

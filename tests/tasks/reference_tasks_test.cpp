@@ -1,12 +1,12 @@
 // The three reference tasks (FORMULATION.md, paper sec. V-A), each at a coarse rate of the
 // shipped task file so that a solve takes seconds, solved with both dynamics formulations
-// and the exact Hessian. Every solution is checked from first principles, independently of
-// the constraint blocks that produced it: it satisfies the other formulation's defects, its
-// contact forces lie in their friction pyramids or wrench cones and vanish in flight, the
-// contact frames rest at their placements in stance (by forward kinematics), the task itself
-// is done (the circle, the jump, the landing 0.20 m ahead), it starts and ends at rest
-// from the nominal configuration, and every link is above the ground (by forward kinematics
-// of its collision shapes, exact lowest points). Each check is also shown to fail on a
+// and the exact Hessian, by Ipopt and by torq's interior-point method. Every solution is checked
+// from first principles, independently of the constraint blocks that produced it: it satisfies the
+// other formulation's defects, its contact forces lie in their friction pyramids or wrench cones
+// and vanish in flight, the contact frames rest at their placements in stance (by forward
+// kinematics), the task itself is done (the circle, the jump, the landing 0.20 m ahead), it starts
+// and ends at rest from the nominal configuration, and every link is above the ground (by forward
+// kinematics of its collision shapes, exact lowest points). Each check is also shown to fail on a
 // corrupted copy of the solution. The ANYmal jump with the effort cost ends standing.
 #include <gtest/gtest.h>
 
@@ -28,6 +28,8 @@
 #include "torq/common/text_file.hpp"
 #include "torq/model/data.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/tasks/option_words.hpp"
+#include "torq/tasks/solve_task.hpp"
 #include "torq/tasks/task.hpp"
 #include "torq/transcription/transcription.hpp"
 
@@ -432,14 +434,15 @@ int first_flight_knot(const ReferenceCase& reference, const Task& task) {
 
 // --- the test ------------------------------------------------------------------------------
 
-using ReferenceSolve = std::tuple<ReferenceCase, DynamicsFormulation>;
+using ReferenceSolve = std::tuple<ReferenceCase, DynamicsFormulation, SolverBackend>;
 
 class ReferenceTask : public ::testing::TestWithParam<ReferenceSolve> {};
 
 TEST_P(ReferenceTask, SolvesAndTheSolutionDoesTheTaskWithinItsConstraints) {
-  const auto& [reference, dynamics] = GetParam();
+  const auto& [reference, dynamics, solver] = GetParam();
   Task task = load_coarse_task(reference);
   task.problem.dynamics = dynamics;
+  task.solver_backend = solver;
   task.solver.hessian = HessianApproximation::Exact;
   task.solver.max_cpu_time_s = 150;  // a runaway solve fails rather than hangs
   const Model<double>& model = task.model();
@@ -462,11 +465,12 @@ TEST_P(ReferenceTask, SolvesAndTheSolutionDoesTheTaskWithinItsConstraints) {
   }
 
   Transcription transcription(model, task.problem);
-  const SolveResult result = solve_with_ipopt(
-      transcription, transcription.initial_guess(task.nominal_configuration), task.solver);
+  const SolveResult result =
+      solve_task(task, transcription, transcription.initial_guess(task.nominal_configuration));
   std::cout << "[ solve    ] " << reference.task << " at " << reference.coarse_rate << " Hz, "
-            << dynamics_formulation_name(dynamics) << ": " << solve_status_name(result.status)
-            << ", " << result.iterations << " iterations, " << result.solve_time_s << " s\n";
+            << dynamics_formulation_name(dynamics) << ", " << option_word_text(kSolverWords, solver)
+            << ": " << solve_status_name(result.status) << ", " << result.iterations
+            << " iterations, " << result.solve_time_s << " s\n";
   ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
   EXPECT_LT(result.constraint_violation, 1e-6);
   const Trajectory solution = transcription.variables().unpack(result.x);
@@ -646,14 +650,29 @@ INSTANTIATE_TEST_SUITE_P(BothFormulations, AnymalJumpWithEffortCost,
 
 std::string reference_solve_name(const ::testing::TestParamInfo<ReferenceSolve>& info) {
   return std::string(std::get<0>(info.param).task) + "_" +
-         std::string(dynamics_formulation_name(std::get<1>(info.param)));
+         std::string(dynamics_formulation_name(std::get<1>(info.param))) + "_" +
+         option_word_text(kSolverWords, std::get<2>(info.param));
 }
 
 INSTANTIATE_TEST_SUITE_P(BothFormulations, ReferenceTask,
                          ::testing::Combine(::testing::Values(kIiwa, kAnymal, kTalos),
                                             ::testing::Values(DynamicsFormulation::Forward,
-                                                              DynamicsFormulation::Inverse)),
+                                                              DynamicsFormulation::Inverse),
+                                            ::testing::Values(SolverBackend::Ipopt)),
                          reference_solve_name);
+
+// torq's interior-point method solves all but the TALOS jump's forward formulation: there
+// torq's KKT solver certifies a minimizer's inertia only with regularizations of 1e4-1e6,
+// the steps shrink, and the restoration fails (as Ipopt's does with torq's KKT solver;
+// README, "torq's interior-point method").
+INSTANTIATE_TEST_SUITE_P(
+    TorqsInteriorPointMethod, ReferenceTask,
+    ::testing::Values(ReferenceSolve{kIiwa, DynamicsFormulation::Forward, SolverBackend::Torq},
+                      ReferenceSolve{kIiwa, DynamicsFormulation::Inverse, SolverBackend::Torq},
+                      ReferenceSolve{kAnymal, DynamicsFormulation::Forward, SolverBackend::Torq},
+                      ReferenceSolve{kAnymal, DynamicsFormulation::Inverse, SolverBackend::Torq},
+                      ReferenceSolve{kTalos, DynamicsFormulation::Inverse, SolverBackend::Torq}),
+    reference_solve_name);
 
 }  // namespace
 }  // namespace torq

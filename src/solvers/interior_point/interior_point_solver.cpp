@@ -45,10 +45,13 @@ constexpr double kFirstRegularization = 1e-4, kSmallestRegularization = 1e-20,
 constexpr double kRegularizationDecrease = 1.0 / 3, kRegularizationIncrease = 8,
                  kFirstRegularizationIncrease = 100;
 constexpr double kDualRegularization = 1e-8, kDualRegularizationPower = 0.25;
-// A solve whose residual after refinement exceeds this is treated as singular (Ipopt's
+// A solve whose residual ratio after refinement exceeds this is treated as singular (Ipopt's
 // residual_ratio_singular), and the matrix regularized more, up to a number of times.
 constexpr double kLargestSolveResidual = 1e-5;
 constexpr int kInaccurateSolveRetries = 8;
+// Where the restoration cannot reduce the violation, a violation above this (Ipopt's
+// constr_viol_tol) makes the problem infeasible there; below it, the restoration failed.
+constexpr double kInfeasibleViolation = 1e-4;
 
 /// The primal-dual iterate: the free variables, the slacks, the multipliers of g, and the
 /// multipliers of the bounds of x and s (zero where there is no bound).
@@ -359,9 +362,16 @@ bool InteriorPointMethod::factorize_newton_system(double mu, bool inaccurate) {
 }
 
 bool InteriorPointMethod::solve_newton_system(VectorX<double>& rhs) {
-  const double residual = system_.solve(rhs);
-  if (options_.print_level >= 2) std::printf("  solve residual %.2e\n", residual);
-  return std::isfinite(residual) && residual <= kLargestSolveResidual;
+  const double rhs_norm = rhs.size() ? rhs.lpNorm<Eigen::Infinity>() : 0;
+  const double relative = system_.solve(rhs);
+  // Ipopt's residual ratio: the residual against the solution's size as well as the
+  // right-hand side's, so that a long step with a small relative error counts as accurate.
+  const double solution_norm = rhs.size() ? rhs.lpNorm<Eigen::Infinity>() : 0;
+  const double ratio =
+      relative * rhs_norm / std::max(std::min(solution_norm, 1e6 * rhs_norm) + rhs_norm, 1e-300);
+  if (options_.print_level >= 2)
+    std::printf("  solve: relative residual %.2e, residual ratio %.2e\n", relative, ratio);
+  return std::isfinite(ratio) && ratio <= kLargestSolveResidual;
 }
 
 void InteriorPointMethod::bound_multiplier_steps(double mu, const VectorX<double>& dx,
@@ -763,7 +773,7 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
         case Restoration::Restored:
           continue;
         case Restoration::Stationary:
-          if (unscaled_violation() > options_.constraint_violation_tolerance)
+          if (unscaled_violation() > kInfeasibleViolation)
             return finish(SolveStatus::Infeasible, "converged to a point of local infeasibility",
                           iteration + 1);
           [[fallthrough]];

@@ -17,8 +17,10 @@ struct InteriorPointOptions {
   /// The scaled KKT error at which the solve ends `solved`, as Ipopt's `tol`.
   double tolerance = 1e-8;
   /// The unscaled measures a solved point must meet too (Ipopt's constr_viol_tol,
-  /// dual_inf_tol, compl_inf_tol).
-  double constraint_violation_tolerance = 1e-4;
+  /// dual_inf_tol, compl_inf_tol). The violation's is not Ipopt's 1e-4 but the tolerance
+  /// itself: a solution is meant to satisfy the dynamics as posed to the tolerance, which
+  /// the scaled test alone does not ensure where rows are scaled down (torque defects).
+  double constraint_violation_tolerance = 1e-8;
   double dual_infeasibility_tolerance = 1;
   double complementarity_tolerance = 1e-4;
   /// A solve ends `solved_to_acceptable_level` after this many consecutive iterations with
