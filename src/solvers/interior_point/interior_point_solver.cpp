@@ -52,6 +52,7 @@ constexpr int kInaccurateSolveRetries = 8;
 // Where the restoration cannot reduce the violation, a violation above this (Ipopt's
 // constr_viol_tol) makes the problem infeasible there; below it, the restoration failed.
 constexpr double kInfeasibleViolation = 1e-4;
+constexpr double kLargestRestoredBoundMultiplier = 1e3;
 
 /// The primal-dual iterate: the free variables, the slacks, the multipliers of g, and the
 /// multipliers of the bounds of x and s (zero where there is no bound).
@@ -606,7 +607,7 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
     VectorX<double> direction = VectorX<double>::Zero(system_.dimension());
     direction.tail(m_) = -evaluation_.residual;
     system_.solve(direction);
-    direction.tail(m_).setZero();  // the multipliers are estimated afresh afterwards
+    direction.tail(m_).setZero();  // the multipliers restart from zero when it ends
     const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
     double alpha = primal_step_limit(dx, ds, tau_);
     Evaluation trial;
@@ -626,7 +627,17 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
     const double phi = evaluation_.objective + mu * barrier_terms(current_.x, current_.s);
     if (evaluation_.theta <= kRequiredDecrease * theta_start &&
         filter_.acceptable(evaluation_.theta, phi)) {
-      estimate_multipliers();
+      // As Ipopt leaves its restoration phase (constr_mult_reset_threshold 0,
+      // bound_mult_reset_threshold 1000): the constraint multipliers start again from zero,
+      // so that the Hessian of the Lagrangian does not carry the infeasible point's
+      // multipliers, and bound multipliers above 1000 from 1.
+      current_.y.setZero();
+      for (VectorX<double>* multipliers :
+           {&current_.z_lower, &current_.z_upper, &current_.v_lower, &current_.v_upper})
+        if (multipliers->size() > 0 &&
+            multipliers->lpNorm<Eigen::Infinity>() > kLargestRestoredBoundMultiplier)
+          for (double& z : *multipliers)
+            if (z != 0) z = 1;
       return Restoration::Restored;
     }
   }
