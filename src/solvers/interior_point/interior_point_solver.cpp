@@ -382,22 +382,29 @@ void InteriorPointMethod::bound_multiplier_steps(double mu, const VectorX<double
   step.z_upper.setZero(n_);
   step.v_lower.setZero(m_d_);
   step.v_upper.setZero(m_d_);
-  for (int i : x_bounded_.lower) {
-    const double distance = it.x[i] - nlp_.variable_lower()[i];
-    step.z_lower[i] = (mu - it.z_lower[i] * dx[i]) / distance - it.z_lower[i];
-  }
-  for (int i : x_bounded_.upper) {
-    const double distance = nlp_.variable_upper()[i] - it.x[i];
-    step.z_upper[i] = (mu + it.z_upper[i] * dx[i]) / distance - it.z_upper[i];
-  }
-  for (int i : s_bounded_.lower) {
-    const double distance = it.s[i] - nlp_.inequality_lower()[i];
-    step.v_lower[i] = (mu - it.v_lower[i] * ds[i]) / distance - it.v_lower[i];
-  }
-  for (int i : s_bounded_.upper) {
-    const double distance = nlp_.inequality_upper()[i] - it.s[i];
-    step.v_upper[i] = (mu + it.v_upper[i] * ds[i]) / distance - it.v_upper[i];
-  }
+  // (distance + sign d) (z + dz) = mu linearized: dz = (mu - sign z d) / distance - z, with
+  // d the bounded entry's step and sign +1 for a lower bound, -1 for an upper one.
+  auto steps = [mu](const std::vector<int>& indices, const VectorX<double>& multipliers,
+                    const VectorX<double>& direction, auto distance, double sign,
+                    VectorX<double>& multiplier_step) {
+    for (int i : indices)
+      multiplier_step[i] =
+          (mu - sign * multipliers[i] * direction[i]) / distance(i) - multipliers[i];
+  };
+  const VectorX<double>&x_lower = nlp_.variable_lower(), &x_upper = nlp_.variable_upper();
+  const VectorX<double>&s_lower = nlp_.inequality_lower(), &s_upper = nlp_.inequality_upper();
+  steps(
+      x_bounded_.lower, it.z_lower, dx, [&](int i) { return it.x[i] - x_lower[i]; }, 1,
+      step.z_lower);
+  steps(
+      x_bounded_.upper, it.z_upper, dx, [&](int i) { return x_upper[i] - it.x[i]; }, -1,
+      step.z_upper);
+  steps(
+      s_bounded_.lower, it.v_lower, ds, [&](int i) { return it.s[i] - s_lower[i]; }, 1,
+      step.v_lower);
+  steps(
+      s_bounded_.upper, it.v_upper, ds, [&](int i) { return s_upper[i] - it.s[i]; }, -1,
+      step.v_upper);
 }
 
 double InteriorPointMethod::primal_step_limit(const VectorX<double>& dx, const VectorX<double>& ds,
