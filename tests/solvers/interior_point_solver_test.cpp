@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "solvers/solver_test_problems.hpp"
 #include "torq/model/urdf.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
@@ -105,6 +107,71 @@ INSTANTIATE_TEST_SUITE_P(BothFormulations, InteriorPointSwingUp,
                          ::testing::Values(DynamicsFormulation::Forward,
                                            DynamicsFormulation::Inverse),
                          test::formulation_name);
+
+/// The swing-up with the effort cost, whose solution a warm start begins from.
+TrajectoryProblem swing_up_with_effort(double final_angle) {
+  TrajectoryProblem problem = test::swing_up_problem(DynamicsFormulation::Inverse);
+  problem.final_configuration = VectorX<double>::Constant(1, final_angle);
+  problem.minimize_effort = true;
+  return problem;
+}
+
+InteriorPointOptions::WarmStart warm_start_of(const SolveResult& solution) {
+  return {solution.constraint_multipliers, solution.lower_bound_multipliers,
+          solution.upper_bound_multipliers};
+}
+
+TEST(InteriorPointWarmStart, ResolvesASolutionInAtMostThreeIterations) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription transcription(pendulum, swing_up_with_effort(M_PI));
+  InteriorPointOptions options;
+  const SolveResult cold = solve_with_interior_point(
+      transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options);
+  ASSERT_TRUE(cold.solved()) << cold.message;
+  ASSERT_EQ(cold.constraint_multipliers.size(), transcription.num_constraints());
+  ASSERT_EQ(cold.lower_bound_multipliers.size(), transcription.num_variables());
+  EXPECT_GE(cold.lower_bound_multipliers.minCoeff(), 0);
+  EXPECT_GE(cold.upper_bound_multipliers.minCoeff(), 0);
+
+  options.warm_start = warm_start_of(cold);
+  const SolveResult warm = solve_with_interior_point(transcription, cold.x, options);
+  ASSERT_TRUE(warm.solved()) << warm.message;
+  EXPECT_LE(warm.iterations, 3) << "cold start: " << cold.iterations;
+  EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * cold.objective);
+  EXPECT_LT((warm.x - cold.x).lpNorm<Eigen::Infinity>(), 1e-4);
+}
+
+TEST(InteriorPointWarmStart, SolvesANearbyTaskInAFractionOfAColdStart) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription original(pendulum, swing_up_with_effort(M_PI));
+  const SolveResult solution =
+      solve_with_interior_point(original, original.initial_guess(VectorX<double>::Zero(1)));
+  ASSERT_TRUE(solution.solved()) << solution.message;
+  // The upright end moved by 0.02 rad (1 cm at the tip).
+  Transcription moved(pendulum, swing_up_with_effort(M_PI - 0.02));
+  const SolveResult cold =
+      solve_with_interior_point(moved, moved.initial_guess(VectorX<double>::Zero(1)));
+  ASSERT_TRUE(cold.solved()) << cold.message;
+  InteriorPointOptions options;
+  options.warm_start = warm_start_of(solution);
+  const SolveResult warm = solve_with_interior_point(moved, solution.x, options);
+  ASSERT_TRUE(warm.solved()) << warm.message;
+  std::cout << "[ warm     ] cold " << cold.iterations << " iterations, warm " << warm.iterations
+            << "\n";
+  EXPECT_LE(2 * warm.iterations, cold.iterations);
+  EXPECT_NEAR(warm.objective, cold.objective, 1e-5 * cold.objective);
+}
+
+TEST(InteriorPointWarmStart, MultipliersOfTheWrongSizeAreAnEvaluationErrorNotACrash) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription transcription(pendulum, swing_up_with_effort(M_PI));
+  InteriorPointOptions options;
+  options.warm_start = InteriorPointOptions::WarmStart{};
+  const SolveResult result = solve_with_interior_point(
+      transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options);
+  EXPECT_EQ(result.status, SolveStatus::EvaluationError);
+  EXPECT_NE(result.message.find("wrong sizes"), std::string::npos) << result.message;
+}
 
 }  // namespace
 }  // namespace torq

@@ -77,6 +77,11 @@ struct SolveResult {
   /// The largest violation of a constraint or variable bound at x.
   double constraint_violation = 0;
   VectorX<double> x;  // the final point
+  /// The multipliers at x, where the solver reports them (torq's interior-point method): of
+  /// the transcription's rows, and of the variables' lower and upper bounds (nonnegative;
+  /// zero where a bound is absent or fixes the variable). Empty otherwise, and when x is
+  /// the least infeasible iterate rather than the last.
+  VectorX<double> constraint_multipliers, lower_bound_multipliers, upper_bound_multipliers;
   std::vector<IterationRecord> log;
   /// Factorizations of the KKT matrix and their total wall time, when the solver counts them
   /// (torq's own linear solver does; Ipopt's MUMPS does not report them here).

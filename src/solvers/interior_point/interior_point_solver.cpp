@@ -23,10 +23,11 @@ using detail::NewtonSystem;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // Ipopt's defaults (Waechter and Biegler 2006, and Ipopt's option list).
-constexpr double kBoundPush = 1e-2, kBoundFraction = 1e-2;  // bound_push, bound_frac
-constexpr double kLargestInitialMultiplier = 1e3;           // constr_mult_init_max
-constexpr double kScalingThreshold = 100;                   // s_max
-constexpr double kBarrierTolerance = 10;                    // barrier_tol_factor
+constexpr double kBoundPush = 1e-2;      // bound_push and bound_frac
+constexpr double kWarmStartPush = 1e-9;  // warm_start_bound_push, _bound_frac, _mult_bound_push
+constexpr double kLargestInitialMultiplier = 1e3;  // constr_mult_init_max
+constexpr double kScalingThreshold = 100;          // s_max
+constexpr double kBarrierTolerance = 10;           // barrier_tol_factor
 constexpr double kBarrierFactor = 0.2,
                  kBarrierPower = 1.5;  // mu_linear_decrease_factor, _superlinear_power
 constexpr double kSmallestFractionToBoundary = 0.99;  // tau_min
@@ -71,20 +72,21 @@ struct Bounded {
   }
 };
 
-/// Moves `value` into the interior of [lower, upper], as Ipopt's bound_push and bound_frac.
+/// Moves `value` into the interior of [lower, upper] by `relative_push` of the bound (at
+/// least 1) or of the width, as Ipopt's bound_push and bound_frac (both the same here).
 VectorX<double> pushed_into_bounds(VectorX<double> value, const VectorX<double>& lower,
-                                   const VectorX<double>& upper) {
+                                   const VectorX<double>& upper, double relative_push) {
   for (Eigen::Index i = 0; i < value.size(); ++i) {
     const double l = lower[i], u = upper[i];
     const double width = u - l;
     if (std::isfinite(l)) {
-      double push = kBoundPush * std::max(1.0, std::abs(l));
-      if (std::isfinite(u)) push = std::min(push, kBoundFraction * width);
+      double push = relative_push * std::max(1.0, std::abs(l));
+      if (std::isfinite(u)) push = std::min(push, relative_push * width);
       value[i] = std::max(value[i], l + push);
     }
     if (std::isfinite(u)) {
-      double push = kBoundPush * std::max(1.0, std::abs(u));
-      if (std::isfinite(l)) push = std::min(push, kBoundFraction * width);
+      double push = relative_push * std::max(1.0, std::abs(u));
+      if (std::isfinite(l)) push = std::min(push, relative_push * width);
       value[i] = std::min(value[i], u - push);
     }
     if (std::isfinite(l) && std::isfinite(u) && value[i] <= l) value[i] = 0.5 * (l + u);
@@ -146,6 +148,9 @@ class InteriorPointMethod {
   bool initialize(const VectorX<double>& guess);
   /// y: the least-squares multipliers at the current iterate, or zero if they are large.
   void estimate_multipliers();
+  /// The multipliers of a warm start, into the scaled problem; false if their sizes are
+  /// wrong.
+  bool warm_start_multipliers(const InteriorPointOptions::WarmStart& start);
   /// The gradient and Jacobian at the current x (after a step was taken).
   bool evaluate_derivatives();
   /// The dual residual of the barrier problem (mu = 0: of the NLP) at the current iterate,
@@ -454,12 +459,17 @@ bool InteriorPointMethod::evaluate_derivatives() {
 
 bool InteriorPointMethod::initialize(const VectorX<double>& guess) {
   Iterate& it = current_;
-  it.x = pushed_into_bounds(nlp_.free_part(guess), nlp_.variable_lower(), nlp_.variable_upper());
+  const double push = options_.warm_start ? kWarmStartPush : kBoundPush;
+  it.x =
+      pushed_into_bounds(nlp_.free_part(guess), nlp_.variable_lower(), nlp_.variable_upper(), push);
   it.s = VectorX<double>::Zero(m_d_);
   if (!evaluate(it.x, it.s, evaluation_)) return false;
   it.s = pushed_into_bounds(evaluation_.residual.tail(m_d_), nlp_.inequality_lower(),
-                            nlp_.inequality_upper());
+                            nlp_.inequality_upper(), push);
   if (!evaluate(it.x, it.s, evaluation_) || !evaluate_derivatives()) return false;
+  theta_max_ = 1e4 * std::max(1.0, evaluation_.theta);
+  theta_min_ = 1e-4 * std::max(1.0, evaluation_.theta);
+  if (options_.warm_start) return warm_start_multipliers(*options_.warm_start);
   auto ones_where = [](const std::vector<int>& indices, int size) {
     VectorX<double> value = VectorX<double>::Zero(size);
     for (int i : indices) value[i] = 1;
@@ -471,8 +481,41 @@ bool InteriorPointMethod::initialize(const VectorX<double>& guess) {
   it.v_upper = ones_where(s_bounded_.upper, m_d_);
 
   estimate_multipliers();
-  theta_max_ = 1e4 * std::max(1.0, evaluation_.theta);
-  theta_min_ = 1e-4 * std::max(1.0, evaluation_.theta);
+  return true;
+}
+
+bool InteriorPointMethod::warm_start_multipliers(const InteriorPointOptions::WarmStart& start) {
+  Transcription& transcription = nlp_.transcription();
+  const int variables = transcription.num_variables(), rows = transcription.num_constraints();
+  if (start.constraint_multipliers.size() != rows ||
+      start.lower_bound_multipliers.size() != variables ||
+      start.upper_bound_multipliers.size() != variables) {
+    evaluation_error_ = "the warm start's multipliers have the wrong sizes (expected " +
+                        std::to_string(rows) + " rows and " + std::to_string(variables) +
+                        " variables)";
+    return false;
+  }
+  // Into the scaled problem: y = y_t s_f / D (a row of g is D times the transcription's);
+  // the bound multipliers of s are those of the inequality rows' bounds in g, which the
+  // transcription's multiplier of the row carries with its sign (negative at the lower).
+  Iterate& it = current_;
+  const double scale = nlp_.objective_scale();
+  it.y.resize(m_);
+  for (int r = 0; r < m_; ++r)
+    it.y[r] = start.constraint_multipliers[nlp_.rows()[r]] * scale / nlp_.row_scales()[r];
+  it.z_lower.setZero(n_);
+  it.z_upper.setZero(n_);
+  for (int i : x_bounded_.lower)
+    it.z_lower[i] =
+        std::max(kWarmStartPush, start.lower_bound_multipliers[nlp_.free_variables()[i]] * scale);
+  for (int i : x_bounded_.upper)
+    it.z_upper[i] =
+        std::max(kWarmStartPush, start.upper_bound_multipliers[nlp_.free_variables()[i]] * scale);
+  // The slack's bound multipliers follow from the row's: -y_d - v_lower + v_upper = 0.
+  it.v_lower.setZero(m_d_);
+  it.v_upper.setZero(m_d_);
+  for (int i : s_bounded_.lower) it.v_lower[i] = std::max(kWarmStartPush, -it.y[m_c_ + i]);
+  for (int i : s_bounded_.upper) it.v_upper[i] = std::max(kWarmStartPush, it.y[m_c_ + i]);
   return true;
 }
 
@@ -707,12 +750,25 @@ SolveResult InteriorPointMethod::finish(SolveStatus status, std::string message,
   };
   result_.x = full_point(current_.x);
   result_.constraint_violation = transcription.constraint_violation(result_.x);
+  if (current_.y.size() == m_) {
+    const double scale = nlp_.objective_scale();
+    result_.constraint_multipliers = nlp_.transcription_multipliers(current_.y);
+    result_.lower_bound_multipliers = VectorX<double>::Zero(transcription.num_variables());
+    result_.upper_bound_multipliers = VectorX<double>::Zero(transcription.num_variables());
+    for (int i = 0; i < n_; ++i) {
+      result_.lower_bound_multipliers[nlp_.free_variables()[i]] = current_.z_lower[i] / scale;
+      result_.upper_bound_multipliers[nlp_.free_variables()[i]] = current_.z_upper[i] / scale;
+    }
+  }
   if (!result_.solved() && least_infeasible_.size() == n_ && least_infeasible_.allFinite()) {
     const VectorX<double> least = full_point(least_infeasible_);
     const double violation = transcription.constraint_violation(least);
     if (violation < result_.constraint_violation) {
       result_.x = least;
       result_.constraint_violation = violation;
+      result_.constraint_multipliers.resize(0);
+      result_.lower_bound_multipliers.resize(0);
+      result_.upper_bound_multipliers.resize(0);
       result_.message += "; the point returned is the least infeasible iterate, iteration " +
                          std::to_string(least_infeasible_iteration_);
     }
@@ -729,7 +785,7 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
   if (!initialize(guess))
     return finish(SolveStatus::EvaluationError,
                   "the problem functions failed at the initial point: " + evaluation_error_, 0);
-  double mu = options_.initial_barrier;
+  double mu = options_.warm_start ? options_.warm_start_barrier : options_.initial_barrier;
   tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
   const double smallest_barrier = options_.tolerance / (kBarrierTolerance + 1);
   int acceptable_count = 0;
