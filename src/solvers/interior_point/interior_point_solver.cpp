@@ -42,7 +42,7 @@ constexpr int kSecondOrderCorrections = 4;     // max_soc
 constexpr double kSecondOrderDecrease = 0.99;  // kappa_soc
 // Inertia correction.
 constexpr double kFirstRegularization = 1e-4, kSmallestRegularization = 1e-20,
-                 kLargestRegularization = 1e40;
+                 kLargestRegularization = 1e20;  // Ipopt: 1e40; a larger one makes no step
 constexpr double kRegularizationDecrease = 1.0 / 3, kRegularizationIncrease = 8,
                  kFirstRegularizationIncrease = 100;
 constexpr double kDualRegularization = 1e-8, kDualRegularizationPower = 0.25;
@@ -159,6 +159,9 @@ class InteriorPointMethod {
   /// Sigma: the barrier terms' diagonal of the Newton system over x then s (bound
   /// multiplier over distance to the bound, summed over both bounds).
   VectorX<double> barrier_diagonal() const;
+  /// The Hessian of the barrier terms with parameter mu over x then s (mu / distance^2,
+  /// summed over both bounds).
+  VectorX<double> barrier_hessian(double mu) const;
   /// The gradient of the barrier objective over x then s.
   VectorX<double> barrier_gradient(double mu) const;
   /// The largest complementarity residual |distance * multiplier - mu|.
@@ -547,6 +550,19 @@ VectorX<double> InteriorPointMethod::barrier_diagonal() const {
   return sigma;
 }
 
+VectorX<double> InteriorPointMethod::barrier_hessian(double mu) const {
+  const Iterate& it = current_;
+  VectorX<double> hessian = VectorX<double>::Zero(n_ + m_d_);
+  auto add = [&](int position, double distance) {
+    hessian[position] += mu / (distance * distance);
+  };
+  for (int i : x_bounded_.lower) add(i, it.x[i] - nlp_.variable_lower()[i]);
+  for (int i : x_bounded_.upper) add(i, nlp_.variable_upper()[i] - it.x[i]);
+  for (int i : s_bounded_.lower) add(n_ + i, it.s[i] - nlp_.inequality_lower()[i]);
+  for (int i : s_bounded_.upper) add(n_ + i, nlp_.inequality_upper()[i] - it.s[i]);
+  return hessian;
+}
+
 VectorX<double> InteriorPointMethod::barrier_gradient(double mu) const {
   const Iterate& it = current_;
   VectorX<double> gradient = VectorX<double>::Zero(n_ + m_d_);
@@ -637,38 +653,64 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
   const double theta_start = evaluation_.theta;
   const double phi_start = evaluation_.objective + mu * barrier_terms(current_.x, current_.s);
   filter_.add((1 - kThetaDecrease) * theta_start, phi_start - kPhiDecrease * theta_start);
-  const VectorX<double> reference = current_.x;
-  // Ipopt's restoration objective weighs the distance to the start by sqrt(mu) D_R^2.
+  VectorX<double> reference(n_ + m_d_);
+  reference << current_.x, current_.s;
+  // Ipopt's restoration objective weighs the distance to the start by sqrt(mu) D_R^2, and
+  // its barrier parameter is at least the violation, which keeps the steps away from the
+  // bounds (a restoration that ends against them leaves the next steps no room).
+  const double barrier = std::max(mu, evaluation_.residual.lpNorm<Eigen::Infinity>());
   VectorX<double> proximity(n_ + m_d_);
-  for (int i = 0; i < n_; ++i)
+  for (int i = 0; i < n_ + m_d_; ++i)
     proximity[i] = std::sqrt(mu) * std::pow(std::min(1.0, 1 / std::abs(reference[i])), 2);
-  proximity.tail(m_d_).setConstant(std::sqrt(mu));
   const VectorX<double> no_hessian = VectorX<double>::Zero(nlp_.hessian_rows().size());
+  VectorX<double> point(n_ + m_d_), objective_gradient = VectorX<double>::Zero(n_ + m_d_);
   for (int step = 0; step < kMaxRestorationSteps; ++step) {
-    const VectorX<double> sigma = proximity + barrier_diagonal();
-    double delta_c = 0;
-    KktFactorizationStatus status =
-        system_.factorize(no_hessian, jacobian_, sigma, VectorX<double>::Zero(m_));
-    for (delta_c = 1e-8; status != KktFactorizationStatus::Success && delta_c <= 1e2;
-         delta_c *= 100)
-      status =
-          system_.factorize(no_hessian, jacobian_, sigma, VectorX<double>::Constant(m_, -delta_c));
-    if (status != KktFactorizationStatus::Success) return Restoration::Failed;
-    VectorX<double> direction = VectorX<double>::Zero(system_.dimension());
-    direction.tail(m_) = -evaluation_.residual;
-    system_.solve(direction);
-    direction.tail(m_).setZero();  // the multipliers restart from zero when it ends
-    const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
-    double alpha = primal_step_limit(dx, ds, tau_);
-    Evaluation trial;
+    // Two steps, of which the one that reduces the violation more is taken: the Newton
+    // step of min barrier terms + proximity s.t. the linearized rows (Hessian
+    // barrier / distance^2 plus the proximity weight), which keeps away from the bounds
+    // (after a restoration against them the next steps have no room: ANYmal jump, inverse,
+    // 47 iterations with the second step alone, 15 with both), and the minimum-norm step in
+    // the metric of the bound multipliers, which near a feasible point decreases the
+    // violation faster than the barrier's pull lets the first (iiwa, inverse).
+    point << current_.x, current_.s;
+    objective_gradient.head(n_) = gradient_;
+    VectorX<double> direction, best_direction;
+    double alpha = 0, best_alpha = 0;
+    Evaluation trial, best_trial;
     bool decreased = false;
-    for (; alpha > 1e-12; alpha *= 0.5) {
-      if (evaluate(current_.x + alpha * dx, current_.s + alpha * ds, trial) &&
-          trial.theta <= (1 - kSufficientDecrease * alpha) * evaluation_.theta) {
-        decreased = true;
-        break;
-      }
+    for (const bool centered : {true, false}) {
+      const VectorX<double> sigma =
+          proximity + (centered ? barrier_hessian(barrier) : barrier_diagonal());
+      KktFactorizationStatus status =
+          system_.factorize(no_hessian, jacobian_, sigma, VectorX<double>::Zero(m_));
+      for (double delta_c = 1e-8; status != KktFactorizationStatus::Success && delta_c <= 1e2;
+           delta_c *= 100)
+        status = system_.factorize(no_hessian, jacobian_, sigma,
+                                   VectorX<double>::Constant(m_, -delta_c));
+      if (status != KktFactorizationStatus::Success) continue;
+      const VectorX<double> gradient =
+          centered ? VectorX<double>(barrier_gradient(barrier) - objective_gradient +
+                                     proximity.cwiseProduct(point - reference))
+                   : VectorX<double>::Zero(n_ + m_d_);
+      direction = newton_rhs(gradient, evaluation_.residual);
+      system_.solve(direction);
+      direction.tail(m_).setZero();  // the multipliers restart from zero when it ends
+      const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
+      for (alpha = primal_step_limit(dx, ds, tau_); alpha > 1e-12; alpha *= 0.5)
+        if (evaluate(current_.x + alpha * dx, current_.s + alpha * ds, trial) &&
+            trial.theta <= (1 - kSufficientDecrease * alpha) * evaluation_.theta) {
+          if (!decreased || trial.theta < best_trial.theta) {
+            best_direction = direction;
+            best_alpha = alpha;
+            best_trial = trial;
+          }
+          decreased = true;
+          break;
+        }
     }
+    direction = best_direction;
+    alpha = best_alpha;
+    trial = best_trial;
     if (!decreased) return Restoration::Stationary;
     take_step(mu, direction, alpha);
     evaluation_ = trial;
