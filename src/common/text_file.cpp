@@ -13,7 +13,12 @@ std::string read_text_file(const std::string& path, const std::string& what) {
   if (std::filesystem::is_directory(path, error))
     throw InputError(path + ": is a directory, not a " + what + " file");
   std::ifstream file(path);
-  if (!file) throw InputError(path + ": cannot open the " + what + " file (missing or unreadable)");
+  if (!file) {
+    const std::string message =
+        path + ": cannot open the " + what + " file (missing or unreadable)";
+    if (!std::filesystem::exists(path, error)) throw MissingFileError(message);
+    throw InputError(message);
+  }
   std::stringstream text;
   text << file.rdbuf();
   if (file.bad()) throw InputError(path + ": cannot read the " + what + " file");

@@ -85,8 +85,13 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
     if (!std::filesystem::exists(name_or_path, error)) {
       std::string names;
       for (const auto& n : builtin_robot_names()) names += (names.empty() ? "" : ", ") + n;
-      throw InputError(name_or_path + ": no such URDF file, and not a bundled robot (" + names +
-                       ")");
+      const std::string message =
+          name_or_path + ": no such URDF file, and not a bundled robot (" + names + ")";
+      // A name that reads as a path is a missing file; any other is an unknown robot.
+      const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
+                                   std::filesystem::path(name_or_path).extension() == ".urdf";
+      if (looks_like_path) throw MissingFileError(message);
+      throw InputError(message);
     }
     urdf_xml = read_text_file(name_or_path, "URDF");
     model_options.floating_base = options.floating_base.value_or(false);

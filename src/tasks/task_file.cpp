@@ -676,7 +676,11 @@ Task load_task(const std::string& path) {
   if (std::filesystem::is_directory(path, error))
     throw InputError(path + ": is a directory, expected a task file (YAML)");
   std::ifstream file(path);
-  if (!file) throw InputError(path + ": cannot read the task file");
+  if (!file) {
+    if (!std::filesystem::exists(path, error))
+      throw MissingFileError(path + ": cannot read the task file");
+    throw InputError(path + ": cannot read the task file");
+  }
   std::stringstream text;
   text << file.rdbuf();
   const std::filesystem::path file_path(path);

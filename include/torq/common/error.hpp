@@ -10,4 +10,11 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A file the user named that does not exist: an InputError that callers can tell apart (the
+/// Python bindings raise FileNotFoundError for it, ValueError for any other InputError).
+class MissingFileError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 }  // namespace torq
