@@ -1,6 +1,8 @@
 cmake_minimum_required(VERSION 3.22)
 project(torq VERSION 0.1.0 LANGUAGES CXX)
 
+include(GNUInstallDirs)
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -28,6 +30,8 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(TORQ_NATIVE)
   add_compile_options(-march=native)
 endif()
+# Every library is also linked into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -49,7 +53,14 @@ add_custom_command(
 # --- the library --------------------------------------------------------------------------
 file(GLOB_RECURSE TORQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(torq ${TORQ_SOURCES} ${TORQ_EMBEDDED_MODELS_CPP})
-target_include_directories(torq PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_include_directories(torq PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The layout of Data (Eigen's fixed-size members) must not depend on the instruction set the
+# library was compiled for: with -march=native (AVX, AVX-512) Eigen aligns them to 32 or 64
+# bytes, a program compiled without it to 16, and the two then disagree on every offset
+# ("double free or corruption"). Eigen's documented remedy is to cap the alignment at
+# SSE's 16 bytes for everyone; vector instructions still use the wider registers.
+target_compile_definitions(torq PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
 target_link_libraries(torq PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML2)
 
 # --- command line -------------------------------------------------------------------------
@@ -125,7 +136,7 @@ endif()
 find_package(yaml-cpp REQUIRED)
 file(GLOB_RECURSE TORQ_TASKS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/tasks/*.cpp)
 add_library(torq_tasks ${TORQ_TASKS_SOURCES})
-target_link_libraries(torq_tasks PUBLIC torq_ipopt PRIVATE yaml-cpp)
+target_link_libraries(torq_tasks PUBLIC torq_ipopt torq_io PRIVATE yaml-cpp)
 target_link_libraries(torq_cli PRIVATE torq_tasks)
 foreach(tests torq_tasks_tests torq_apps_tests torq_simulation_tests)
   if(TARGET ${tests})
@@ -220,3 +231,7 @@ add_test(NAME viewer.meshes_in_chromium
                  $<TARGET_FILE:torq_cli> ${CMAKE_BINARY_DIR}/viewer_test
                  ${TORQ_VIEWER_BUILD_DIR}/node_modules)
 set_tests_properties(viewer.meshes_in_chromium PROPERTIES TIMEOUT 300)
+
+# --- Python bindings (import torq) --------------------------------------------------------
+add_subdirectory(python)
+

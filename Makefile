@@ -6,7 +6,8 @@ CMAKE_FLAGS ?=
 APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxml2-dev \
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev \
   libqhull-dev coinor-libipopt-dev libyaml-cpp-dev \
-  libopenblas0-serial chromium fonts-dejavu-core
+  libopenblas0-serial chromium fonts-dejavu-core \
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml
 # Node.js and npm build the viewer's page (viewer/, npm ci at build time). Installed from
 # Debian only when no node and npm are on the PATH: a Node.js from elsewhere that bundles
 # npm conflicts with Debian's npm package.

@@ -1,0 +1,248 @@
+// Task files and their solution: Task.from_file, Task.from_dict, solve.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <filesystem>
+#include <optional>
+#include <variant>
+
+#include "bindings.hpp"
+#include "solution_record.hpp"
+#include "torq/common/error.hpp"
+#include "torq/tasks/option_words.hpp"
+#include "torq/tasks/task.hpp"
+#include "torq/tasks/task_solution.hpp"
+
+namespace py = pybind11;
+
+namespace torq::python {
+namespace {
+
+using IpoptOptionValue = std::variant<int, double, std::string>;
+
+/// The task's YAML text from a dict with the task file's keys: JSON text, which is YAML, with
+/// NumPy arrays and scalars written as lists and numbers.
+std::string task_text_of(const py::dict& task) {
+  const py::object json = py::module_::import("json");
+  const py::cpp_function plain = [](const py::object& value) -> py::object {
+    if (py::hasattr(value, "tolist")) return value.attr("tolist")();
+    throw py::type_error("task: a value of type " +
+                         py::str(py::type::of(value).attr("__name__")).cast<std::string>() +
+                         " is not a number, string, list or dict");
+  };
+  return json.attr("dumps")(task, py::arg("indent") = 1, py::arg("default") = plain)
+      .cast<std::string>();
+}
+
+std::shared_ptr<Task> task_from_dict(const py::dict& task,
+                                     const std::optional<std::string>& base_directory) {
+  const std::string text = task_text_of(task);
+  const std::string base = base_directory.value_or(std::filesystem::current_path().string());
+  return std::make_shared<Task>(parse_task(text, "task dict", base));
+}
+
+/// The value of a keyword that takes one of `words`, or InputError naming the keyword.
+template <typename Value, std::size_t N>
+Value word_of(const char* keyword, const std::string& text,
+              const std::array<OptionWord<Value>, N>& words) {
+  const std::optional<Value> value = parse_option_word(words, text);
+  if (!value)
+    throw InputError(std::string(keyword) + ": expected " + list_option_words(words, "\"") +
+                     ", got \"" + text + "\"");
+  return *value;
+}
+
+/// solve()'s keywords, each overriding the task's `solver:` section when given (the same
+/// options as `torq solve`'s).
+struct SolveKeywords {
+  std::optional<std::string> dynamics, hessian, solver, mu_strategy, mu_oracle, scaling,
+      linear_solver;
+  std::optional<double> tolerance, max_time;
+  std::optional<int> max_iterations, print_level;
+  std::map<std::string, IpoptOptionValue> ipopt_options;
+};
+
+void apply(const SolveKeywords& keywords, Task& task) {
+  if (keywords.solver && *keywords.solver != "ipopt")
+    throw InputError("solver: expected \"ipopt\", got \"" + *keywords.solver + "\"");
+  if (keywords.dynamics)
+    task.problem.dynamics = word_of("dynamics", *keywords.dynamics, kDynamicsWords);
+  IpoptOptions& options = task.solver;
+  if (keywords.hessian) options.hessian = word_of("hessian", *keywords.hessian, kHessianWords);
+  if (keywords.mu_strategy)
+    options.mu_strategy = word_of("mu_strategy", *keywords.mu_strategy, kMuStrategyWords);
+  if (keywords.mu_oracle)
+    options.mu_oracle = word_of("mu_oracle", *keywords.mu_oracle, kMuOracleWords);
+  if (keywords.scaling)
+    options.physical_scaling = word_of("scaling", *keywords.scaling, kScalingWords);
+  if (keywords.linear_solver) options.linear_solver = *keywords.linear_solver;
+  if (keywords.tolerance) {
+    if (!(*keywords.tolerance > 0))
+      throw InputError("tolerance: expected a positive number, got " +
+                       std::to_string(*keywords.tolerance));
+    options.tolerance = *keywords.tolerance;
+  }
+  if (keywords.max_time) {
+    if (!(*keywords.max_time > 0))
+      throw InputError("max_time: expected a positive number of seconds, got " +
+                       std::to_string(*keywords.max_time));
+    options.max_cpu_time_s = *keywords.max_time;
+  }
+  if (keywords.max_iterations) {
+    if (*keywords.max_iterations < 0)
+      throw InputError("max_iterations: expected a nonnegative integer, got " +
+                       std::to_string(*keywords.max_iterations));
+    options.max_iterations = *keywords.max_iterations;
+  }
+  if (keywords.print_level) {
+    if (*keywords.print_level < 0 || *keywords.print_level > 12)
+      throw InputError("print_level: expected an integer in 0..12, got " +
+                       std::to_string(*keywords.print_level));
+    options.print_level = *keywords.print_level;
+  }
+  for (const auto& [name, value] : keywords.ipopt_options) {
+    if (const int* integer = std::get_if<int>(&value))
+      options.integer_options[name] = *integer;
+    else if (const double* number = std::get_if<double>(&value))
+      options.numeric_options[name] = *number;
+    else
+      options.string_options[name] = std::get<std::string>(value);
+  }
+}
+
+std::shared_ptr<SolutionRecord> solve_task(const Task& given, const SolveKeywords& keywords,
+                                           const py::object& callback) {
+  Task task = given;  // the keywords apply to this solve, not to the Task object
+  apply(keywords, task);
+  Transcription transcription(task.model(), task.problem);
+  const VectorX<double> guess = transcription.initial_guess(task.nominal_configuration);
+  check_ipopt_options(task.solver);
+
+  // Ipopt calls back from this thread with the GIL released: each iteration takes it back to
+  // look for Ctrl-C and to call the user's callback. A Python exception from either stops the
+  // solve and is raised once Ipopt has returned.
+  std::optional<py::error_already_set> python_error;
+  task.solver.on_iteration = [&](const IterationRecord& record) {
+    py::gil_scoped_acquire gil;
+    try {
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (callback.is_none()) return true;
+      const py::object answer = callback(IterationRecord(record));
+      return answer.is_none() || PyObject_IsTrue(answer.ptr()) == 1;
+    } catch (py::error_already_set& error) {
+      python_error.emplace(std::move(error));
+      return false;
+    }
+  };
+  SolveResult result;
+  {
+    py::gil_scoped_release release;
+    result = solve_with_ipopt(transcription, guess, task.solver);
+  }
+  if (python_error) throw std::move(*python_error);
+  const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
+  return std::make_shared<SolutionRecord>(
+      solution_document(task, transcription, task.solver.hessian, result, max_dynamics_defect));
+}
+
+void bind_iteration_record(py::module_& module) {
+  py::class_<IterationRecord>(module, "IterationRecord",
+                              "One iteration of a solve, as solve()'s callback receives it.")
+      .def_readonly("iteration", &IterationRecord::iteration)
+      .def_readonly("objective", &IterationRecord::objective)
+      .def_readonly("infeasibility", &IterationRecord::infeasibility,
+                    "The solver's primal infeasibility.")
+      .def_readonly("time_s", &IterationRecord::time_s, "Wall time since the solve started, s.")
+      .def("__repr__", [](const IterationRecord& r) {
+        return "<torq.IterationRecord " + std::to_string(r.iteration) + ": objective " +
+               std::to_string(r.objective) + ", infeasibility " + std::to_string(r.infeasibility) +
+               ">";
+      });
+}
+
+void bind_task_class(py::module_& module) {
+  py::class_<Task, std::shared_ptr<Task>>(
+      module, "Task",
+      "A trajectory-optimization task (README.md, \"Task files\"): robot, horizon, nominal "
+      "configuration, contacts, targets, bounds, cost and solver options.")
+      .def_static("from_file", &load_task, py::arg("path"),
+                  "Loads a task file (YAML). Raises FileNotFoundError for a missing file, "
+                  "ValueError naming the line and field for a bad one.")
+      .def_static("from_dict", &task_from_dict, py::arg("task"),
+                  py::arg("base_directory") = py::none(),
+                  "A task from a dict with the task file's keys (NumPy arrays allowed as "
+                  "lists). base_directory resolves relative URDF paths (default: the current "
+                  "directory). Raises ValueError naming the field for bad input.")
+      .def_readonly("name", &Task::name)
+      .def_readonly("path", &Task::path, "The task file, as given (empty for a dict).")
+      .def_property_readonly(
+          "robot", [](const Task& task) -> const Robot& { return task.robot; },
+          py::return_value_policy::reference_internal, "The loaded robot.")
+      .def_property_readonly(
+          "model", [](const Task& task) -> const Model<double>& { return task.model(); },
+          py::return_value_policy::reference_internal, "The robot's model.")
+      .def_readonly("duration", &Task::duration, "Horizon, s.")
+      .def_readonly("rate", &Task::rate, "Knots per second.")
+      .def_property_readonly(
+          "num_knots", [](const Task& task) { return task.problem.num_knots; },
+          "duration * rate + 1.")
+      .def_property_readonly(
+          "time_step", [](const Task& task) { return task.problem.time_step; }, "s.")
+      .def_property_readonly(
+          "dynamics",
+          [](const Task& task) { return option_word_text(kDynamicsWords, task.problem.dynamics); },
+          "The task's dynamics defects: \"inverse\" or \"forward\".")
+      .def_property_readonly(
+          "hessian",
+          [](const Task& task) { return option_word_text(kHessianWords, task.solver.hessian); },
+          "\"exact\" or \"limited-memory\".")
+      .def_readonly("nominal_configuration", &Task::nominal_configuration,
+                    "The initial guess at every knot (nq).")
+      .def("__repr__", [](const Task& task) {
+        return "<torq.Task '" + task.name + "' " + task.robot_model + ", " +
+               std::to_string(task.problem.num_knots) + " knots>";
+      });
+}
+
+}  // namespace
+
+void bind_task(py::module_& module) {
+  bind_iteration_record(module);
+  bind_task_class(module);
+  module.def(
+      "solve",
+      [](const Task& task, std::optional<std::string> dynamics, std::optional<std::string> hessian,
+         std::optional<std::string> solver, const py::object& callback,
+         std::optional<double> tolerance, std::optional<int> max_iterations,
+         std::optional<double> max_time, std::optional<std::string> mu_strategy,
+         std::optional<std::string> mu_oracle, std::optional<std::string> scaling,
+         std::optional<std::string> linear_solver, std::optional<int> print_level,
+         std::map<std::string, IpoptOptionValue> ipopt_options) {
+        SolveKeywords keywords{dynamics,  hessian,        solver,        mu_strategy,
+                               mu_oracle, scaling,        linear_solver, tolerance,
+                               max_time,  max_iterations, print_level,   std::move(ipopt_options)};
+        return solve_task(task, keywords, callback);
+      },
+      py::arg("task"), py::kw_only(), py::arg("dynamics") = py::none(),
+      py::arg("hessian") = py::none(), py::arg("solver") = py::none(),
+      py::arg("callback") = py::none(), py::arg("tolerance") = py::none(),
+      py::arg("max_iterations") = py::none(), py::arg("max_time") = py::none(),
+      py::arg("mu_strategy") = py::none(), py::arg("mu_oracle") = py::none(),
+      py::arg("scaling") = py::none(), py::arg("linear_solver") = py::none(),
+      py::arg("print_level") = py::none(),
+      py::arg("ipopt_options") = std::map<std::string, IpoptOptionValue>{},
+      "Transcribes the task and solves it with Ipopt from its nominal configuration, as "
+      "`torq solve` does; returns a Solution (any status: check solution.status).\n\n"
+      "Keywords override the task's solver section, as torq solve's options do: dynamics "
+      "(\"inverse\" | \"forward\"), hessian (\"exact\" | \"limited-memory\"), solver "
+      "(\"ipopt\"), tolerance, max_iterations, max_time (s), mu_strategy (\"monotone\" | "
+      "\"adaptive\"), mu_oracle (\"quality-function\" | \"probing\" | \"loqo\"), scaling "
+      "(\"physical\" | \"gradient\"), linear_solver (\"mumps\", \"torq\", ...), print_level "
+      "(0..12), ipopt_options (any other Ipopt option: name -> int, float or str).\n\n"
+      "callback(record: IterationRecord) is called after every iteration; returning False "
+      "stops the solve with the status user_stop, and an exception it raises stops it and is "
+      "raised. The GIL is released while Ipopt works. Raises ValueError for a bad option.");
+}
+
+}  // namespace torq::python
