@@ -55,12 +55,15 @@ file(GLOB_RECURSE TORQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(torq ${TORQ_SOURCES} ${TORQ_EMBEDDED_MODELS_CPP})
 target_include_directories(torq PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# The layout of Data (Eigen's fixed-size members) must not depend on the instruction set the
-# library was compiled for: with -march=native (AVX, AVX-512) Eigen aligns them to 32 or 64
-# bytes, a program compiled without it to 16, and the two then disagree on every offset
-# ("double free or corruption"). Eigen's documented remedy is to cap the alignment at
-# SSE's 16 bytes for everyone; vector instructions still use the wider registers.
-target_compile_definitions(torq PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+# torq's ABI must not depend on the instruction set it was compiled for. With -march=native
+# (AVX, AVX-512) Eigen aligns fixed-size members to 32 or 64 bytes, and allocates dynamic
+# matrices with its own aligned malloc, whose blocks only its own free can release; a program
+# compiled without it took plain free() for them ("double free or corruption" when a Data went
+# out of scope). So torq and everything that links it cap the alignment at SSE's 16 bytes
+# (Eigen's documented remedy for mixing SIMD flags) and always take Eigen's own aligned
+# malloc and free, whose blocks any build can release. The vector instructions stay.
+# include/torq/spatial/types.hpp refuses to compile without these definitions.
+target_compile_definitions(torq PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
 target_link_libraries(torq PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML2)
 
 # --- command line -------------------------------------------------------------------------
@@ -235,3 +238,8 @@ set_tests_properties(viewer.meshes_in_chromium PROPERTIES TIMEOUT 300)
 # --- Python bindings (import torq) --------------------------------------------------------
 add_subdirectory(python)
 
+# --- installation (cmake --install) --------------------------------------------------------
+# The libraries a C++ user links (find_package(torq): torq::torq for the model and dynamics,
+# torq::tasks for task files and solving), their headers, the torq command and the Python
+# module, with a CMake package that finds their dependencies again (cmake/torqConfig.cmake.in).
+include(cmake/install.cmake)

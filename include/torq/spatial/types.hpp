@@ -5,6 +5,13 @@
 #include <Eigen/Geometry>
 #include <type_traits>
 
+// torq's ABI (CMakeLists.txt says why): a program that allocates or frees torq's matrices
+// must configure Eigen as torq does, whatever its instruction set. find_package(torq) and
+// the target torq::torq add these definitions; other builds pass them by hand.
+#if EIGEN_MAX_ALIGN_BYTES != 16 || EIGEN_MALLOC_ALREADY_ALIGNED != 0
+#error "torq needs -DEIGEN_MAX_ALIGN_BYTES=16 -DEIGEN_MALLOC_ALREADY_ALIGNED=0 (README.md, Library)"
+#endif
+
 namespace torq {
 
 template <typename S>
