@@ -124,3 +124,19 @@ def test_the_gil_is_released_while_solving(tmp_path):
     # free; held through the solve, it would tick at most once per callback.
     during = [t for t in ticks if start < t < start + elapsed]
     assert len(during) > 2 * solution.iterations, (len(during), solution.iterations, elapsed)
+
+
+def test_ctrl_c_interrupts_the_solve(tmp_path):
+    # Ctrl-C arrives as a signal that Python handles in its main thread; the solve looks for
+    # it at every iteration and raises KeyboardInterrupt then, not once Ipopt has finished.
+    import _thread
+
+    task = torq.Task.from_file(str(coarse_task_file("anymal_jump", 10, tmp_path)))
+    full = torq.solve(task)
+    seen = []
+    timer = threading.Timer(0.2 * full.solve_time_s, _thread.interrupt_main)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        torq.solve(task, callback=lambda record: seen.append(record.iteration))
+    timer.join()
+    assert full.status == "solved" and len(seen) < full.iterations, (len(seen), full.iterations)
