@@ -11,6 +11,7 @@
 #include "solution_record.hpp"
 #include "torq/common/error.hpp"
 #include "torq/tasks/option_words.hpp"
+#include "torq/tasks/solve_task.hpp"
 #include "torq/tasks/task.hpp"
 #include "torq/tasks/task_solution.hpp"
 
@@ -64,8 +65,7 @@ struct SolveKeywords {
 };
 
 void apply(const SolveKeywords& keywords, Task& task) {
-  if (keywords.solver && *keywords.solver != "ipopt")
-    throw InputError("solver: expected \"ipopt\", got \"" + *keywords.solver + "\"");
+  if (keywords.solver) task.solver_backend = word_of("solver", *keywords.solver, kSolverWords);
   if (keywords.dynamics)
     task.problem.dynamics = word_of("dynamics", *keywords.dynamics, kDynamicsWords);
   IpoptOptions& options = task.solver;
@@ -111,13 +111,13 @@ void apply(const SolveKeywords& keywords, Task& task) {
   }
 }
 
-std::shared_ptr<SolutionRecord> solve_task(const Task& given, const SolveKeywords& keywords,
-                                           const py::object& callback) {
+std::shared_ptr<SolutionRecord> solve_for_python(const Task& given, const SolveKeywords& keywords,
+                                                 const py::object& callback) {
   Task task = given;  // the keywords apply to this solve, not to the Task object
   apply(keywords, task);
   Transcription transcription(task.model(), task.problem);
   const VectorX<double> guess = transcription.initial_guess(task.nominal_configuration);
-  check_ipopt_options(task.solver);
+  check_solver_options(task);
 
   // Ipopt calls back from this thread with the GIL released: each iteration takes it back to
   // look for Ctrl-C and to call the user's callback. A Python exception from either stops the
@@ -138,7 +138,7 @@ std::shared_ptr<SolutionRecord> solve_task(const Task& given, const SolveKeyword
   SolveResult result;
   {
     py::gil_scoped_release release;
-    result = solve_with_ipopt(transcription, guess, task.solver);
+    result = solve_task(task, transcription, guess);
   }
   if (python_error) throw std::move(*python_error);
   const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
@@ -222,7 +222,7 @@ void bind_task(py::module_& module) {
         SolveKeywords keywords{dynamics,  hessian,        solver,        mu_strategy,
                                mu_oracle, scaling,        linear_solver, tolerance,
                                max_time,  max_iterations, print_level,   std::move(ipopt_options)};
-        return solve_task(task, keywords, callback);
+        return solve_for_python(task, keywords, callback);
       },
       py::arg("task"), py::kw_only(), py::arg("dynamics") = py::none(),
       py::arg("hessian") = py::none(), py::arg("solver") = py::none(),
@@ -232,17 +232,20 @@ void bind_task(py::module_& module) {
       py::arg("scaling") = py::none(), py::arg("linear_solver") = py::none(),
       py::arg("print_level") = py::none(),
       py::arg("ipopt_options") = std::map<std::string, IpoptOptionValue>{},
-      "Transcribes the task and solves it with Ipopt from its nominal configuration, as "
-      "`torq solve` does; returns a Solution (any status: check solution.status).\n\n"
+      "Transcribes the task and solves it from its nominal configuration with Ipopt or "
+      "torq's own interior-point method, as `torq solve` does; returns a Solution (any "
+      "status: check solution.status).\n\n"
       "Keywords override the task's solver section, as torq solve's options do: dynamics "
       "(\"inverse\" | \"forward\"), hessian (\"exact\" | \"limited-memory\"), solver "
-      "(\"ipopt\"), tolerance, max_iterations, max_time (s), mu_strategy (\"monotone\" | "
+      "(\"ipopt\" | \"torq\": torq's interior-point method, which takes tolerance, "
+      "max_iterations, max_time, print_level and a torq linear solver), tolerance, max_iterations, "
+      "max_time (s), mu_strategy (\"monotone\" | "
       "\"adaptive\"), mu_oracle (\"quality-function\" | \"probing\" | \"loqo\"), scaling "
       "(\"physical\" | \"gradient\"), linear_solver (\"mumps\", \"torq\", ...), print_level "
       "(0..12), ipopt_options (any other Ipopt option: name -> int, float or str).\n\n"
       "callback(record: IterationRecord) is called after every iteration; returning False "
       "stops the solve with the status user_stop, and an exception it raises stops it and is "
-      "raised. The GIL is released while Ipopt works. Raises ValueError for a bad option.");
+      "raised. The GIL is released while the solver works. Raises ValueError for a bad option.");
 }
 
 }  // namespace torq::python

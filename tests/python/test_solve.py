@@ -19,15 +19,17 @@ def iiwa_task_file(tmp_path):
 
 
 def test_coarse_tasks_equal_torq_solve(tmp_path):
-    for name, rate, dynamics in (("iiwa_circle", IIWA_RATE, "inverse"),
-                                 ("anymal_jump", 10, "forward")):
+    for name, rate, dynamics, solver in (("iiwa_circle", IIWA_RATE, "inverse", "ipopt"),
+                                         ("anymal_jump", 10, "forward", "ipopt"),
+                                         ("iiwa_circle", IIWA_RATE, "forward", "torq")):
         path = coarse_task_file(name, rate, tmp_path)
-        out = tmp_path / f"{name}-cli"
-        run_cli("solve", path, "--dynamics", dynamics, "--quiet", "--out", out)
+        out = tmp_path / f"{name}-{solver}-cli"
+        run_cli("solve", path, "--dynamics", dynamics, "--solver", solver, "--quiet", "--out", out)
         expected = json.loads((out / "solution.json").read_text())
 
-        solution = torq.solve(torq.Task.from_file(str(path)), dynamics=dynamics)
+        solution = torq.solve(torq.Task.from_file(str(path)), dynamics=dynamics, solver=solver)
         assert solution.status == expected["status"] == "solved"
+        assert expected["solver"] == solver
         assert solution.iterations == expected["iterations"]
         assert solution.dynamics == dynamics
         np.testing.assert_array_equal(solution.times, expected["times"])
