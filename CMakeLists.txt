@@ -1,6 +1,8 @@
 cmake_minimum_required(VERSION 3.22)
 project(torq VERSION 0.1.0 LANGUAGES CXX)
 
+include(GNUInstallDirs)
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -28,6 +30,8 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(TORQ_NATIVE)
   add_compile_options(-march=native)
 endif()
+# Every library is also linked into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -49,7 +53,17 @@ add_custom_command(
 # --- the library --------------------------------------------------------------------------
 file(GLOB_RECURSE TORQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(torq ${TORQ_SOURCES} ${TORQ_EMBEDDED_MODELS_CPP})
-target_include_directories(torq PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_include_directories(torq PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# torq's ABI must not depend on the instruction set it was compiled for. With -march=native
+# (AVX, AVX-512) Eigen aligns fixed-size members to 32 or 64 bytes, and allocates dynamic
+# matrices with its own aligned malloc, whose blocks only its own free can release; a program
+# compiled without it took plain free() for them ("double free or corruption" when a Data went
+# out of scope). So torq and everything that links it cap the alignment at SSE's 16 bytes
+# (Eigen's documented remedy for mixing SIMD flags) and always take Eigen's own aligned
+# malloc and free, whose blocks any build can release. The vector instructions stay.
+# include/torq/spatial/types.hpp refuses to compile without these definitions.
+target_compile_definitions(torq PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
 target_link_libraries(torq PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML2)
 
 # --- command line -------------------------------------------------------------------------
@@ -130,7 +144,7 @@ endif()
 find_package(yaml-cpp REQUIRED)
 file(GLOB_RECURSE TORQ_TASKS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/tasks/*.cpp)
 add_library(torq_tasks ${TORQ_TASKS_SOURCES})
-target_link_libraries(torq_tasks PUBLIC torq_ipopt torq_interior_point PRIVATE yaml-cpp)
+target_link_libraries(torq_tasks PUBLIC torq_ipopt torq_interior_point torq_io PRIVATE yaml-cpp)
 target_link_libraries(torq_cli PRIVATE torq_tasks)
 foreach(tests torq_tasks_tests torq_apps_tests torq_simulation_tests)
   if(TARGET ${tests})
@@ -225,3 +239,12 @@ add_test(NAME viewer.meshes_in_chromium
                  $<TARGET_FILE:torq_cli> ${CMAKE_BINARY_DIR}/viewer_test
                  ${TORQ_VIEWER_BUILD_DIR}/node_modules)
 set_tests_properties(viewer.meshes_in_chromium PROPERTIES TIMEOUT 300)
+
+# --- Python bindings (import torq) --------------------------------------------------------
+add_subdirectory(python)
+
+# --- installation (cmake --install) --------------------------------------------------------
+# The libraries a C++ user links (find_package(torq): torq::torq for the model and dynamics,
+# torq::tasks for task files and solving), their headers, the torq command and the Python
+# module, with a CMake package that finds their dependencies again (cmake/torqConfig.cmake.in).
+include(cmake/install.cmake)
