@@ -11,6 +11,8 @@ endif()
 
 option(TORQ_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 option(TORQ_WERROR "Treat warnings as errors" OFF)
+option(TORQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TORQ_FUZZ "Build the libFuzzer targets of the readers (clang; implies TORQ_SANITIZE)" OFF)
 set(TORQ_REFERENCE_ROBOTS_DIR "${CMAKE_SOURCE_DIR}/../shared/robots" CACHE PATH
     "Reference URDF/SRDF files the bundled models are generated from (optional)")
 
@@ -27,6 +29,22 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(TORQ_NATIVE)
   add_compile_options(-march=native)
+endif()
+# Sanitized builds (a build folder of their own, as .ci/run makes one): every error is fatal,
+# so that a test cannot pass with a report in its log. -O1 keeps the build and the tests
+# quick enough for CI while the reports still show every frame.
+if(TORQ_SANITIZE OR TORQ_FUZZ)
+  set(TORQ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_compile_options(${TORQ_SANITIZERS} -O1 -g)
+  add_link_options(${TORQ_SANITIZERS})
+endif()
+if(TORQ_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TORQ_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage feedback for libFuzzer in every object; the fuzzer targets add its main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -220,3 +238,8 @@ add_test(NAME viewer.meshes_in_chromium
                  $<TARGET_FILE:torq_cli> ${CMAKE_BINARY_DIR}/viewer_test
                  ${TORQ_VIEWER_BUILD_DIR}/node_modules)
 set_tests_properties(viewer.meshes_in_chromium PROPERTIES TIMEOUT 300)
+
+# --- robustness of the readers (issue 16) -------------------------------------------------
+# The mutation tests of every reader and, with TORQ_FUZZ, their libFuzzer targets; after
+# everything else, since they link the readers of every layer and run the command line.
+add_subdirectory(tests/fuzz)

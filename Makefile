@@ -12,7 +12,7 @@ APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxm
 # npm conflicts with Debian's npm package.
 NODE_PACKAGES := nodejs npm
 
-.PHONY: deps build test demo bench experiments models clean
+.PHONY: deps build test sanitize fuzz demo bench experiments models clean
 
 # Installs the Debian packages the build, tests, demo and benchmarks need. Quiet and
 # quick when everything is already there.
@@ -36,6 +36,27 @@ build: $(BUILD_DIR)/CMakeCache.txt
 test: deps
 	$(MAKE) build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
+
+# The tests again with AddressSanitizer and UndefinedBehaviorSanitizer (TORQ_SANITIZE), in a
+# build folder of their own: the layers up to the solvers and the readers' mutation tests
+# (README, "Checks"; the full solves of the tasks, the simulator's and the viewer's tests
+# stay with `make test`: under the sanitizers they would take most of an hour).
+SANITIZE_DIR ?= build-sanitize
+SANITIZE_LAYERS := spatial model algorithms transcription solvers fuzz
+sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DTORQ_SANITIZE=ON $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_DIR) -j$(JOBS) --target $(foreach layer,$(SANITIZE_LAYERS),torq_$(layer)_tests)
+	cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j$(JOBS) -L '^($(subst $(eval) ,|,$(SANITIZE_LAYERS)))$$'
+
+# libFuzzer targets of the readers, built with clang (README, "Fuzzing"), in build-fuzz/bin.
+FUZZ_DIR ?= build-fuzz
+fuzz: deps
+	@command -v clang++ >/dev/null || { echo "make fuzz needs clang: apt-get install clang libclang-rt-14-dev"; exit 1; }
+	cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DTORQ_FUZZ=ON
+	cmake --build $(FUZZ_DIR) -j$(JOBS) --target torq_fuzz_seeds \
+	  $(foreach reader,urdf srdf task state solution,torq_fuzz_$(reader))
 
 # The main job: the ANYmal jump (FORMULATION.md) solved with forward and with inverse
 # dynamics defects, everything else equal, then the two side by side, and the page of

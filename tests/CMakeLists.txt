@@ -14,7 +14,10 @@ function(torq_add_test_layer layer)
     TORQ_REFERENCE_ROBOTS_DIR="${TORQ_REFERENCE_ROBOTS_DIR}"
     TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     TORQ_CLI="$<TARGET_FILE:torq_cli>")
-  gtest_discover_tests(torq_${layer}_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+  # The layer is the tests' label: `ctest -L model` runs one layer (the sanitized build of
+  # .ci/run runs some).
+  gtest_discover_tests(torq_${layer}_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
+                       PROPERTIES LABELS ${layer})
 endfunction()
 
 file(GLOB TORQ_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)

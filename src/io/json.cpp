@@ -83,12 +83,15 @@ class DuplicateKeyCheck {
 }  // namespace
 
 Json read_json_file(const std::string& path) {
-  const std::string text = read_text_file(path, "JSON input");
+  return parse_json_text(read_text_file(path, "JSON input"), path);
+}
+
+Json parse_json_text(const std::string& text, const std::string& source) {
   try {
-    return Json::parse(text, DuplicateKeyCheck(path));
+    return Json::parse(text, DuplicateKeyCheck(source));
   } catch (const Json::exception& e) {
     // parse_error for bad syntax, out_of_range for a number such as 1e999.
-    throw InputError(path + ": malformed JSON: " + without_exception_id(e.what()));
+    throw InputError(source + ": malformed JSON: " + without_exception_id(e.what()));
   }
 }
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "torq/common/error.hpp"
+#include "torq/common/text_file.hpp"
 
 namespace torq::io {
 namespace {
@@ -211,7 +212,11 @@ Json solution_json(const Solution& solution) {
 }
 
 SolutionFile read_solution_file(const std::string& path) {
-  Json document = read_json_file(path);
+  return read_solution_text(read_text_file(path, "solution"), path);
+}
+
+SolutionFile read_solution_text(const std::string& text, const std::string& path) {
+  Json document = parse_json_text(text, path);
   const JsonLocation root(path);
   if (!document.is_object()) root.fail("expected a solution object (solution.json)");
 

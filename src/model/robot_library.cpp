@@ -85,8 +85,9 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
     if (!std::filesystem::exists(name_or_path, error)) {
       std::string names;
       for (const auto& n : builtin_robot_names()) names += (names.empty() ? "" : ", ") + n;
-      throw InputError(name_or_path + ": no such URDF file, and not a bundled robot (" + names +
-                       ")");
+      // An empty name would make a message that starts with ": ", naming nothing.
+      throw InputError((name_or_path.empty() ? "robot ''" : name_or_path) +
+                       ": no such URDF file, and not a bundled robot (" + names + ")");
     }
     urdf_xml = read_text_file(name_or_path, "URDF");
     model_options.floating_base = options.floating_base.value_or(false);

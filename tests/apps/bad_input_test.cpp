@@ -80,6 +80,11 @@ TEST_F(BadInput, MissingUrdfFile) {
       kInputError, {"missing.urdf"});
 }
 
+TEST_F(BadInput, EmptyRobotName) {
+  // The message named nothing (": no such URDF file"); found by the command-line mutation test.
+  expect_failure({"model", "info", ""}, kInputError, {"robot ''", "no such URDF file"});
+}
+
 TEST_F(BadInput, DirectoryGivenAsUrdf) {
   std::filesystem::create_directory(dir_.file("folder.urdf"));
   expect_failure({"model", "info", dir_.file("folder.urdf")}, kInputError,

@@ -37,6 +37,8 @@ class JsonLocation {
 /// Parses a JSON file. Throws InputError naming the file for a missing file, malformed JSON
 /// or a key given twice in one object (which JSON parsers otherwise resolve silently).
 Json read_json_file(const std::string& path);
+/// The same for JSON text already read; `source` names it in messages.
+Json parse_json_text(const std::string& text, const std::string& source);
 
 /// Short description of a JSON value for messages: `the string "nan"`, `an array`, ...
 std::string describe_json_value(const Json& value);

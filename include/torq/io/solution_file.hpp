@@ -71,5 +71,8 @@ struct SolutionFile {
 /// missing or malformed file or field, an unknown robot, joint names or contact frames that
 /// are not the robot's, and rows of the wrong number or length (a truncated file).
 SolutionFile read_solution_file(const std::string& path);
+/// The same for the file's text already read (`path` names it in messages, and a relative
+/// URDF path of its robot is tried beside it).
+SolutionFile read_solution_text(const std::string& text, const std::string& path);
 
 }  // namespace torq::io
