@@ -504,6 +504,10 @@ class TaskReader {
         clearance["at"].defined() ? read_knots(clearance["at"]) : read_knots_all();
     Data<double> nominal(model());
     forward_kinematics(model(), nominal, task_.nominal_configuration);
+    const std::vector<ContactSchedule>& contacts = task_.problem.contacts;
+    std::vector<std::vector<bool>> in_stance;
+    for (const ContactSchedule& contact : contacts)
+      in_stance.push_back(contact.in_stance_at_each_knot(num_knots()));
     for (int link : links) {
       LinkClearance link_clearance;
       link_clearance.frame = model().frames[link].name;
@@ -511,12 +515,13 @@ class TaskReader {
       if (const std::vector<VisualShape>* shapes = collision_shapes(link))
         link_clearance.points = clearance_points(*shapes);
       const int grounded_with = contact_grounding(link, link_clearance.points, margin, nominal);
+      std::vector<bool> rests_with(contacts.size());
+      for (std::size_t c = 0; c < contacts.size(); ++c)
+        rests_with[c] = rests_with_contact(link, c) || grounded_with == static_cast<int>(c);
       for (int k : knots) {
         bool resting = false;
-        for (std::size_t c = 0; c < task_.problem.contacts.size(); ++c)
-          resting =
-              resting || (task_.problem.contacts[c].stance_at(k) &&
-                          (rests_with_contact(link, c) || grounded_with == static_cast<int>(c)));
+        for (std::size_t c = 0; c < contacts.size(); ++c)
+          resting = resting || (in_stance[c][k] && rests_with[c]);
         if (!resting) link_clearance.knots.push_back(k);
       }
       if (!link_clearance.knots.empty())

@@ -41,10 +41,11 @@ VariableBounds variable_bounds(const TrajectoryProblem& problem,
   for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
     const ContactSchedule& schedule = problem.contacts[c];
     const int dimension = context.contacts[c].dimension();
+    const std::vector<bool> in_stance = schedule.in_stance_at_each_knot(M);
     for (int k = 0; k < M - 1; ++k) {
       const VariableBlock force =
           variables.contact_force(k).sub(context.contact_offsets[c], dimension);
-      if (!schedule.stance_at(k)) {
+      if (!in_stance[k]) {
         set(force, VectorX<double>::Zero(dimension), VectorX<double>::Zero(dimension));
         continue;
       }

@@ -42,6 +42,15 @@ struct ContactSchedule {
         if (k == knot) return &stance;
     return nullptr;
   }
+  /// Whether each of `num_knots` knots is in stance: one pass over the stances, where
+  /// stance_at in a loop over the knots takes time quadratic in them.
+  std::vector<bool> in_stance_at_each_knot(int num_knots) const {
+    std::vector<bool> in_stance(num_knots, false);
+    for (const ContactStance& stance : stances)
+      for (int k : stance.knots)
+        if (k >= 0 && k < num_knots) in_stance[k] = true;
+    return in_stance;
+  }
 };
 
 /// A placement of a frame at one knot: its origin's world position, its world orientation,
