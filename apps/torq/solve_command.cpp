@@ -10,6 +10,7 @@
 #include "command_line.hpp"
 #include "json_io.hpp"
 #include "solution_file.hpp"
+#include "stop_on_signal.hpp"
 #include "torq/common/error.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/tasks/option_words.hpp"
@@ -222,6 +223,8 @@ int run_solve_command(std::vector<std::string> arguments) {
       return true;
     };
   }
+  // Until the files are written: a signal stops the solve at the end of an iteration.
+  const StopOnSignal stop_on_signal(task.solver.on_iteration);
   const SolveResult result = solve_with_ipopt(transcription, guess, task.solver);
   const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
 
@@ -232,11 +235,13 @@ int run_solve_command(std::vector<std::string> arguments) {
       solution_json(task, transcription, task.solver.hessian, result, max_dynamics_defect));
   write_file_atomically(log_path.string(), solver_log_csv(result));
 
-  const double per_iteration = result.solve_time_s / std::max(1, result.iterations);
   std::cout << "status: " << solve_status_name(result.status) << " (" << result.message << ")\n"
             << "  iterations " << result.iterations << ", solve time " << std::fixed
-            << std::setprecision(3) << result.solve_time_s << " s (" << per_iteration * 1e3
-            << " ms per iteration)" << std::defaultfloat << "\n";
+            << std::setprecision(3) << result.solve_time_s << " s";
+  // A solve of no iteration has no time per iteration.
+  if (result.iterations > 0)
+    std::cout << " (" << result.solve_time_s / result.iterations * 1e3 << " ms per iteration)";
+  std::cout << std::defaultfloat << "\n";
   if (result.factorizations)
     std::cout << "  torq's KKT solver: " << *result.factorizations << " factorizations, "
               << std::fixed << std::setprecision(3) << result.factorization_time_s

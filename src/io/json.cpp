@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -236,7 +237,24 @@ void give_default_permissions(int fd) {
   ::fchmod(fd, 0666 & ~mask);
 }
 
+// The temporary file being written, for remove_temporary_output_file: a fixed buffer, since
+// a signal handler may read it at any moment (empty: none).
+char g_temporary_file[4096] = "";
+volatile std::sig_atomic_t g_temporary_file_set = 0;
+
+/// Records `path` as the temporary file being written, or none.
+void track_temporary_file(const std::string* path) {
+  g_temporary_file_set = 0;
+  if (!path || path->size() >= sizeof g_temporary_file) return;
+  std::memcpy(g_temporary_file, path->c_str(), path->size() + 1);
+  g_temporary_file_set = 1;
+}
+
 }  // namespace
+
+void remove_temporary_output_file() {
+  if (g_temporary_file_set) ::unlink(g_temporary_file);
+}
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
@@ -250,15 +268,19 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   std::string temporary = (directory / temporary_name).string();
   const int fd = ::mkstemp(temporary.data());
   if (fd < 0) throw InputError(path + ": cannot create the output file: " + system_error_text());
+  track_temporary_file(&temporary);
   give_default_permissions(fd);
   const bool written = write_all(fd, text);
   const std::string write_error = written ? "" : system_error_text();
   if (::close(fd) != 0 || !written) {
+    track_temporary_file(nullptr);
     ::unlink(temporary.c_str());
     throw InputError(path + ": cannot write the output file: " +
                      (write_error.empty() ? system_error_text() : write_error));
   }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+  const bool renamed = ::rename(temporary.c_str(), path.c_str()) == 0;
+  track_temporary_file(nullptr);
+  if (!renamed) {
     const std::string rename_error = system_error_text();
     ::unlink(temporary.c_str());
     throw InputError(path + ": cannot write the output file: " + rename_error);

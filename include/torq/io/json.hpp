@@ -69,4 +69,8 @@ std::string to_text(const Json& json);
 /// that the file is either complete or untouched. Throws InputError naming the path.
 void write_file_atomically(const std::string& path, const std::string& text);
 
+/// Removes the temporary file write_file_atomically is writing, if it is writing one; safe to
+/// call from a signal handler (a process that ends on a signal leaves no stray file).
+void remove_temporary_output_file();
+
 }  // namespace torq::io
