@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "torq/common/error.hpp"
 #include "torq/transcription/clearance_constraint.hpp"
@@ -294,8 +295,9 @@ void Transcription::add_constraints(const TrajectoryProblem& problem) {
   for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
     const ContactSchedule& schedule = problem.contacts[c];
     const int dimension = context.contacts[c].dimension();
+    const std::vector<bool> in_stance = schedule.in_stance_at_each_knot(M);
     for (int k = 0; k + 1 < M; ++k) {
-      if (!schedule.stance_at(k)) continue;
+      if (!in_stance[k]) continue;
       const VariableBlock force =
           variables().contact_force(k).sub(context.contact_offsets[c], dimension);
       if (schedule.type == ContactType::Point)
@@ -492,6 +494,91 @@ const VectorX<double>& Transcription::hessian_values(double objective_factor,
       detail::require(writer.finished(), "a cost block wrote fewer Hessian blocks than declared");
     }
   return hessian_values_;
+}
+
+namespace {
+
+std::string number_text(double value) {
+  if (std::isnan(value)) return "nan";  // never "-nan": the sign of a NaN means nothing
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+/// The first entry of `values` that is not finite, or -1.
+Eigen::Index first_non_finite(const VectorX<double>& values) {
+  for (Eigen::Index i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i])) return i;
+  return -1;
+}
+
+}  // namespace
+
+std::string Transcription::describe_non_finite_evaluation(double objective_factor,
+                                                          const VectorX<double>* multipliers) {
+  const double h = context_->time_step;
+  const auto knot_and_time = [&](int knot) {
+    return "knot " + std::to_string(knot) + " (t = " + number_text(knot * h) + " s)";
+  };
+  if (const Eigen::Index i = first_non_finite(x_); i >= 0)
+    return "decision variable " + std::to_string(i) + " at " +
+           knot_and_time(knot_layout_.variable_knot[i]) + " is " + number_text(x_[i]);
+  // Every block on its own, in the order of the rows: the first culprit, not the sum.
+  VectorX<double> jacobian = VectorX<double>::Zero(jacobian_values_.size());
+  for (std::size_t b = 0; b < constraints_.size(); ++b) {
+    PlacedConstraint& placed = constraints_[b];
+    const int rows = placed.block->num_rows();
+    const std::string where = "the " + placed.block->name() +
+                              " (t = " + number_text(knot_layout_.row_knot[placed.first_row] * h) +
+                              " s)";
+    VectorX<double> values(rows);
+    JacobianWriter writer(placed.jacobian, jacobian.data() + placed.first_jacobian_value);
+    placed.block->evaluate(x_, values, &writer);
+    if (const Eigen::Index row = first_non_finite(values); row >= 0)
+      return where + ", row " + std::to_string(row) + ": " + number_text(values[row]);
+    const int end = b + 1 < constraints_.size() ? constraints_[b + 1].first_jacobian_value
+                                                : static_cast<int>(jacobian.size());
+    for (int e = placed.first_jacobian_value; e < end; ++e)
+      if (!std::isfinite(jacobian[e]))
+        return where + ", row " + std::to_string(jacobian_rows_[e] - placed.first_row) +
+               ", its derivative with respect to variable " + std::to_string(jacobian_columns_[e]) +
+               ": " + number_text(jacobian[e]);
+  }
+  for (const PlacedCost& placed : costs_) {
+    VectorX<double> gradient = VectorX<double>::Zero(num_variables());
+    const double value = placed.block->evaluate(x_, &gradient);
+    if (!std::isfinite(value) || !gradient.allFinite())
+      return "the cost term " + placed.block->name() + ": " + number_text(value) +
+             (gradient.allFinite() ? "" : " (its gradient is not finite)");
+  }
+  if (!multipliers) return "";
+  if (const Eigen::Index row = first_non_finite(*multipliers); row >= 0)
+    return "the multiplier of constraint row " + std::to_string(row) + ": " +
+           number_text((*multipliers)[row]);
+  // Each block's entries only (several blocks add to one entry): zeroed, added, checked.
+  VectorX<double> hessian = VectorX<double>::Zero(hessian_values_.size());
+  const auto non_finite_entry = [&](const std::vector<int>& entries) {
+    return std::any_of(entries.begin(), entries.end(),
+                       [&](int e) { return !std::isfinite(hessian[e]); });
+  };
+  for (PlacedConstraint& placed : constraints_) {
+    if (placed.hessian.empty()) continue;
+    for (int e : placed.hessian_value_index) hessian[e] = 0;
+    HessianWriter writer(placed.hessian, placed.hessian_value_index, hessian.data());
+    placed.block->add_hessian(x_, multipliers->segment(placed.first_row, placed.block->num_rows()),
+                              writer);
+    if (non_finite_entry(placed.hessian_value_index))
+      return "the second derivatives of the " + placed.block->name() +
+             " (t = " + number_text(knot_layout_.row_knot[placed.first_row] * h) + " s)";
+  }
+  for (const PlacedCost& placed : costs_) {
+    for (int e : placed.hessian_value_index) hessian[e] = 0;
+    HessianWriter writer(placed.hessian, placed.hessian_value_index, hessian.data());
+    placed.block->add_hessian(x_, objective_factor, writer);
+    if (non_finite_entry(placed.hessian_value_index))
+      return "the second derivatives of the cost term " + placed.block->name();
+  }
+  return "";
 }
 
 double Transcription::constraint_violation(const VectorX<double>& x) {

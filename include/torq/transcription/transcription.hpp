@@ -80,6 +80,13 @@ class Transcription {
   const VectorX<double>& hessian_values(double objective_factor,
                                         const VectorX<double>& multipliers);
 
+  /// Where the functions stop being finite at the current point (set_point), for a message
+  /// such as "inverse dynamics defect at knot 57 (t = 0.57 s), row 3: inf": the first
+  /// variable, or the first block whose values, Jacobian or (given multipliers) second
+  /// derivatives hold a NaN or an infinity. Empty when everything is finite.
+  std::string describe_non_finite_evaluation(double objective_factor = 0,
+                                             const VectorX<double>* multipliers = nullptr);
+
   /// The largest violation of a constraint or variable bound at x (0 if x is feasible).
   double constraint_violation(const VectorX<double>& x);
   /// The largest absolute value of a dynamics-defect row at x (this transcription's

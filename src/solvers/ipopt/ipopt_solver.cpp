@@ -233,7 +233,10 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
     result.factorization_time_s = knot_solver->factorization_seconds();
     if (!knot_solver->error().empty()) result.message += "; " + knot_solver->error();
   }
-  if (failed && nlp->last_evaluation_failed()) {
+  if (!nlp->non_finite_evaluation().empty()) {
+    result.status = SolveStatus::EvaluationError;
+    result.message = "stopped: " + nlp->non_finite_evaluation();
+  } else if (failed && nlp->last_evaluation_failed()) {
     result.status = SolveStatus::EvaluationError;
     result.message += std::string("; last evaluation failed: ") + nlp->evaluation_error();
   }

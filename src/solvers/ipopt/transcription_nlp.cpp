@@ -80,11 +80,18 @@ bool TranscriptionNlp::get_starting_point(Index n, bool init_x, Number* x, bool 
 }
 
 template <typename Evaluate>
-bool TranscriptionNlp::guarded(const Number* x, bool new_x, const Evaluate& evaluate) {
+bool TranscriptionNlp::guarded(const Number* x, bool new_x, const Evaluate& evaluate,
+                               const VectorX<double>* multipliers, double objective_factor) {
   try {
     if (new_x) transcription_.set_point(as_vector(x, transcription_.num_variables()));
     last_evaluation_failed_ = !evaluate();
-    if (last_evaluation_failed_) evaluation_error_ = "a problem function is not finite";
+    if (last_evaluation_failed_) {
+      // Named once, at the first: later ones follow from it.
+      const std::string where =
+          transcription_.describe_non_finite_evaluation(objective_factor, multipliers);
+      evaluation_error_ = "not finite: " + (where.empty() ? "a problem function" : where);
+      if (non_finite_evaluation_.empty()) non_finite_evaluation_ = evaluation_error_;
+    }
   } catch (const std::exception& error) {
     last_evaluation_failed_ = true;
     evaluation_error_ = error.what();
@@ -137,12 +144,15 @@ bool TranscriptionNlp::eval_h(Index, const Number* x, bool new_x, Number obj_fac
     std::copy_n(transcription_.hessian_columns().data(), nele_hess, jCol);
     return true;
   }
-  return guarded(x, new_x, [&] {
-    const VectorX<double>& hessian =
-        transcription_.hessian_values(obj_factor, as_vector(lambda, m));
-    std::copy_n(hessian.data(), nele_hess, values);
-    return hessian.allFinite();
-  });
+  const VectorX<double> multipliers = as_vector(lambda, m);
+  return guarded(
+      x, new_x,
+      [&] {
+        const VectorX<double>& hessian = transcription_.hessian_values(obj_factor, multipliers);
+        std::copy_n(hessian.data(), nele_hess, values);
+        return hessian.allFinite();
+      },
+      &multipliers, obj_factor);
 }
 
 void TranscriptionNlp::finalize_solution(Ipopt::SolverReturn, Index n, const Number* x,
@@ -176,6 +186,9 @@ bool TranscriptionNlp::intermediate_callback(Ipopt::AlgorithmMode mode, Index it
   }
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
   result_.log.push_back({iter, obj_value, inf_pr, elapsed.count()});
+  // A NaN or an infinity stops the solve (Ipopt would otherwise only shorten its step):
+  // the point is to say where it came from, not to step around it.
+  if (!non_finite_evaluation_.empty()) return false;
   return !on_iteration_ || on_iteration_(result_.log.back());
 }
 

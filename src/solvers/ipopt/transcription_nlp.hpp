@@ -55,12 +55,16 @@ class TranscriptionNlp : public Ipopt::TNLP {
   const VectorX<double>& least_infeasible_iterate() const { return least_infeasible_; }
   int least_infeasible_iteration() const { return least_infeasible_iteration_; }
   const std::string& evaluation_error() const { return evaluation_error_; }
+  /// Where the first evaluation that was not finite was not ("the inverse dynamics defect at
+  /// knot 57 ..."), or empty. Once there is one, the solve stops at the end of the iteration.
+  const std::string& non_finite_evaluation() const { return non_finite_evaluation_; }
 
  private:
   /// Sets the evaluation point when Ipopt says it is new, then runs `evaluate`, turning an
   /// exception or a non-finite result into a failed evaluation.
   template <typename Evaluate>
-  bool guarded(const Number* x, bool new_x, const Evaluate& evaluate);
+  bool guarded(const Number* x, bool new_x, const Evaluate& evaluate,
+               const VectorX<double>* multipliers = nullptr, double objective_factor = 0);
 
   Transcription& transcription_;
   VectorX<double> initial_guess_;
@@ -72,6 +76,7 @@ class TranscriptionNlp : public Ipopt::TNLP {
   double least_infeasibility_ = std::numeric_limits<double>::infinity();
   int least_infeasible_iteration_ = -1;
   std::string evaluation_error_;
+  std::string non_finite_evaluation_;
 };
 
 }  // namespace torq::detail
