@@ -36,7 +36,9 @@ endif()
 if(TORQ_SANITIZE OR TORQ_FUZZ)
   set(TORQ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
-  add_compile_options(${TORQ_SANITIZERS} -O1 -g)
+  # GCC 12 at -O1 with the sanitizers reports its own AVX-512 headers' undefined operands
+  # (`__m512d __Y = __Y;`, deliberate there) as uninitialized.
+  add_compile_options(${TORQ_SANITIZERS} -O1 -g -Wno-uninitialized)
   add_link_options(${TORQ_SANITIZERS})
 endif()
 if(TORQ_FUZZ)
