@@ -39,8 +39,9 @@ test: deps
 
 # The tests again with AddressSanitizer and UndefinedBehaviorSanitizer (TORQ_SANITIZE), in a
 # build folder of their own: the layers up to the solvers and the readers' mutation tests
-# (README, "Checks"; the full solves of the tasks, the simulator's and the viewer's tests
-# stay with `make test`: under the sanitizers they would take most of an hour).
+# (README, "Checks"). The command line, the simulator and the viewer, with the full solves
+# of the tasks, stay with `make test`: built and run under the sanitizers they would more
+# than double CI's time.
 SANITIZE_DIR ?= build-sanitize
 SANITIZE_LAYERS := spatial model algorithms transcription solvers fuzz
 sanitize: deps
