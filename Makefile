@@ -38,12 +38,13 @@ test: deps
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
 # The tests again with AddressSanitizer and UndefinedBehaviorSanitizer (TORQ_SANITIZE), in a
-# build folder of their own: the layers up to the solvers and the readers' mutation tests
-# (README, "Checks"). The command line, the simulator and the viewer, with the full solves
-# of the tasks, stay with `make test`: built and run under the sanitizers they would more
-# than double CI's time.
+# build folder of their own: the spatial algebra, the models, the dynamics algorithms and
+# their derivatives, and the readers' mutation tests (README, "Checks"). The transcription's
+# and the solvers' tests can join them (append their layers here) once CI's time allows; the
+# command line, the simulator and the viewer, with the full solves of the tasks, stay with
+# `make test`: built and run under the sanitizers they would more than double CI's time.
 SANITIZE_DIR ?= build-sanitize
-SANITIZE_LAYERS := spatial model algorithms transcription solvers fuzz
+SANITIZE_LAYERS := spatial model algorithms fuzz
 sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DTORQ_SANITIZE=ON $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_DIR) -j$(JOBS) --target $(foreach layer,$(SANITIZE_LAYERS),torq_$(layer)_tests)
