@@ -18,6 +18,7 @@ namespace torq {
 namespace {
 
 TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
+  if (!test::allocations_counted()) GTEST_SKIP() << "malloc is AddressSanitizer's here";
   for (const auto& robot : test::bundled_robots()) {
     const Model<double>& model = robot.model;
     Data<double> data(model);
@@ -54,6 +55,7 @@ TEST(Allocation, AlgorithmsDoNotAllocatePerCall) {
 // sized their work space they allocate nothing, with contacts or without, nor does the
 // gradient they are built on.
 TEST(Allocation, GradientAndHessiansDoNotAllocatePerCall) {
+  if (!test::allocations_counted()) GTEST_SKIP() << "malloc is AddressSanitizer's here";
   for (const auto& robot : test::bundled_robots()) {
     const Model<double>& model = robot.model;
     Data<double> data(model);

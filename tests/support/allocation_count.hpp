@@ -6,11 +6,28 @@
 #include <atomic>
 #include <cstddef>
 
+// AddressSanitizer replaces malloc itself: memory from glibc's would then reach its free.
+// Under it nothing is interposed and the tests that count skip themselves.
+#if defined(__SANITIZE_ADDRESS__)
+#define TORQ_COUNTS_ALLOCATIONS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TORQ_COUNTS_ALLOCATIONS 0
+#endif
+#endif
+#ifndef TORQ_COUNTS_ALLOCATIONS
+#define TORQ_COUNTS_ALLOCATIONS 1
+#endif
+
 namespace torq::test {
 inline std::atomic<long> g_allocations{0};
 /// The number of allocations since the binary started.
 inline long allocation_count() { return g_allocations.load(); }
+/// Whether this build counts them (not under AddressSanitizer).
+constexpr bool allocations_counted() { return TORQ_COUNTS_ALLOCATIONS; }
 }  // namespace torq::test
+
+#if TORQ_COUNTS_ALLOCATIONS
 
 // glibc's own entry points, which the definitions below forward to.
 extern "C" void* __libc_malloc(std::size_t size);
@@ -29,3 +46,4 @@ extern "C" void* realloc(void* p, std::size_t size) noexcept {
   ++torq::test::g_allocations;
   return __libc_realloc(p, size);
 }
+#endif  // TORQ_COUNTS_ALLOCATIONS

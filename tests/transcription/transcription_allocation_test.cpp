@@ -14,6 +14,7 @@ namespace {
 class TranscriptionAllocation : public ::testing::TestWithParam<DynamicsFormulation> {};
 
 TEST_P(TranscriptionAllocation, EvaluatingAtANewPointAllocatesNothing) {
+  if (!test::allocations_counted()) GTEST_SKIP() << "malloc is AddressSanitizer's here";
   const Robot anymal = load_robot("anymal_b");
   const VectorX<double> nominal = test::anymal_standing(anymal);
   TrajectoryProblem problem;
