@@ -13,6 +13,8 @@ endif()
 
 option(TORQ_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 option(TORQ_WERROR "Treat warnings as errors" OFF)
+option(TORQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TORQ_FUZZ "Build the libFuzzer targets of the readers (clang; implies TORQ_SANITIZE)" OFF)
 set(TORQ_REFERENCE_ROBOTS_DIR "${CMAKE_SOURCE_DIR}/../shared/robots" CACHE PATH
     "Reference URDF/SRDF files the bundled models are generated from (optional)")
 
@@ -32,6 +34,24 @@ if(TORQ_NATIVE)
 endif()
 # Every library is also linked into the Python module (a shared object).
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Sanitized builds (a build folder of their own, as .ci/run makes one): every error is fatal,
+# so that a test cannot pass with a report in its log. -O1 keeps the build and the tests
+# quick enough for CI while the reports still show every frame.
+if(TORQ_SANITIZE OR TORQ_FUZZ)
+  set(TORQ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  # GCC 12 at -O1 with the sanitizers reports its own AVX-512 headers' undefined operands
+  # (`__m512d __Y = __Y;`, deliberate there) as uninitialized.
+  add_compile_options(${TORQ_SANITIZERS} -O1 -g -Wno-uninitialized)
+  add_link_options(${TORQ_SANITIZERS})
+endif()
+if(TORQ_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TORQ_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage feedback for libFuzzer in every object; the fuzzer targets add its main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -241,10 +261,20 @@ add_test(NAME viewer.meshes_in_chromium
 set_tests_properties(viewer.meshes_in_chromium PROPERTIES TIMEOUT 300)
 
 # --- Python bindings (import torq) --------------------------------------------------------
-add_subdirectory(python)
+# Not in sanitized or fuzzing builds: an instrumented module would need the sanitizers'
+# runtime preloaded into Python, and those builds test the C++ layers.
+if(NOT TORQ_SANITIZE AND NOT TORQ_FUZZ)
+  add_subdirectory(python)
 
-# --- installation (cmake --install) --------------------------------------------------------
-# The libraries a C++ user links (find_package(torq): torq::torq for the model and dynamics,
-# torq::tasks for task files and solving), their headers, the torq command and the Python
-# module, with a CMake package that finds their dependencies again (cmake/torqConfig.cmake.in).
-include(cmake/install.cmake)
+  # --- installation (cmake --install) ------------------------------------------------------
+  # The libraries a C++ user links (find_package(torq): torq::torq for the model and
+  # dynamics, torq::tasks for task files and solving), their headers, the torq command and
+  # the Python module, with a CMake package that finds their dependencies again
+  # (cmake/torqConfig.cmake.in).
+  include(cmake/install.cmake)
+endif()
+
+# --- robustness of the readers (issue 16) -------------------------------------------------
+# The mutation tests of every reader and, with TORQ_FUZZ, their libFuzzer targets; after
+# everything else, since they link the readers of every layer and run the command line.
+add_subdirectory(tests/fuzz)

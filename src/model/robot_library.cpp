@@ -85,8 +85,9 @@ Robot load_robot(const std::string& name_or_path, const RobotOptions& options) {
     if (!std::filesystem::exists(name_or_path, error)) {
       std::string names;
       for (const auto& n : builtin_robot_names()) names += (names.empty() ? "" : ", ") + n;
-      const std::string message =
-          name_or_path + ": no such URDF file, and not a bundled robot (" + names + ")";
+      // An empty name would make a message that starts with ": ", naming nothing.
+      const std::string message = (name_or_path.empty() ? "robot ''" : name_or_path) +
+                                  ": no such URDF file, and not a bundled robot (" + names + ")";
       // A name that reads as a path is a missing file; any other is an unknown robot.
       const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
                                    std::filesystem::path(name_or_path).extension() == ".urdf";

@@ -37,6 +37,8 @@ class JsonLocation {
 /// Parses a JSON file. Throws InputError naming the file for a missing file, malformed JSON
 /// or a key given twice in one object (which JSON parsers otherwise resolve silently).
 Json read_json_file(const std::string& path);
+/// The same for JSON text already read; `source` names it in messages.
+Json parse_json_text(const std::string& text, const std::string& source);
 
 /// Short description of a JSON value for messages: `the string "nan"`, `an array`, ...
 std::string describe_json_value(const Json& value);
@@ -66,5 +68,9 @@ std::string to_text(const Json& json);
 /// Writes `text` to `path` through a temporary file in the same directory and a rename, so
 /// that the file is either complete or untouched. Throws InputError naming the path.
 void write_file_atomically(const std::string& path, const std::string& text);
+
+/// Removes the temporary file write_file_atomically is writing, if it is writing one; safe to
+/// call from a signal handler (a process that ends on a signal leaves no stray file).
+void remove_temporary_output_file();
 
 }  // namespace torq::io

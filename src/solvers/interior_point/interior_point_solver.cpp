@@ -221,6 +221,7 @@ class InteriorPointMethod {
   double alpha_primal_ = 0, alpha_dual_ = 0, step_norm_ = 0;
   int trials_ = 0;
   std::string evaluation_error_;
+  bool non_finite_ = false;  // an evaluation returned a NaN or an infinity: the solve stops
   SolveResult result_;
   VectorX<double> least_infeasible_;
   double least_infeasibility_ = kInfinity;
@@ -240,7 +241,9 @@ bool InteriorPointMethod::evaluate(const VectorX<double>& x, const VectorX<doubl
     return false;
   }
   if (!std::isfinite(evaluation.objective) || !evaluation.residual.allFinite()) {
-    evaluation_error_ = "a problem function is not finite";
+    non_finite_ = true;
+    const std::string where = nlp_.transcription().describe_non_finite_evaluation();
+    evaluation_error_ = "not finite: " + (where.empty() ? "a problem function" : where);
     return false;
   }
   evaluation.theta = evaluation.residual.lpNorm<1>();
@@ -454,7 +457,9 @@ bool InteriorPointMethod::evaluate_derivatives() {
     return false;
   }
   if (!gradient_.allFinite() || !jacobian_.allFinite()) {
-    evaluation_error_ = "a derivative is not finite";
+    non_finite_ = true;
+    const std::string where = nlp_.transcription().describe_non_finite_evaluation();
+    evaluation_error_ = "not finite: " + (where.empty() ? "a derivative" : where);
     return false;
   }
   return true;
@@ -624,6 +629,7 @@ bool InteriorPointMethod::line_search(double mu, const VectorX<double>& dual_mu,
   double alpha = alpha_max;
   for (trials_ = 1;; ++trials_) {
     if (try_point(direction, alpha, alpha)) return true;
+    if (non_finite_) return false;  // the solve stops (issue 16): no step around a NaN
     // Second-order corrections of the first trial, if it did not reduce the violation.
     if (trials_ == 1 && std::isfinite(trial.theta) && trial.residual.size() == m_ &&
         trial.theta >= theta) {
@@ -885,7 +891,10 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
                             system_.solver().diagnosis() + ")"
           : !accurate ? std::string("the Newton system was solved inaccurately")
                       : std::string("the line search found no acceptable step");
-      switch (restore(mu)) {
+      const Restoration restoration = non_finite_ ? Restoration::Failed : restore(mu);
+      if (non_finite_)
+        return finish(SolveStatus::EvaluationError, evaluation_error_, iteration + 1);
+      switch (restoration) {
         case Restoration::Restored:
           continue;
         case Restoration::Stationary:
