@@ -262,21 +262,17 @@ double InteriorPointMethod::barrier_terms(const VectorX<double>& x,
 
 VectorX<double> InteriorPointMethod::dual_residual(double mu) const {
   const Iterate& it = current_;
-  VectorX<double> dual(n_ + m_d_);
-  dual.head(n_) = gradient_;
+  // The barrier problem's: the barrier objective's gradient plus J^T y over x and -y over s.
+  VectorX<double> dual = barrier_gradient(mu);  // with mu = 0: the objective's alone
   for (std::size_t e = 0; e < nlp_.jacobian_rows().size(); ++e)
     dual[nlp_.jacobian_columns()[e]] +=
         jacobian_[static_cast<Eigen::Index>(e)] * it.y[nlp_.jacobian_rows()[e]];
-  dual.tail(m_d_) = -it.y.tail(m_d_);
+  dual.tail(m_d_) -= it.y.tail(m_d_);
+  // The NLP's: the bound multipliers in place of the barrier terms mu / distance.
   if (mu == 0) {
     dual.head(n_) += it.z_upper - it.z_lower;
     dual.tail(m_d_) += it.v_upper - it.v_lower;
-    return dual;
   }
-  for (int i : x_bounded_.lower) dual[i] -= mu / (it.x[i] - nlp_.variable_lower()[i]);
-  for (int i : x_bounded_.upper) dual[i] += mu / (nlp_.variable_upper()[i] - it.x[i]);
-  for (int i : s_bounded_.lower) dual[n_ + i] -= mu / (it.s[i] - nlp_.inequality_lower()[i]);
-  for (int i : s_bounded_.upper) dual[n_ + i] += mu / (nlp_.inequality_upper()[i] - it.s[i]);
   return dual;
 }
 
