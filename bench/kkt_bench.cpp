@@ -76,13 +76,15 @@ void time_torq(KnotKktSolver& torq, const Matrix& m, const Eigen::VectorXd& b, T
       t.factor_ms,
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   Eigen::VectorXd x = b;
-  if (status != KktFactorizationStatus::Singular) torq.solve(x.data());
+  const bool solvable =
+      status == KktFactorizationStatus::Success || status == KktFactorizationStatus::WrongInertia;
+  if (solvable) torq.solve(x.data());
   t.ms = std::min(
       t.ms,
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   t.certified = status == KktFactorizationStatus::Success;
   t.negative = t.certified ? torq.num_dual() : torq.inertia().negative;
-  t.residual = status != KktFactorizationStatus::Singular ? test::relative_residual(m, x, b) : -1;
+  t.residual = solvable ? test::relative_residual(m, x, b) : -1;
   t.diagnosis = torq.diagnosis();
 }
 

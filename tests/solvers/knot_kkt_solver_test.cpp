@@ -223,6 +223,10 @@ KktFactorizationStatus check(unsigned seed, const Options& options, KktEliminati
   KnotKktSolver solver(system.layout, system.rows, system.columns, elimination);
   const KktFactorizationStatus status = solver.factorize(system.values.data());
   const KktInertia expected = dense_inertia(system.dense);
+  if (status == KktFactorizationStatus::Breakdown) {
+    ADD_FAILURE() << "seed " << seed << ": breakdown: " << solver.diagnosis();
+    return status;
+  }
   if (status == KktFactorizationStatus::Singular) {
     EXPECT_GT(expected.zero, 0) << "seed " << seed << ": " << solver.diagnosis();
     return status;
@@ -316,6 +320,25 @@ TEST_P(KnotKktElimination, ManyStages) {
   options.stages = 40;
   for (unsigned seed = 0; seed < 5; ++seed)
     EXPECT_EQ(check(seed, options, GetParam()), KktFactorizationStatus::Success) << "seed " << seed;
+}
+
+// Pure-state rows that reach the controls only through tiny couplings, against large
+// control curvatures (a bound's barrier term), find no pivot that passes the threshold test
+// front after front: the pivoted elimination reports a breakdown, naming the stage, instead
+// of growing its fronts without end (or calling the matrix singular, which would make an
+// interior-point method raise its regularization, and with it the control curvatures).
+TEST(PivotedElimination, ReportsABreakdownWhereDelaysGrowWithoutEnd) {
+  Options options;
+  options.stages = 60;
+  options.control_authority = 1e-4;
+  options.hessian_scale = 1e4;
+  for (unsigned seed = 0; seed < 3; ++seed) {
+    const RandomSystem system = random_system(seed, options);
+    KnotKktSolver solver(system.layout, system.rows, system.columns, KktElimination::Pivoted);
+    EXPECT_EQ(solver.factorize(system.values.data()), KktFactorizationStatus::Breakdown)
+        << "seed " << seed << ": " << solver.diagnosis();
+    EXPECT_NE(solver.diagnosis().find("delayed pivots"), std::string::npos) << solver.diagnosis();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryElimination, KnotKktElimination,

@@ -94,16 +94,16 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 // At the arm's own 150 Hz the pivoted elimination finds no pivot for the end-effector
-// targets (pure-state rows: they reach the controls only through h^2 M^-1) down to the
-// first knot and stops; the automatic elimination then takes the Riccati recursion's
-// factorization, with MUMPS's inertia and a residual as small.
+// targets (pure-state rows: they reach the controls only through h^2 M^-1): they are delayed
+// from front to front until it stops with a breakdown; the automatic elimination then takes
+// the Riccati recursion's factorization, with MUMPS's inertia and a residual as small.
 TEST(AutomaticElimination, FallsBackToRiccatiWhereThePivotedStops) {
   const std::vector<test::CapturedKktMatrix> matrices =
       test::capture_kkt_matrices(coarse_task("iiwa_circle", 150), DynamicsFormulation::Inverse, 1);
   ASSERT_FALSE(matrices.empty());
   const test::CapturedKktMatrix& m = matrices.front();
   KnotKktSolver pivoted(m.layout, m.rows, m.columns, KktElimination::Pivoted);
-  ASSERT_EQ(pivoted.factorize(m.values.data()), KktFactorizationStatus::Singular)
+  ASSERT_EQ(pivoted.factorize(m.values.data()), KktFactorizationStatus::Breakdown)
       << "the premise: the pivoted elimination alone stops on this matrix";
   expect_agrees_with_mumps(m, KktElimination::Automatic, 1e-9);
 }

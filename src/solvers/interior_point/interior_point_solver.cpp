@@ -345,6 +345,10 @@ bool InteriorPointMethod::factorize_newton_system(double mu, bool inaccurate) {
   if (!inaccurate) {
     const KktFactorizationStatus status = attempt(0, 0);
     if (status == KktFactorizationStatus::Success) return true;
+    // A breakdown of the elimination is no inertia to correct: a primal regularization only
+    // makes it worse (KktFactorizationStatus::Breakdown), so the caller takes a restoration
+    // step instead of sweeping delta_w up to its limit (20 failed factorizations).
+    if (status == KktFactorizationStatus::Breakdown) return false;
     if (status == KktFactorizationStatus::Singular)
       dual_regularization_ = first_dual_regularization;
   }
@@ -361,6 +365,7 @@ bool InteriorPointMethod::factorize_newton_system(double mu, bool inaccurate) {
       last_regularization_ = regularization_;
       return true;
     }
+    if (status == KktFactorizationStatus::Breakdown) return false;
     if (status == KktFactorizationStatus::Singular && dual_regularization_ == 0)
       dual_regularization_ = first_dual_regularization;
     regularization_ *=
@@ -883,7 +888,7 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
     }
     if (!factorized || !accurate || !line_search(mu, dual_mu, direction)) {
       const std::string reason =
-          !factorized ? "no regularization corrected the Newton system's inertia (" +
+          !factorized ? "no factorization of the Newton system had a minimizer's inertia (" +
                             system_.solver().diagnosis() + ")"
           : !accurate ? std::string("the Newton system was solved inaccurately")
                       : std::string("the line search found no acceptable step");

@@ -128,7 +128,8 @@ void factorize(ipfint*, ipfint*, const ipfint*, const ipfint*, double* a, ipfint
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ++context->factorizations;
   info[kRealCompressions] = info[kIntegerCompressions] = 0;
-  if (status == KktFactorizationStatus::Singular) {
+  // Ipopt's MA27 interface has no status for a breakdown: as singular, Ipopt regularizes.
+  if (status == KktFactorizationStatus::Singular || status == KktFactorizationStatus::Breakdown) {
     info[kFlag] = 3;  // rank deficient: Ipopt regularizes
     info[kError] = context->solver->dimension() - 1;
     return;

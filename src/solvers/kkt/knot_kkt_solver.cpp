@@ -461,7 +461,8 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   if (elimination != KktElimination::Automatic) return factorize_once(values_in);
   pivoted = true;
   const KktFactorizationStatus status = factorize_once(values_in);
-  if (status != KktFactorizationStatus::Singular) return status;
+  if (status != KktFactorizationStatus::Singular && status != KktFactorizationStatus::Breakdown)
+    return status;
   const std::string pivoted_diagnosis = diagnosis;
   const KktInertia pivoted_inertia = inertia;
   pivoted = false;
@@ -471,7 +472,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   factorized = false;
   inertia = pivoted_inertia;
   diagnosis = pivoted_diagnosis + " (and the Riccati elimination certifies no minimizer's inertia)";
-  return KktFactorizationStatus::Singular;
+  return status;
 }
 
 KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* values_in) {
@@ -541,7 +542,8 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* values_
   recursion_stopped = false;
   for (int k = layout.num_stages - 1; k >= 0; --k) {
     const KktFactorizationStatus status = pivoted ? factorize_front(k) : factorize_stage(k);
-    if (status == KktFactorizationStatus::Singular) return status;
+    if (status == KktFactorizationStatus::Singular || status == KktFactorizationStatus::Breakdown)
+      return status;
     // After a wrong inertia keep going (the count stays exact), unless the stage could not
     // be eliminated at all.
     if (recursion_stopped) return KktFactorizationStatus::WrongInertia;
@@ -1087,7 +1089,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
     diagnosis = "stage " + std::to_string(k) + ": " + std::to_string(nd) +
                 " delayed pivots (the pivoted elimination cannot pair pure-state rows at this "
                 "resolution; the Riccati elimination or MUMPS can)";
-    return KktFactorizationStatus::Singular;
+    return KktFactorizationStatus::Breakdown;
   }
   s.nf = nf;
   ensure_size(s.front, N, N);

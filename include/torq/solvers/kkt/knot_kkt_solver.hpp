@@ -76,6 +76,12 @@ enum class KktFactorizationStatus {
   Success,       // the matrix has the inertia of a minimizer's KKT matrix
   WrongInertia,  // nonsingular, but not with a minimizer's inertia
   Singular,      // dependent rows, or a singular reduced Hessian
+  // The pivoted elimination delayed more rows than a front can carry (pure-state rows with
+  // no acceptable pivot) and the Riccati elimination certifies no minimizer's inertia
+  // either: the matrix may be nonsingular, but neither its inertia nor a solve is known. A
+  // larger primal regularization makes it worse (it outweighs the rows' small couplings to
+  // the controls), so an interior-point method should take another step instead.
+  Breakdown,
 };
 
 /// How the stages are eliminated (see above). Automatic: pivoted, and where the pivoted
