@@ -19,6 +19,7 @@ void print_compare_help(std::ostream& out) {
 
 Prints solution files of `torq solve` side by side, one column each: task, dynamics,
 Hessian, status, iterations, solve time, time per iteration, constraint violation, the
+largest violation's name (the row or bound, of those the file lists, violated most), the
 largest dynamics defect and the objective.
 )";
 }
@@ -54,6 +55,29 @@ std::string scientific(double value) {
   return out.str();
 }
 
+/// The name of the worst of the file's `violations` ("-" for a file without the list, as
+/// written before it existed; "none" for an empty one).
+std::string largest_violation(const Json& json, const JsonLocation& root) {
+  if (!json.contains("violations")) return "-";
+  const Json& list = json.at("violations");
+  const JsonLocation where = root.key("violations");
+  if (!list.is_array()) where.fail("expected a list, got " + describe_json_value(list));
+  std::string name = "none";
+  double largest = -1;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Json& entry = list[i];
+    const JsonLocation at = where.index(i);
+    if (!entry.is_object()) at.fail("expected an object, got " + describe_json_value(entry));
+    const double amount = number_of(entry, at, "amount");
+    if (amount > largest) {
+      largest = amount;
+      name = text_of(entry, at, "where") + ", " + text_of(entry, at, "row") + " (" +
+             scientific(amount) + ")";
+    }
+  }
+  return name;
+}
+
 Column read_column(const std::string& path) {
   const Json json = read_json_file(path);
   const JsonLocation root(path);
@@ -69,6 +93,7 @@ Column read_column(const std::string& path) {
                   fixed(time, 3),
                   fixed(1e3 * time / std::max(1.0, iterations), 1),
                   scientific(number_of(json, root, "constraint_violation")),
+                  largest_violation(json, root),
                   json.contains("max_dynamics_defect")
                       ? scientific(number_of(json, root, "max_dynamics_defect"))
                       : "-",
@@ -106,6 +131,7 @@ int run_compare_command(std::vector<std::string> arguments) {
                                            "solve time (s)",
                                            "per iteration (ms)",
                                            "constraint violation",
+                                           "largest violation",
                                            "max dynamics defect",
                                            "objective"};
   std::size_t label_width = 0;

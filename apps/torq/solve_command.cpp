@@ -63,6 +63,9 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
   --out DIR                    where to write the files (default: the current directory;
                                created if missing)
   --quiet                      no per-iteration lines
+  --diagnose                   name the worst violated constraint rows and variable bounds
+                               in the summary even when solved (an unsolved result always
+                               names them; solution.json lists them either way)
 
 exit codes: 0 solved; 4 not solved (iteration or time limit, infeasible, ...: the status
 is printed and written, with the least infeasible iterate); 1 bad input; 2 bad command
@@ -84,6 +87,7 @@ struct SolveSettings {
   std::vector<std::pair<std::string, std::string>> ipopt_options;
   std::string out = ".";
   bool quiet = false;
+  bool diagnose = false;
 };
 
 double positive_number(ArgumentReader& args, const Option& option) {
@@ -161,6 +165,9 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
     } else if (name == "--quiet") {
       args.expect_no_value(option);
       settings.quiet = true;
+    } else if (name == "--diagnose") {
+      args.expect_no_value(option);
+      settings.diagnose = true;
     } else {
       args.fail("unknown option '" + name + "'");
     }
@@ -239,12 +246,14 @@ int run_solve_command(std::vector<std::string> arguments) {
   const StopOnSignal stop_on_signal(task.solver.on_iteration);
   const SolveResult result = solve_task(task, transcription, guess);
   const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
+  const std::vector<Transcription::Violation> violations =
+      reported_violations(task, transcription, result);
 
   const std::filesystem::path solution_path = directory / "solution.json";
   const std::filesystem::path log_path = directory / "solver_log.csv";
-  write_file_atomically(
-      solution_path.string(),
-      solution_json(task, transcription, task.solver.hessian, result, max_dynamics_defect));
+  write_file_atomically(solution_path.string(),
+                        solution_json(task, transcription, task.solver.hessian, result,
+                                      max_dynamics_defect, violations));
   write_file_atomically(log_path.string(), solver_log_csv(result));
 
   std::cout << "status: " << solve_status_name(result.status) << " (" << result.message << ")\n"
@@ -260,8 +269,19 @@ int run_solve_command(std::vector<std::string> arguments) {
               << std::defaultfloat << "\n";
   std::cout << "  objective " << format_number(result.objective) << ", constraint violation "
             << format_number(result.constraint_violation) << ", max dynamics defect "
-            << format_number(max_dynamics_defect) << "\n"
-            << "  wrote " << solution_path.string() << " and " << log_path.string() << "\n";
+            << format_number(max_dynamics_defect) << "\n";
+  if (!result.solved() || settings.diagnose) {
+    constexpr int kPrinted = 5;  // of each kind; solution.json has kReportedViolations
+    int rows = 0, bounds = 0;
+    for (const Transcription::Violation& violation : violations)
+      if ((violation.bound ? bounds : rows)++ < kPrinted)
+        std::cout << (violation.bound ? "  bound violated: " : "  constraint violated: ")
+                  << violation_text(violation) << "\n";
+    if (violations.empty())
+      std::cout << "  no constraint row or bound violated beyond the tolerance "
+                << format_number(task.solver.tolerance) << "\n";
+  }
+  std::cout << "  wrote " << solution_path.string() << " and " << log_path.string() << "\n";
   return result.solved() ? 0 : kNotSolved;
 }
 

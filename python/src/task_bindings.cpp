@@ -143,7 +143,8 @@ std::shared_ptr<SolutionRecord> solve_for_python(const Task& given, const SolveK
   if (python_error) throw std::move(*python_error);
   const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
   return std::make_shared<SolutionRecord>(
-      solution_document(task, transcription, task.solver.hessian, result, max_dynamics_defect));
+      solution_document(task, transcription, task.solver.hessian, result, max_dynamics_defect,
+                        reported_violations(task, transcription, result)));
 }
 
 void bind_iteration_record(py::module_& module) {

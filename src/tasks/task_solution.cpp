@@ -60,9 +60,25 @@ std::string robot_model_reference(const std::string& model) {
 
 }  // namespace
 
+std::vector<Transcription::Violation> reported_violations(const Task& task,
+                                                          Transcription& transcription,
+                                                          const SolveResult& result) {
+  if (result.x.size() != transcription.num_variables()) return {};
+  return transcription.worst_violations(result.x, kReportedViolations, task.solver.tolerance);
+}
+
+std::string violation_text(const Transcription::Violation& violation) {
+  std::ostringstream text;
+  text << violation.where << " (t = " << violation.time << " s), " << violation.row << ": "
+       << violation.value << " (bounds [" << violation.lower << ", " << violation.upper
+       << "], off by " << violation.amount << ")";
+  return text.str();
+}
+
 io::Json solution_document(const Task& task, const Transcription& transcription,
                            HessianApproximation hessian, const SolveResult& result,
-                           double max_dynamics_defect) {
+                           double max_dynamics_defect,
+                           const std::vector<Transcription::Violation>& violations) {
   const Model<double>& model = transcription.model();
   Trajectory trajectory = transcription.variables().unpack(result.x);
   io::Solution solution;
@@ -113,6 +129,18 @@ io::Json solution_document(const Task& task, const Transcription& transcription,
   json["objective"] = number_or_null(result.objective);
   json["constraint_violation"] = number_or_null(result.constraint_violation);
   json["max_dynamics_defect"] = number_or_null(max_dynamics_defect);
+  Json violation_list = Json::array();
+  for (const Transcription::Violation& v : violations)
+    violation_list.push_back({{"kind", v.bound ? "bound" : "constraint"},
+                              {"where", v.where},
+                              {"row", v.row},
+                              {"knot", v.knot},
+                              {"time", v.time},
+                              {"value", number_or_null(v.value)},
+                              {"lower", number_or_null(v.lower)},
+                              {"upper", number_or_null(v.upper)},
+                              {"amount", number_or_null(v.amount)}});
+  json["violations"] = violation_list;
   Json log = Json::array();
   for (const IterationRecord& record : result.log)
     log.push_back({{"iter", record.iteration},
@@ -125,8 +153,10 @@ io::Json solution_document(const Task& task, const Transcription& transcription,
 
 std::string solution_json(const Task& task, const Transcription& transcription,
                           HessianApproximation hessian, const SolveResult& result,
-                          double max_dynamics_defect) {
-  return io::to_text(solution_document(task, transcription, hessian, result, max_dynamics_defect));
+                          double max_dynamics_defect,
+                          const std::vector<Transcription::Violation>& violations) {
+  return io::to_text(
+      solution_document(task, transcription, hessian, result, max_dynamics_defect, violations));
 }
 
 std::string solver_log_csv(const SolveResult& result) {

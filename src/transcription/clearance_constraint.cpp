@@ -132,6 +132,10 @@ std::string ClearanceConstraint::name() const {
          std::to_string(knot_);
 }
 
+std::string ClearanceConstraint::row_name(int row) const {
+  return "height of candidate lowest point " + std::to_string(row);
+}
+
 void ClearanceConstraint::bounds(Eigen::Ref<VectorX<double>> lower,
                                  Eigen::Ref<VectorX<double>> upper) const {
   lower.setConstant(margin_);

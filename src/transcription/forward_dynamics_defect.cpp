@@ -3,6 +3,7 @@
 #include "dynamics_defect_support.hpp"
 #include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/forward_dynamics_derivatives.hpp"
+#include "torq/model/coordinate_names.hpp"
 
 namespace torq {
 
@@ -42,6 +43,12 @@ ForwardDynamicsDefect::ForwardDynamicsDefect(TranscriptionContext& context, int 
 
 std::string ForwardDynamicsDefect::name() const {
   return "forward dynamics defect at knot " + std::to_string(knot_);
+}
+
+std::string ForwardDynamicsDefect::row_name(int row) const {
+  const int nq = context_.model.nq;
+  return row < nq ? "configuration " + configuration_coordinate_name(context_.model, row)
+                  : "velocity " + velocity_coordinate_name(context_.model, row - nq);
 }
 
 int ForwardDynamicsDefect::num_rows() const { return context_.model.nq + context_.model.nv; }

@@ -24,6 +24,12 @@ std::string FrameConstraint::name() const {
          "' at knot " + std::to_string(knot_);
 }
 
+std::string FrameConstraint::row_name(int row) const {
+  static const char* const axes[] = {"x", "y", "z"};
+  return quantity_ == "position" ? std::string(axes[row])
+                                 : std::string("rotation about ") + axes[row];
+}
+
 std::vector<JacobianBlock> FrameConstraint::jacobian_structure() const {
   std::vector<JacobianBlock> structure;
   for (const VariableBlock& run : support_) structure.push_back({0, 3, run});

@@ -3,6 +3,7 @@
 #include "dynamics_defect_support.hpp"
 #include "torq/algorithms/configuration.hpp"
 #include "torq/algorithms/inverse_dynamics_derivatives.hpp"
+#include "torq/model/coordinate_names.hpp"
 
 namespace torq {
 
@@ -34,6 +35,12 @@ InverseDynamicsDefect::InverseDynamicsDefect(TranscriptionContext& context, int 
 
 std::string InverseDynamicsDefect::name() const {
   return "inverse dynamics defect at knot " + std::to_string(knot_);
+}
+
+std::string InverseDynamicsDefect::row_name(int row) const {
+  const int nq = context_.model.nq;
+  return row < nq ? "configuration " + configuration_coordinate_name(context_.model, row)
+                  : "generalized force " + velocity_coordinate_name(context_.model, row - nq);
 }
 
 int InverseDynamicsDefect::num_rows() const { return context_.model.nq + context_.model.nv; }

@@ -20,6 +20,8 @@ std::string LinearConeConstraint::name() const {
   return cone_ + " of frame '" + frame_ + "' at knot " + std::to_string(knot_);
 }
 
+std::string LinearConeConstraint::row_name(int row) const { return "facet " + std::to_string(row); }
+
 void LinearConeConstraint::bounds(Eigen::Ref<VectorX<double>> lower,
                                   Eigen::Ref<VectorX<double>> upper) const {
   lower.setConstant(-std::numeric_limits<double>::infinity());

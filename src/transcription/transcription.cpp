@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "torq/common/error.hpp"
+#include "torq/model/coordinate_names.hpp"
 #include "torq/transcription/clearance_constraint.hpp"
 #include "torq/transcription/contact_wrench_cone_constraint.hpp"
 #include "torq/transcription/effort_cost.hpp"
@@ -579,6 +580,73 @@ std::string Transcription::describe_non_finite_evaluation(double objective_facto
       return "the second derivatives of the cost term " + placed.block->name();
   }
   return "";
+}
+
+std::string Transcription::variable_name(int column) const {
+  const Model<double>& model = context_->model;
+  const TrajectoryVariables& variables = context_->variables;
+  const int knot = variables.knot_of(column);
+  const VariableBlock q = variables.configuration(knot), v = variables.velocity(knot);
+  if (column < q.end()) return "q " + configuration_coordinate_name(model, column - q.offset);
+  if (column < v.end()) return "v " + velocity_coordinate_name(model, column - v.offset);
+  const VariableBlock tau = variables.torque(knot);
+  if (column < tau.end()) return "tau " + model.actuated_joint_names()[column - tau.offset];
+  // lambda: the contacts' forces (point: x, y, z in the world) or wrenches (surface: force
+  // and moment in the contact frame), stacked.
+  int offset = variables.contact_force(knot).offset;
+  for (const Contact& contact : context_->contacts) {
+    const int local = column - offset;
+    if (local < contact.dimension()) {
+      static const char* const components[] = {"force x",  "force y",  "force z",
+                                               "moment x", "moment y", "moment z"};
+      return "lambda " + model.frames[contact.frame].name + " " +
+             (contact.type == ContactType::Point ? std::string(1, "xyz"[local])
+                                                 : std::string(components[local]));
+    }
+    offset += contact.dimension();
+  }
+  return "variable " + std::to_string(column);
+}
+
+std::vector<Transcription::Violation> Transcription::worst_violations(const VectorX<double>& x,
+                                                                      int count, double threshold) {
+  set_point(x);
+  const VectorX<double>& values = constraint_values();
+  const double h = context_->time_step;
+  const auto amount = [](double value, double lower, double upper) {
+    return std::max({0.0, lower - value, value - upper});
+  };
+  // The worst `count` of each kind, by a partial sort of the violated entries only.
+  const auto worst = [count](std::vector<Violation>& list) {
+    const auto by_amount = [](const Violation& a, const Violation& b) {
+      return a.amount > b.amount;
+    };
+    const std::size_t kept = std::min<std::size_t>(list.size(), std::max(count, 0));
+    std::partial_sort(list.begin(), list.begin() + kept, list.end(), by_amount);
+    list.resize(kept);
+  };
+  std::vector<Violation> rows;
+  for (const PlacedConstraint& placed : constraints_)
+    for (int r = 0; r < placed.block->num_rows(); ++r) {
+      const int i = placed.first_row + r;
+      const double a = amount(values[i], constraint_lower_[i], constraint_upper_[i]);
+      if (!(a > threshold)) continue;
+      const int knot = knot_layout_.row_knot[i];
+      rows.push_back({false, placed.block->name(), placed.block->row_name(r), knot, knot * h,
+                      values[i], constraint_lower_[i], constraint_upper_[i], a});
+    }
+  worst(rows);
+  std::vector<Violation> bounds;
+  for (int j = 0; j < num_variables(); ++j) {
+    const double a = amount(x[j], variable_lower_[j], variable_upper_[j]);
+    if (!(a > threshold)) continue;
+    const int knot = knot_layout_.variable_knot[j];
+    bounds.push_back({true, "variable bounds at knot " + std::to_string(knot), variable_name(j),
+                      knot, knot * h, x[j], variable_lower_[j], variable_upper_[j], a});
+  }
+  worst(bounds);
+  rows.insert(rows.end(), bounds.begin(), bounds.end());
+  return rows;
 }
 
 double Transcription::constraint_violation(const VectorX<double>& x) {

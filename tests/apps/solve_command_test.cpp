@@ -256,7 +256,7 @@ TEST_F(SolveCommand, CompareShowsSolutionsSideBySide) {
       run_torq({"compare", out("inverse") + "/solution.json", out("forward") + "/solution.json"});
   ASSERT_EQ(compared.exit_code, 0) << compared;
   const std::vector<std::string> lines = lines_of(compared.out);
-  ASSERT_EQ(lines.size(), 10u) << compared.out;
+  ASSERT_EQ(lines.size(), 11u) << compared.out;
   // One row per quantity, the inverse column first, as given.
   EXPECT_TRUE(lines[1].find("dynamics") == 0 && lines[1].find("inverse") < lines[1].find("forward"))
       << lines[1];
@@ -264,6 +264,11 @@ TEST_F(SolveCommand, CompareShowsSolutionsSideBySide) {
   const json i = read_json(out("inverse") + "/solution.json");
   EXPECT_TRUE(Contains(lines[4], std::to_string(i["iterations"].get<int>()))) << lines[4];
   EXPECT_TRUE(Contains(compared.out, "max dynamics defect"));
+  // Ipopt holds the unscaled violation to its constr_viol_tol (1e-4), not to the tolerance
+  // (1e-8): the rows left above the tolerance are named, with their knot.
+  EXPECT_TRUE(lines[8].starts_with("largest violation")) << lines[8];
+  EXPECT_TRUE(Contains(lines[8], "none") || Contains(lines[8], "dynamics defect at knot"))
+      << lines[8];
 
   const test::CliResult not_a_solution = run_torq({"compare", task_path});
   EXPECT_EQ(not_a_solution.exit_code, 1) << not_a_solution;
@@ -292,6 +297,50 @@ TEST_F(SolveCommand, IterationLimitExitsNotSolvedAndStillWritesBothFiles) {
   expect_rows(solution["q"], 41, 1, "q");
   ASSERT_EQ(solution["log"].size(), 2u);
   expect_log_matches_csv(solution["log"], test::read_file(out() + "/solver_log.csv"));
+}
+
+// An unsolved result says which rows stay violated, by name, in the summary and in
+// solution.json; the worst of them is the constraint violation the summary gives.
+TEST_F(SolveCommand, AnUnsolvedResultNamesTheWorstViolations) {
+  const test::CliResult result = solve(task(kSwingUpTask), out(), {"--max-iterations", "1"});
+  ASSERT_EQ(result.exit_code, kNotSolved) << result;
+  EXPECT_TRUE(Contains(result.out, "  constraint violated: ")) << result.out;
+  EXPECT_TRUE(Contains(result.out, "dynamics defect at knot ")) << result.out;
+  const json solution = read_json(out() + "/solution.json");
+  const json& violations = solution["violations"];
+  ASSERT_TRUE(violations.is_array());
+  ASSERT_FALSE(violations.empty());
+  double worst = 0;
+  for (const json& v : violations) {
+    EXPECT_TRUE(v["kind"] == "constraint" || v["kind"] == "bound") << v;
+    EXPECT_FALSE(v["where"].get<std::string>().empty()) << v;
+    EXPECT_FALSE(v["row"].get<std::string>().empty()) << v;
+    EXPECT_GE(v["knot"].get<int>(), 0) << v;
+    EXPECT_NEAR(v["time"].get<double>(), 0.05 * v["knot"].get<int>(), 1e-12) << v;
+    worst = std::max(worst, v["amount"].get<double>());
+  }
+  EXPECT_EQ(violations[0]["kind"], "constraint");
+  EXPECT_DOUBLE_EQ(worst, solution["constraint_violation"].get<double>());
+  // The pendulum's dynamics rows are named by its one joint.
+  for (const json& v : violations)
+    if (Contains(v["where"].get<std::string>(), "dynamics defect")) {
+      EXPECT_TRUE(v["row"].get<std::string>().ends_with(" joint1")) << v;
+    }
+}
+
+// A solved result names nothing in its summary unless asked (--diagnose), and its file lists
+// no violation beyond the tolerance.
+TEST_F(SolveCommand, DiagnoseNamesViolationsOfASolvedResultToo) {
+  const std::string task_path = task(kEasyTask);
+  const test::CliResult plain = solve(task_path, out("plain"));
+  ASSERT_EQ(plain.exit_code, kSolved) << plain;
+  EXPECT_FALSE(Contains(plain.out, "violated")) << plain.out;
+  const test::CliResult diagnosed = solve(task_path, out("diagnosed"), {"--diagnose"});
+  ASSERT_EQ(diagnosed.exit_code, kSolved) << diagnosed;
+  EXPECT_TRUE(Contains(diagnosed.out, "no constraint row or bound violated beyond the tolerance"))
+      << diagnosed.out;
+  EXPECT_TRUE(read_json(out("diagnosed") + "/solution.json")["violations"].empty());
+  EXPECT_EQ(run_torq({"solve", task_path, "--diagnose=yes"}).exit_code, kUsageError);
 }
 
 TEST_F(SolveCommand, InitialGuessFromASolutionResolvesInFewIterations) {

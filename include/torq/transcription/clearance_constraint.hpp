@@ -32,6 +32,7 @@ class ClearanceConstraint final : public ConstraintBlock {
                       const std::vector<ClearancePoint>& points, double margin);
 
   std::string name() const override;
+  std::string row_name(int row) const override;
   int num_rows() const override { return static_cast<int>(offsets_.size()); }
   /// margin <= row <= infinity.
   void bounds(Eigen::Ref<VectorX<double>> lower, Eigen::Ref<VectorX<double>> upper) const override;

@@ -17,6 +17,9 @@ class ConstraintBlock {
   /// For messages and tests, e.g. "forward dynamics defect at knot 3".
   virtual std::string name() const = 0;
   virtual int num_rows() const = 0;
+  /// What row `row` (0 <= row < num_rows()) measures, for messages and reports: "z",
+  /// "torque LF_KFE", "facet 2". "row N" unless overridden.
+  virtual std::string row_name(int row) const { return "row " + std::to_string(row); }
   /// Lower and upper bounds of the rows; equalities g = 0 unless overridden.
   virtual void bounds(Eigen::Ref<VectorX<double>> lower, Eigen::Ref<VectorX<double>> upper) const;
 

@@ -15,6 +15,7 @@ class ForwardDynamicsDefect final : public ConstraintBlock {
   ForwardDynamicsDefect(TranscriptionContext& context, int knot);
 
   std::string name() const override;
+  std::string row_name(int row) const override;
   int num_rows() const override;
   std::vector<JacobianBlock> jacobian_structure() const override;
   std::vector<HessianBlock> hessian_structure() const override;

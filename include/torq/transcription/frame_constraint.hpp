@@ -13,6 +13,7 @@ class FrameConstraint : public ConstraintBlock {
  public:
   std::string name() const override;
   int num_rows() const override { return 3; }
+  std::string row_name(int row) const override;
   std::vector<JacobianBlock> jacobian_structure() const override;
   std::vector<HessianBlock> hessian_structure() const override;
   void evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<double>> values,

@@ -14,6 +14,7 @@ class InverseDynamicsDefect final : public ConstraintBlock {
   InverseDynamicsDefect(TranscriptionContext& context, int knot);
 
   std::string name() const override;
+  std::string row_name(int row) const override;
   int num_rows() const override;
   std::vector<JacobianBlock> jacobian_structure() const override;
   std::vector<HessianBlock> hessian_structure() const override;

@@ -11,6 +11,7 @@ namespace torq {
 class LinearConeConstraint : public ConstraintBlock {
  public:
   std::string name() const override;
+  std::string row_name(int row) const override;
   int num_rows() const override { return static_cast<int>(rows_.rows()); }
   void bounds(Eigen::Ref<VectorX<double>> lower, Eigen::Ref<VectorX<double>> upper) const override;
   std::vector<JacobianBlock> jacobian_structure() const override;

@@ -87,6 +87,25 @@ class Transcription {
   std::string describe_non_finite_evaluation(double objective_factor = 0,
                                              const VectorX<double>* multipliers = nullptr);
 
+  /// A constraint row or a variable bound violated at a point, named for a report.
+  struct Violation {
+    bool bound = false;  // a variable's bound, not a constraint row
+    std::string where;   // the block ("inverse dynamics defect at knot 57") or variable ("q")
+    std::string row;     // what the row or variable measures ("generalized force base linear z")
+    int knot = 0;
+    double time = 0;   // s
+    double value = 0;  // the row's or variable's value
+    double lower = 0, upper = 0;
+    double amount = 0;  // how far outside [lower, upper] (> 0)
+  };
+  /// The constraint rows and, separately, the variable bounds that x violates by more than
+  /// `threshold`, each list worst first and at most `count` long: the constraint rows, then
+  /// the bounds.
+  std::vector<Violation> worst_violations(const VectorX<double>& x, int count,
+                                          double threshold = 0);
+  /// What variable `column` of x is, e.g. "q LF_KFE" or "lambda LF_FOOT z".
+  std::string variable_name(int column) const;
+
   /// The largest violation of a constraint or variable bound at x (0 if x is feasible).
   double constraint_violation(const VectorX<double>& x);
   /// The largest absolute value of a dynamics-defect row at x (this transcription's
