@@ -590,7 +590,9 @@ std::string Transcription::variable_name(int column) const {
   if (column < q.end()) return "q " + configuration_coordinate_name(model, column - q.offset);
   if (column < v.end()) return "v " + velocity_coordinate_name(model, column - v.offset);
   const VariableBlock tau = variables.torque(knot);
-  if (column < tau.end()) return "tau " + model.actuated_joint_names()[column - tau.offset];
+  if (column < tau.end())
+    return "tau " +
+           velocity_coordinate_name(model, model.first_actuated_dof() + column - tau.offset);
   // lambda: the contacts' forces (point: x, y, z in the world) or wrenches (surface: force
   // and moment in the contact frame), stacked.
   int offset = variables.contact_force(knot).offset;
