@@ -33,4 +33,49 @@ VectorX<double> read_solution_as_guess(const std::string& path,
   return variables.pack(trajectory);
 }
 
+std::optional<Multipliers> read_solution_multipliers(const std::string& path,
+                                                     const Transcription& transcription,
+                                                     std::string& why_not) {
+  const Json json = read_json_file(path);
+  const JsonLocation root(path);
+  if (!json.is_object()) root.fail("expected a solution object (solution.json)");
+  if (!json.contains("multipliers")) {
+    why_not = "it has no multipliers";
+    return {};
+  }
+  const std::string formulation(dynamics_formulation_name(transcription.dynamics()));
+  if (json.contains("dynamics") && json.at("dynamics") != formulation) {
+    why_not = "its multipliers are of the other formulation";
+    return {};
+  }
+  const JsonLocation where = root.key("multipliers");
+  const Json& multipliers = json.at("multipliers");
+  if (!multipliers.is_object())
+    where.fail(
+        "expected an object with constraints, variable_lower_bounds and "
+        "variable_upper_bounds, got " +
+        describe_json_value(multipliers));
+  auto read = [&](const char* key, int size, VectorX<double>& out) {
+    const JsonLocation field = where.key(key);
+    if (!multipliers.contains(key)) field.fail("missing");
+    const Json& value = multipliers.at(key);
+    if (!value.is_array())
+      field.fail("expected an array of numbers, got " + describe_json_value(value));
+    if (static_cast<int>(value.size()) != size) {
+      why_not = std::string("its multipliers are of a problem of another size (") + key + ": " +
+                std::to_string(value.size()) + ", this task's: " + std::to_string(size) + ")";
+      return false;
+    }
+    out = read_finite_numbers(value, field, size);
+    return true;
+  };
+  Multipliers result;
+  if (!read("constraints", transcription.num_constraints(), result.constraint_multipliers) ||
+      !read("variable_lower_bounds", transcription.num_variables(),
+            result.lower_bound_multipliers) ||
+      !read("variable_upper_bounds", transcription.num_variables(), result.upper_bound_multipliers))
+    return {};
+  return result;
+}
+
 }  // namespace torq::cli

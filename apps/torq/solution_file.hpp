@@ -16,4 +16,12 @@ namespace torq::cli {
 /// file and the field.
 VectorX<double> read_solution_as_guess(const std::string& path, const Transcription& transcription);
 
+/// The multipliers a solution file keeps (`multipliers`, written by torq solve), for a warm
+/// start of the same problem or a nearby one: empty, with `why_not` saying why, when the file
+/// has none or they are of a problem of other sizes or the other formulation. Throws
+/// InputError naming the file and the field for malformed ones.
+std::optional<Multipliers> read_solution_multipliers(const std::string& path,
+                                                     const Transcription& transcription,
+                                                     std::string& why_not);
+
 }  // namespace torq::cli

@@ -59,7 +59,9 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
   --ipopt-option NAME=VALUE    any other Ipopt option; repeatable (VALUE typed as an
                                integer, a number or a word)
   --initial-guess FILE         start from the trajectory in a solution.json of the same
-                               task instead of the nominal configuration
+                               task instead of the nominal configuration; a warm start
+                               with its multipliers too where they are of a problem of
+                               the same sizes and formulation
   --out DIR                    where to write the files (default: the current directory;
                                created if missing)
   --quiet                      no per-iteration lines
@@ -219,6 +221,11 @@ int run_solve_command(std::vector<std::string> arguments) {
   const VectorX<double> guess = settings.initial_guess
                                     ? read_solution_as_guess(*settings.initial_guess, transcription)
                                     : transcription.initial_guess(task.nominal_configuration);
+  std::string no_warm_start;
+  const std::optional<Multipliers> warm_start =
+      settings.initial_guess
+          ? read_solution_multipliers(*settings.initial_guess, transcription, no_warm_start)
+          : std::nullopt;
   check_solver_options(task);  // a bad option must not leave an --out directory behind
   const std::filesystem::path directory = create_output_directory(settings.out);
 
@@ -231,6 +238,10 @@ int run_solve_command(std::vector<std::string> arguments) {
             << transcription.num_constraints() << " constraints, "
             << transcription.jacobian_rows().size() << " Jacobian and "
             << transcription.hessian_rows().size() << " Hessian nonzeros\n";
+  if (settings.initial_guess)
+    std::cout << "  initial guess " << *settings.initial_guess
+              << (warm_start ? ": a warm start from its trajectory and multipliers\n"
+                             : ": its trajectory only (" + no_warm_start + ")\n");
   if (!settings.quiet) {
     std::cout << "  iter   objective      infeasibility  time (s)\n" << std::flush;
     task.solver.on_iteration = [](const IterationRecord& record) {
@@ -244,7 +255,7 @@ int run_solve_command(std::vector<std::string> arguments) {
   }
   // Until the files are written: a signal stops the solve at the end of an iteration.
   const StopOnSignal stop_on_signal(task.solver.on_iteration);
-  const SolveResult result = solve_task(task, transcription, guess);
+  const SolveResult result = solve_task(task, transcription, guess, warm_start);
   const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
   const std::vector<Transcription::Violation> violations =
       reported_violations(task, transcription, result);

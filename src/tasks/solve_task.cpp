@@ -40,11 +40,17 @@ void check_solver_options(const Task& task) {
 }
 
 SolveResult solve_task(const Task& task, Transcription& transcription,
-                       const VectorX<double>& initial_guess) {
-  if (task.solver_backend == SolverBackend::Torq)
-    return solve_with_interior_point(transcription, initial_guess,
-                                     interior_point_options(task.solver));
-  return solve_with_ipopt(transcription, initial_guess, task.solver);
+                       const VectorX<double>& initial_guess,
+                       const std::optional<Multipliers>& warm_start) {
+  if (task.solver_backend == SolverBackend::Torq) {
+    InteriorPointOptions options = interior_point_options(task.solver);
+    options.warm_start = warm_start;
+    return solve_with_interior_point(transcription, initial_guess, options);
+  }
+  if (!warm_start) return solve_with_ipopt(transcription, initial_guess, task.solver);
+  IpoptOptions options = task.solver;
+  options.warm_start = warm_start;
+  return solve_with_ipopt(transcription, initial_guess, options);
 }
 
 }  // namespace torq

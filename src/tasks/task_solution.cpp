@@ -141,6 +141,13 @@ io::Json solution_document(const Task& task, const Transcription& transcription,
                               {"upper", number_or_null(v.upper)},
                               {"amount", number_or_null(v.amount)}});
   json["violations"] = violation_list;
+  // For a warm start from this file (torq solve --initial-guess): in the transcription's
+  // order, so they serve a task of the same sizes and formulation only.
+  if (const std::optional<Multipliers> multipliers = result.multipliers())
+    json["multipliers"] = {
+        {"constraints", to_json(multipliers->constraint_multipliers)},
+        {"variable_lower_bounds", to_json(multipliers->lower_bound_multipliers)},
+        {"variable_upper_bounds", to_json(multipliers->upper_bound_multipliers)}};
   Json log = Json::array();
   for (const IterationRecord& record : result.log)
     log.push_back({{"iter", record.iteration},

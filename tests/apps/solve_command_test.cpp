@@ -343,23 +343,102 @@ TEST_F(SolveCommand, DiagnoseNamesViolationsOfASolvedResultToo) {
   EXPECT_EQ(run_torq({"solve", task_path, "--diagnose=yes"}).exit_code, kUsageError);
 }
 
-TEST_F(SolveCommand, InitialGuessFromASolutionResolvesInFewIterations) {
+// A solution file keeps the multipliers; --initial-guess starts from them too (a warm
+// start), with either solver and from either solver's file.
+class SolveCommandWarmStart : public SolveCommand,
+                              public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(SolveCommandWarmStart, ResolvesASolutionInAtMostThreeIterations) {
+  const std::string task_path = task(kSwingUpTask);
+  const test::CliResult first = solve(task_path, out("first"), {"--solver", GetParam()});
+  ASSERT_EQ(first.exit_code, kSolved) << first;
+  const json cold = read_json(out("first") + "/solution.json");
+  ASSERT_TRUE(cold.contains("multipliers")) << cold.dump().substr(0, 200);
+  const json& multipliers = cold["multipliers"];
+  // 41 knots of one joint: q and v per knot, tau and lambda (none) per interval.
+  const std::size_t variables = 41 * 2 + 40;
+  EXPECT_EQ(multipliers["variable_lower_bounds"].size(), variables);
+  EXPECT_EQ(multipliers["variable_upper_bounds"].size(), variables);
+  EXPECT_EQ(multipliers["constraints"].size(), 40u * 2);  // the defects of q and v
+  for (const char* other : {"ipopt", "torq"}) {
+    const std::string name = std::string("second-") + other;
+    const test::CliResult second =
+        solve(task_path, out(name),
+              {"--solver", other, "--initial-guess", out("first") + "/solution.json"});
+    ASSERT_EQ(second.exit_code, kSolved) << second;
+    EXPECT_TRUE(Contains(second.out, "a warm start from its trajectory and multipliers")) << second;
+    const json warm = read_json(out(name) + "/solution.json");
+    EXPECT_GT(cold["iterations"].get<int>(), 20);
+    EXPECT_LE(warm["iterations"].get<int>(), 3)
+        << other << " from " << GetParam() << ": cold " << cold["iterations"] << ", warm "
+        << warm["iterations"];
+    EXPECT_NEAR(warm["objective"].get<double>(), cold["objective"].get<double>(),
+                1e-5 * cold["objective"].get<double>());
+  }
+}
+
+TEST_P(SolveCommandWarmStart, SolvesANearbyTaskInAFractionOfAColdStart) {
+  const test::CliResult first = solve(task(kSwingUpTask), out("first"), {"--solver", GetParam()});
+  ASSERT_EQ(first.exit_code, kSolved) << first;
+  // The end moved by 0.02 rad.
+  std::string yaml = kSwingUpTask;
+  const std::string end = "final_configuration: [3.141592653589793]";
+  yaml.replace(yaml.find(end), end.size(), "final_configuration: [3.121592653589793]");
+  const std::string moved = task(yaml, "moved.yaml");
+  const test::CliResult cold = solve(moved, out("cold"), {"--solver", GetParam()});
+  const test::CliResult warm =
+      solve(moved, out("warm"),
+            {"--solver", GetParam(), "--initial-guess", out("first") + "/solution.json"});
+  ASSERT_EQ(cold.exit_code, kSolved) << cold;
+  ASSERT_EQ(warm.exit_code, kSolved) << warm;
+  const int cold_iterations = read_json(out("cold") + "/solution.json")["iterations"].get<int>();
+  const int warm_iterations = read_json(out("warm") + "/solution.json")["iterations"].get<int>();
+  EXPECT_LE(2 * warm_iterations, cold_iterations)
+      << "cold " << cold_iterations << ", warm " << warm_iterations;
+}
+
+INSTANTIATE_TEST_SUITE_P(BothSolvers, SolveCommandWarmStart, ::testing::Values("ipopt", "torq"),
+                         [](const auto& info) { return std::string(info.param); });
+
+TEST_F(SolveCommand, InitialGuessWithoutMultipliersStartsFromTheTrajectory) {
   const std::string task_path = task(kSwingUpTask);
   const test::CliResult first = solve(task_path, out("first"));
   ASSERT_EQ(first.exit_code, kSolved) << first;
-  const json cold = read_json(out("first") + "/solution.json");
+  json cold = read_json(out("first") + "/solution.json");
+  cold.erase("multipliers");  // as a file of an older torq, or of another program
+  const std::string trajectory_only = dir_.write("trajectory.json", cold.dump());
   const test::CliResult second =
-      solve(task_path, out("second"), {"--initial-guess", out("first") + "/solution.json"});
+      solve(task_path, out("second"), {"--initial-guess", trajectory_only});
   ASSERT_EQ(second.exit_code, kSolved) << second;
+  EXPECT_TRUE(Contains(second.out, "its trajectory only (it has no multipliers)")) << second;
   const json warm = read_json(out("second") + "/solution.json");
-  EXPECT_GT(cold["iterations"].get<int>(), 20);
   EXPECT_LT(warm["iterations"].get<int>(), cold["iterations"].get<int>() / 2)
       << "cold " << cold["iterations"] << ", warm " << warm["iterations"];
-  // The warm start begins at the solution: feasible at iteration 0.
+  // The guess begins at the solution: feasible at iteration 0.
   EXPECT_LT(warm["log"][0]["infeasibility"].get<double>(), 1e-6);
   EXPECT_GT(cold["log"][0]["infeasibility"].get<double>(), 1.0);
   EXPECT_NEAR(warm["objective"].get<double>(), cold["objective"].get<double>(),
               1e-5 * cold["objective"].get<double>());
+
+  // The other formulation's multipliers are of other rows: the trajectory alone.
+  const test::CliResult other =
+      solve(task_path, out("other"),
+            {"--dynamics", "forward", "--initial-guess", out("first") + "/solution.json"});
+  ASSERT_EQ(other.exit_code, kSolved) << other;
+  EXPECT_TRUE(Contains(other.out, "its multipliers are of the other formulation")) << other;
+}
+
+TEST_F(SolveCommand, MalformedMultipliersAreBadInput) {
+  const std::string task_path = task(kEasyTask);
+  const test::CliResult first = solve(task_path, out("first"));
+  ASSERT_EQ(first.exit_code, kSolved) << first;
+  json solution = read_json(out("first") + "/solution.json");
+  solution["multipliers"]["constraints"][0] = "one";
+  const std::string bad = dir_.write("bad.json", solution.dump());
+  const test::CliResult result = solve(task_path, out("second"), {"--initial-guess", bad});
+  EXPECT_EQ(result.exit_code, kInputError) << result;
+  EXPECT_TRUE(Contains(result.err, "bad.json: multipliers.constraints[0]")) << result;
+  EXPECT_FALSE(std::filesystem::exists(out("second") + "/solution.json"));
 }
 
 TEST_F(SolveCommand, InitialGuessOfTheWrongSizeIsBadInput) {

@@ -173,5 +173,86 @@ TEST(InteriorPointWarmStart, MultipliersOfTheWrongSizeAreAnEvaluationErrorNotACr
   EXPECT_NE(result.message.find("wrong sizes"), std::string::npos) << result.message;
 }
 
+// Both solvers report the multipliers of the problem as posed with one sign convention, so
+// that either can warm-start the other.
+TEST(SolverMultipliers, IpoptAndTorqsMethodAgreeOnTheSwingUpWithEffort) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription transcription(pendulum, swing_up_with_effort(M_PI));
+  const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
+  const SolveResult torq = solve_with_interior_point(transcription, guess);
+  const SolveResult ipopt = solve_with_ipopt(transcription, guess, IpoptOptions{});
+  ASSERT_TRUE(torq.solved()) << torq.message;
+  ASSERT_TRUE(ipopt.solved()) << ipopt.message;
+  ASSERT_EQ(ipopt.constraint_multipliers.size(), transcription.num_constraints());
+  ASSERT_EQ(ipopt.lower_bound_multipliers.size(), transcription.num_variables());
+  ASSERT_EQ(ipopt.upper_bound_multipliers.size(), transcription.num_variables());
+  const double scale = torq.constraint_multipliers.lpNorm<Eigen::Infinity>();
+  ASSERT_GT(scale, 0);
+  EXPECT_LT((ipopt.constraint_multipliers - torq.constraint_multipliers).lpNorm<Eigen::Infinity>(),
+            1e-4 * scale);
+  // Bound multipliers of bounds that are not active are O(mu) in both: compare the sums.
+  const VectorX<double> torq_bounds = torq.upper_bound_multipliers - torq.lower_bound_multipliers;
+  const VectorX<double> ipopt_bounds =
+      ipopt.upper_bound_multipliers - ipopt.lower_bound_multipliers;
+  EXPECT_LT((ipopt_bounds - torq_bounds).lpNorm<Eigen::Infinity>(), 1e-4 * scale);
+  // Stationarity of the Lagrangian with Ipopt's multipliers: grad f + J^T y - z_l + z_u = 0
+  // on the free variables.
+  transcription.set_point(ipopt.x);
+  VectorX<double> stationarity = transcription.objective_gradient() + ipopt_bounds;
+  const VectorX<double>& jacobian = transcription.jacobian_values();
+  for (Eigen::Index e = 0; e < jacobian.size(); ++e)
+    stationarity[transcription.jacobian_columns()[e]] +=
+        jacobian[e] * ipopt.constraint_multipliers[transcription.jacobian_rows()[e]];
+  for (int i = 0; i < transcription.num_variables(); ++i)
+    if (transcription.variable_lower_bounds()[i] < transcription.variable_upper_bounds()[i]) {
+      EXPECT_NEAR(stationarity[i], 0, 1e-6 * scale) << "variable " << i;
+    }
+}
+
+TEST(IpoptWarmStart, ResolvesASolutionInAtMostThreeIterations) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription transcription(pendulum, swing_up_with_effort(M_PI));
+  IpoptOptions options;
+  const SolveResult cold = solve_with_ipopt(
+      transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options);
+  ASSERT_TRUE(cold.solved()) << cold.message;
+  options.warm_start = cold.multipliers();
+  ASSERT_TRUE(options.warm_start);
+  const SolveResult warm = solve_with_ipopt(transcription, cold.x, options);
+  ASSERT_TRUE(warm.solved()) << warm.message;
+  EXPECT_LE(warm.iterations, 3) << "cold start: " << cold.iterations;
+  EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * cold.objective);
+}
+
+TEST(IpoptWarmStart, SolvesANearbyTaskFromTorqsSolutionInAFractionOfAColdStart) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription original(pendulum, swing_up_with_effort(M_PI));
+  const SolveResult solution =
+      solve_with_interior_point(original, original.initial_guess(VectorX<double>::Zero(1)));
+  ASSERT_TRUE(solution.solved()) << solution.message;
+  Transcription moved(pendulum, swing_up_with_effort(M_PI - 0.02));
+  IpoptOptions options;
+  const SolveResult cold =
+      solve_with_ipopt(moved, moved.initial_guess(VectorX<double>::Zero(1)), options);
+  ASSERT_TRUE(cold.solved()) << cold.message;
+  options.warm_start = solution.multipliers();
+  const SolveResult warm = solve_with_ipopt(moved, solution.x, options);
+  ASSERT_TRUE(warm.solved()) << warm.message;
+  std::cout << "[ warm     ] Ipopt cold " << cold.iterations << " iterations, warm "
+            << warm.iterations << "\n";
+  EXPECT_LE(2 * warm.iterations, cold.iterations);
+  EXPECT_NEAR(warm.objective, cold.objective, 1e-5 * cold.objective);
+}
+
+TEST(IpoptWarmStart, MultipliersOfTheWrongSizeAreRefused) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription transcription(pendulum, swing_up_with_effort(M_PI));
+  IpoptOptions options;
+  options.warm_start = Multipliers{};
+  EXPECT_THROW(solve_with_ipopt(transcription,
+                                transcription.initial_guess(VectorX<double>::Zero(1)), options),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace torq

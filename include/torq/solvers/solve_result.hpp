@@ -68,6 +68,23 @@ struct IterationRecord {
   double time_s = 0;         // wall time since the solve started
 };
 
+/// The multipliers of a point of a transcription, in its order: of its rows, and of its
+/// variables' lower and upper bounds (nonnegative; zero where a bound is absent or fixes the
+/// variable). With the sign convention grad f + J^T y - z_lower + z_upper = 0 (Ipopt's).
+/// A warm start of either solver takes them.
+struct Multipliers {
+  VectorX<double> constraint_multipliers, lower_bound_multipliers, upper_bound_multipliers;
+};
+
+/// The barrier parameter a warm start begins with, from the guess's largest constraint
+/// violation: 1e-6 at a solution of the task, the violation itself from a nearby task's
+/// solution, at most a cold start's 0.1. A tiny one from an infeasible guess keeps every
+/// step short (the iiwa circle with effort, its centre moved 1 cm: Ipopt 40 iterations at
+/// 1e-6, 22 at 1e-2, against 47 from a cold start).
+inline double warm_start_barrier(double violation) {
+  return violation < 1e-6 ? 1e-6 : violation > 0.1 ? 0.1 : violation;
+}
+
 struct SolveResult {
   SolveStatus status = SolveStatus::SolverError;
   std::string message;  // the solver's words for the status, and any evaluation error
@@ -77,11 +94,14 @@ struct SolveResult {
   /// The largest violation of a constraint or variable bound at x.
   double constraint_violation = 0;
   VectorX<double> x;  // the final point
-  /// The multipliers at x, where the solver reports them (torq's interior-point method): of
-  /// the transcription's rows, and of the variables' lower and upper bounds (nonnegative;
-  /// zero where a bound is absent or fixes the variable). Empty otherwise, and when x is
-  /// the least infeasible iterate rather than the last.
+  /// The multipliers at x (as Multipliers gives them; both solvers report them). Empty
+  /// when x is the least infeasible iterate rather than the last.
   VectorX<double> constraint_multipliers, lower_bound_multipliers, upper_bound_multipliers;
+  /// The three multipliers, if the result has them.
+  std::optional<Multipliers> multipliers() const {
+    if (constraint_multipliers.size() == 0 && lower_bound_multipliers.size() == 0) return {};
+    return Multipliers{constraint_multipliers, lower_bound_multipliers, upper_bound_multipliers};
+  }
   std::vector<IterationRecord> log;
   /// Factorizations of the KKT matrix and their total wall time, when the solver counts them
   /// (torq's own linear solver does; Ipopt's MUMPS does not report them here).

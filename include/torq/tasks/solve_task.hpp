@@ -21,8 +21,11 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options);
 /// without solving.
 void check_solver_options(const Task& task);
 
-/// Solves `transcription` (of `task`) from `initial_guess` with the task's solver.
+/// Solves `transcription` (of `task`) from `initial_guess` with the task's solver; with
+/// `warm_start`, the multipliers of a solution of this problem or a nearby one, a warm start
+/// (either solver's, with a small initial barrier parameter).
 SolveResult solve_task(const Task& task, Transcription& transcription,
-                       const VectorX<double>& initial_guess);
+                       const VectorX<double>& initial_guess,
+                       const std::optional<Multipliers>& warm_start = std::nullopt);
 
 }  // namespace torq

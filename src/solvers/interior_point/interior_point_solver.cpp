@@ -834,7 +834,8 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
   if (!initialize(guess))
     return finish(SolveStatus::EvaluationError,
                   "the problem functions failed at the initial point: " + evaluation_error_, 0);
-  double mu = options_.warm_start ? options_.warm_start_barrier : options_.initial_barrier;
+  double mu =
+      options_.warm_start ? warm_start_barrier(unscaled_violation()) : options_.initial_barrier;
   tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
   const double smallest_barrier = options_.tolerance / (kBarrierTolerance + 1);
   int acceptable_count = 0;

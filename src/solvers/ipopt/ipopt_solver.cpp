@@ -99,6 +99,14 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
     setter.set("derivative_test",
                std::string(options.derivative_test == DerivativeTest::FirstOrder ? "first-order"
                                                                                  : "second-order"));
+  if (options.warm_start) {
+    // The point and multipliers kept as given (the barrier parameter: solve_with_ipopt).
+    setter.set("warm_start_init_point", std::string("yes"));
+    for (const char* name :
+         {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+          "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+      setter.set(name, 1e-9);
+  }
   for (const auto& [name, value] : options.string_options) setter.set(name, value);
   for (const auto& [name, value] : options.integer_options) setter.set(name, value);
   for (const auto& [name, value] : options.numeric_options) setter.set(name, value);
@@ -201,8 +209,12 @@ void check_ipopt_options(const IpoptOptions& options) {
 SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>& initial_guess,
                              const IpoptOptions& options) {
   check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
+  IpoptOptions effective = options;
+  if (options.warm_start && !options.numeric_options.count("mu_init"))
+    effective.numeric_options["mu_init"] =
+        warm_start_barrier(transcription.constraint_violation(initial_guess));
   Ipopt::SmartPtr<Ipopt::IpoptApplication> application =
-      configured_application(options, /*console_output=*/options.print_level > 0);
+      configured_application(effective, /*console_output=*/options.print_level > 0);
   Ipopt::SmartPtr<detail::CaptureJournal> derivative_report;
   if (options.derivative_test != DerivativeTest::None) {
     derivative_report = new detail::CaptureJournal(Ipopt::J_NLP, Ipopt::J_WARNING);
@@ -211,10 +223,19 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
   if (application->Initialize() != Ipopt::Solve_Succeeded)
     throw InputError("Ipopt: the options could not be initialized");
 
+  if (options.warm_start) {
+    check_size(options.warm_start->constraint_multipliers.size(), transcription.num_constraints(),
+               "warm start's constraint multipliers");
+    check_size(options.warm_start->lower_bound_multipliers.size(), transcription.num_variables(),
+               "warm start's lower bound multipliers");
+    check_size(options.warm_start->upper_bound_multipliers.size(), transcription.num_variables(),
+               "warm start's upper bound multipliers");
+  }
   SolveResult result;
   result.x = initial_guess;
   Ipopt::SmartPtr<detail::TranscriptionNlp> nlp =
       new detail::TranscriptionNlp(transcription, initial_guess, result, options.on_iteration);
+  if (options.warm_start) nlp->set_warm_start(&*options.warm_start);
   const auto start = std::chrono::steady_clock::now();
   std::optional<detail::KnotLinearSolverScope> knot_solver;
   if (is_torq_linear_solver(options.linear_solver))
@@ -250,6 +271,9 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
     if (least_violation < result.constraint_violation) {
       result.x = least_infeasible;
       result.constraint_violation = least_violation;
+      result.constraint_multipliers.resize(0);  // they are of Ipopt's last iterate
+      result.lower_bound_multipliers.resize(0);
+      result.upper_bound_multipliers.resize(0);
       result.message += "; the point returned is the least infeasible iterate, iteration " +
                         std::to_string(nlp->least_infeasible_iteration());
     }

@@ -71,11 +71,16 @@ bool TranscriptionNlp::get_scaling_parameters(Number& obj_scaling, bool& use_x_s
   return true;
 }
 
-bool TranscriptionNlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*,
-                                          Number*, Index, bool init_lambda, Number*) {
-  // Only a primal starting point: Ipopt's warm start options (init_z, init_lambda) are off.
-  if (init_z || init_lambda) return false;
+bool TranscriptionNlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L,
+                                          Number* z_U, Index m, bool init_lambda, Number* lambda) {
+  // Multipliers only for a warm start (solve_with_ipopt sets Ipopt's warm_start_init_point).
+  if ((init_z || init_lambda) && !warm_start_) return false;
   if (init_x) std::copy_n(initial_guess_.data(), n, x);
+  if (init_z) {
+    std::copy_n(warm_start_->lower_bound_multipliers.data(), n, z_L);
+    std::copy_n(warm_start_->upper_bound_multipliers.data(), n, z_U);
+  }
+  if (init_lambda) std::copy_n(warm_start_->constraint_multipliers.data(), m, lambda);
   return true;
 }
 
@@ -156,11 +161,18 @@ bool TranscriptionNlp::eval_h(Index, const Number* x, bool new_x, Number obj_fac
 }
 
 void TranscriptionNlp::finalize_solution(Ipopt::SolverReturn, Index n, const Number* x,
-                                         const Number*, const Number*, Index, const Number*,
-                                         const Number*, Number obj_value, const Ipopt::IpoptData*,
+                                         const Number* z_L, const Number* z_U, Index m,
+                                         const Number*, const Number* lambda, Number obj_value,
+                                         const Ipopt::IpoptData*,
                                          Ipopt::IpoptCalculatedQuantities*) {
   result_.x = as_vector(x, n);
   result_.objective = obj_value;
+  // Ipopt's multipliers of the problem as posed (unscaled), with torq's sign convention.
+  if (z_L && z_U && lambda) {
+    result_.lower_bound_multipliers = as_vector(z_L, n);
+    result_.upper_bound_multipliers = as_vector(z_U, n);
+    result_.constraint_multipliers = as_vector(lambda, m);
+  }
 }
 
 bool TranscriptionNlp::intermediate_callback(Ipopt::AlgorithmMode mode, Index iter,

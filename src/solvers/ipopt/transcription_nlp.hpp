@@ -48,6 +48,10 @@ class TranscriptionNlp : public Ipopt::TNLP {
                              const Ipopt::IpoptData* ip_data,
                              Ipopt::IpoptCalculatedQuantities* ip_cq) override;
 
+  /// Starts Ipopt from these multipliers too (when its warm_start_init_point asks for them);
+  /// they must outlive the solve.
+  void set_warm_start(const Multipliers* multipliers) { warm_start_ = multipliers; }
+
   /// Whether the last evaluation failed (an exception or a non-finite value), and why.
   bool last_evaluation_failed() const { return last_evaluation_failed_; }
   /// The iterate of the smallest primal infeasibility seen (regular iterations only), or
@@ -68,6 +72,7 @@ class TranscriptionNlp : public Ipopt::TNLP {
 
   Transcription& transcription_;
   VectorX<double> initial_guess_;
+  const Multipliers* warm_start_ = nullptr;
   SolveResult& result_;
   std::chrono::steady_clock::time_point start_;
   std::function<bool(const IterationRecord&)> on_iteration_;

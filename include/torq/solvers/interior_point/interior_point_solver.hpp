@@ -36,13 +36,11 @@ struct InteriorPointOptions {
   KktElimination elimination = KktElimination::Automatic;
   /// A warm start from a solution of this problem or a nearby one: its multipliers (as a
   /// SolveResult gives them, all three set). The method then starts from the guess with
-  /// these multipliers, the barrier parameter `warm_start_barrier`, and the guess moved only
-  /// 1e-9 into its bounds (Ipopt's warm_start_bound_push), instead of Ipopt's cold start.
-  struct WarmStart {
-    VectorX<double> constraint_multipliers, lower_bound_multipliers, upper_bound_multipliers;
-  };
+  /// these multipliers, the barrier parameter warm_start_barrier() of the guess's
+  /// violation, and the guess moved only 1e-9 into its bounds (Ipopt's
+  /// warm_start_bound_push), instead of Ipopt's cold start.
+  using WarmStart = Multipliers;
   std::optional<WarmStart> warm_start;
-  double warm_start_barrier = 1e-6;
   /// 0: quiet; 1: one line per iteration on standard output, as Ipopt prints; 2: also
   /// every factorization of the Newton system (regularization, inertia) and solve residual.
   int print_level = 0;

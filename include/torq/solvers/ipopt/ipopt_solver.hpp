@@ -50,6 +50,10 @@ struct IpoptOptions {
   /// With the torq linear solver: called with every matrix it factorizes (for tests and
   /// benchmarks that compare linear solvers on the matrices of real iterates).
   std::function<void(const KktMatrixView&)> on_kkt_factorization;
+  /// A warm start from a solution of this problem or a nearby one (its multipliers, all
+  /// three set): Ipopt's warm_start_init_point with these multipliers, the bound pushes of
+  /// 1e-9 and, unless an option sets mu_init, the barrier parameter 1e-6.
+  std::optional<Multipliers> warm_start;
   /// Any other Ipopt option, by name and type.
   std::map<std::string, std::string> string_options;
   std::map<std::string, int> integer_options;
