@@ -181,7 +181,8 @@ target_compile_definitions(torq_cli PRIVATE TORQ_TASKS_DIR="${CMAKE_SOURCE_DIR}/
 if(TARGET torq_apps_tests)
   target_sources(torq_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/torq/run_scheduler.cpp
                  ${CMAKE_SOURCE_DIR}/apps/torq/trajectory_rmse.cpp ${CMAKE_SOURCE_DIR}/apps/torq/figures.cpp
-                 ${CMAKE_SOURCE_DIR}/apps/torq/experiment_support.cpp)
+                 ${CMAKE_SOURCE_DIR}/apps/torq/experiment_support.cpp
+                 ${CMAKE_SOURCE_DIR}/apps/torq/slurm_batch.cpp)
   target_include_directories(torq_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/torq)
   target_link_libraries(torq_apps_tests PRIVATE torq_io yaml-cpp)
   add_dependencies(torq_apps_tests torq_cli)

@@ -33,8 +33,8 @@ constexpr std::array<Experiment, 5> kExperiments{{{"table1", run_table1_experime
                                                   {"simulation", run_simulation_experiment}}};
 
 void print_experiment_help(std::ostream& out) {
-  out << R"(usage: torq experiment NAME [--out DIR] [--trials K] [--jobs N] [--resume] [--quick]
-                       [--timeout SECONDS] [--tasks DIR] [--task NAME]...
+  out << R"(usage: torq experiment NAME [--out DIR] [--trials K] [--jobs N | --slurm] [--resume]
+                       [--quick] [--timeout SECONDS] [--tasks DIR] [--task NAME]...
 
 Reproduces an experiment of the paper (sec. V) with torq's solvers; NAME is one of
   table1        the three reference tasks x {forward, inverse} x barrier strategies x linear
@@ -58,6 +58,13 @@ separate torq processes; one line is printed per finished run.
   --trials K         repetitions of every timed run (default 10, --quick 1)
   --jobs N           runs at a time (default 1: timings are the paper's single-threaded
                      ones only when runs do not share the cores)
+  --slurm            run the sweep on a Slurm cluster instead: the missing runs go to sbatch
+                     as one job array (scripts and logs in DIR/NAME/slurm/batch-N), and a
+                     job that starts when the array has ended goes on with the sweep (the
+                     next runs, or the report, the same as --jobs writes); this command
+                     returns once they are submitted. sbatch's own environment variables
+                     (SBATCH_PARTITION, SBATCH_ACCOUNT, SBATCH_TIMELIMIT) choose where.
+                     The runs must see DIR and this torq binary at the same paths.
   --resume           skip the runs whose run.json says they finished (or timed out)
   --quick            few trials, coarse rates, few configurations: minutes, not hours
   --timeout SECONDS  kill a run after this long and record it as timed_out (default: per
@@ -66,8 +73,10 @@ separate torq processes; one line is printed per finished run.
   --task NAME        table1 on this task only (iiwa_circle, anymal_jump, talos_jump);
                      repeatable
 
-exit codes: 0 the report was written (runs that failed are in it); 1 bad input; 2 bad
-command line.
+exit codes: 0 the report was written (runs that failed are in it), or with --slurm the
+runs were submitted; 1 bad input; 2 bad command line.
+(Internal: --slurm-continue marks the follow-up job; torq experiment --run-spec FILE runs
+one array task.)
 )";
 }
 
@@ -84,7 +93,7 @@ struct ExperimentSettings {
   std::string out = "experiments";
   std::optional<int> trials;
   int jobs = 1;
-  bool resume = false, quick = false;
+  bool resume = false, quick = false, slurm = false, slurm_continue = false;
   double timeout_s = 0;
   std::string tasks = kDefaultTasks;
   std::vector<std::string> table1_tasks;
@@ -130,11 +139,17 @@ ExperimentSettings parse_arguments(std::vector<std::string> arguments) {
     } else if (name == "--resume" || name == "--quick") {
       args.expect_no_value(option);
       (name == "--resume" ? settings.resume : settings.quick) = true;
+    } else if (name == "--slurm" || name == "--slurm-continue") {
+      args.expect_no_value(option);
+      (name == "--slurm" ? settings.slurm : settings.slurm_continue) = true;
     } else {
       args.fail("unknown option '" + name + "'");
     }
   }
   if (!settings.name) args.fail("missing the experiment's name");
+  if (settings.slurm_continue && !settings.slurm) args.fail("--slurm-continue: only with --slurm");
+  if (settings.slurm && settings.jobs != 1)
+    args.fail("--jobs: not with --slurm (Slurm decides how many runs run at a time)");
   return settings;
 }
 
@@ -152,6 +167,11 @@ int run_experiment_command(std::vector<std::string> arguments) {
       print_experiment_help(std::cout);
       return 0;
     }
+  // An array task of a Slurm sweep: one run.
+  if (arguments.size() == 2 && arguments[0] == "--run-spec") {
+    run_spec_file(arguments[1]);
+    return 0;
+  }
   const ExperimentSettings settings = parse_arguments(std::move(arguments));
   if (!fs::is_directory(settings.tasks))
     throw InputError(settings.tasks + ": --tasks: expected the folder of the shipped task files");
@@ -178,13 +198,40 @@ int run_experiment_command(std::vector<std::string> arguments) {
   context.timeout_s = settings.timeout_s;
   context.table1_tasks = settings.table1_tasks;
   context.scheduler = {settings.jobs, settings.resume, &std::cout};
-  for (const Experiment& experiment : kExperiments) {
-    if (*settings.name != "all" && *settings.name != experiment.name) continue;
-    context.name = experiment.name;
-    std::cout << "== torq experiment " << experiment.name << (context.quick ? " --quick" : "")
-              << "\n"
-              << std::flush;
-    experiment.run(context);
+  if (settings.slurm) {
+    // The follow-up job runs this experiment again, with absolute paths (it starts elsewhere).
+    SlurmSettings slurm;
+    slurm.torq = context.torq;
+    slurm.continuation = settings.slurm_continue;
+    slurm.follow_up = {context.torq,
+                       "experiment",
+                       *settings.name,
+                       "--out",
+                       fs::absolute(context.out).string(),
+                       "--tasks",
+                       context.tasks.string(),
+                       "--trials",
+                       std::to_string(context.trials)};
+    if (settings.quick) slurm.follow_up.push_back("--quick");
+    if (settings.timeout_s > 0)
+      slurm.follow_up.insert(slurm.follow_up.end(),
+                             {"--timeout", std::to_string(static_cast<int>(settings.timeout_s))});
+    for (const std::string& task : settings.table1_tasks)
+      slurm.follow_up.insert(slurm.follow_up.end(), {"--task", task});
+    slurm.follow_up.insert(slurm.follow_up.end(), {"--slurm", "--slurm-continue"});
+    context.slurm = slurm;
+  }
+  try {
+    for (const Experiment& experiment : kExperiments) {
+      if (*settings.name != "all" && *settings.name != experiment.name) continue;
+      context.name = experiment.name;
+      std::cout << "== torq experiment " << experiment.name << (context.quick ? " --quick" : "")
+                << "\n"
+                << std::flush;
+      experiment.run(context);
+    }
+  } catch (const SlurmSubmitted& submitted) {
+    std::cout << submitted.what() << "\n";
   }
   return 0;
 }

@@ -53,7 +53,7 @@ void run_simulation_experiment(const ExperimentContext& context) {
                     context.timeout_s > 0 ? context.timeout_s : 600});
     plan_of_run.push_back(i);
   }
-  const std::vector<RunRecord> records = run_all(runs, context.scheduler);
+  const std::vector<RunRecord> records = run_sweep(context, runs);
 
   CsvTable csv({"rate_hz", "dynamics", "plan_status", "run_status", "followed", "joint_rmse_rad",
                 "base_position_error_end_m", "base_orientation_error_end_deg", "failures", "plan",

@@ -49,9 +49,10 @@ RunSpec solve_run(const ExperimentContext& context, const std::string& id,
   const fs::path directory = context.runs_directory() / id;
   fs::create_directories(directory);
   write_task_variant(context, variant, directory / "task.yaml");
-  std::vector<std::string> command{context.torq,   "solve",   (directory / "task.yaml").string(),
-                                   "--dynamics",   dynamics,  "--quiet",
-                                   "--out",        directory.string()};
+  std::vector<std::string> command{
+      context.torq, "solve",           (directory / "task.yaml").string(),
+      "--dynamics", dynamics,          "--quiet",
+      "--out",      directory.string()};
   command.insert(command.end(), extra.begin(), extra.end());
   return {id, command, directory, context.timeout_s > 0 ? context.timeout_s : timeout_s};
 }
@@ -95,9 +96,18 @@ std::vector<SolveOutcome> read_outcomes(const std::vector<RunSpec>& runs,
   return outcomes;
 }
 
+std::vector<RunRecord> run_sweep(const ExperimentContext& context,
+                                 const std::vector<RunSpec>& runs) {
+  if (!context.slurm) return run_all(runs, context.scheduler);
+  SlurmSettings settings = *context.slurm;
+  settings.resume = settings.resume || context.scheduler.resume;
+  settings.job_name = "torq-" + context.name;
+  return run_on_slurm(runs, context.slurm_directory(), settings, context.scheduler.progress);
+}
+
 std::vector<SolveOutcome> run_solves(const ExperimentContext& context,
                                      const std::vector<RunSpec>& runs) {
-  return read_outcomes(runs, run_all(runs, context.scheduler));
+  return read_outcomes(runs, run_sweep(context, runs));
 }
 
 TrialSummary summarize_trials(const std::vector<const SolveOutcome*>& trials) {
@@ -231,8 +241,8 @@ std::string report_preamble(const ExperimentContext& context, const std::string&
       << "`torq experiment " << context.name << (context.quick ? " --quick" : "")
       << "`: " << context.trials << (context.trials == 1 ? " trial" : " trials")
       << " per timed run (the minimum time counts, as in the paper), " << context.scheduler.jobs
-      << (context.scheduler.jobs == 1 ? " run" : " runs") << " at a time; " << cpu_model()
-      << ", " << std::thread::hardware_concurrency() << " hardware threads; commit "
+      << (context.scheduler.jobs == 1 ? " run" : " runs") << " at a time; " << cpu_model() << ", "
+      << std::thread::hardware_concurrency() << " hardware threads; commit "
       << (commit.empty() ? "unknown" : commit) << "; " << date << ". "
       << "The paper's numbers are in brackets (Knitro with HSL solvers on an i7-6700K at 4 GHz; "
          "torq runs Ipopt).\n\n";

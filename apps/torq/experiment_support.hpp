@@ -10,23 +10,27 @@
 #include <vector>
 
 #include "run_scheduler.hpp"
+#include "slurm_batch.hpp"
 #include "torq/io/json.hpp"
 
 namespace torq::cli {
 
 /// The settings every experiment runs with.
 struct ExperimentContext {
-  std::string name;                 // table1, table2, rmse, minimization, simulation
-  std::filesystem::path out;        // DIR: DIR/NAME.csv, DIR/NAME.md, DIR/NAME/runs/...
-  std::filesystem::path tasks;      // the shipped task files (tasks/)
-  std::string torq;                 // the torq binary the runs execute
-  int trials = 10;                  // repetitions of each timed run; the minimum time counts
+  std::string name;                       // table1, table2, rmse, minimization, simulation
+  std::filesystem::path out;              // DIR: DIR/NAME.csv, DIR/NAME.md, DIR/NAME/runs/...
+  std::filesystem::path tasks;            // the shipped task files (tasks/)
+  std::string torq;                       // the torq binary the runs execute
+  int trials = 10;                        // repetitions of each timed run; the minimum time counts
   std::vector<std::string> table1_tasks;  // table1's tasks; empty: all three
   bool quick = false;
-  double timeout_s = 0;             // per run; 0: the experiment's default
+  double timeout_s = 0;  // per run; 0: the experiment's default
   SchedulerOptions scheduler;
+  /// Set: the runs go to Slurm (slurm_batch.hpp) instead of the local scheduler.
+  std::optional<SlurmSettings> slurm;
 
   std::filesystem::path runs_directory() const { return out / name / "runs"; }
+  std::filesystem::path slurm_directory() const { return out / name / "slurm"; }
 };
 
 /// A task derived from a shipped one: the file's YAML with the rate, the cost or the
@@ -87,7 +91,12 @@ struct SolveOutcome {
 std::vector<SolveOutcome> read_outcomes(const std::vector<RunSpec>& runs,
                                         const std::vector<RunRecord>& records);
 
-/// Schedules `runs` with the context's options and reads back what they left.
+/// Runs `runs` with the local scheduler, or on Slurm (which throws SlurmSubmitted while runs
+/// are missing), with the context's options; the records in the order of `runs`.
+std::vector<RunRecord> run_sweep(const ExperimentContext& context,
+                                 const std::vector<RunSpec>& runs);
+
+/// Schedules `runs` with the context's options (run_sweep) and reads back what they left.
 std::vector<SolveOutcome> run_solves(const ExperimentContext& context,
                                      const std::vector<RunSpec>& runs);
 
@@ -132,7 +141,8 @@ std::string markdown_table(const std::vector<std::string>& header,
                            const std::vector<std::vector<std::string>>& rows);
 
 /// Writes DIR/NAME.csv and DIR/NAME.md (atomically) and prints where they are.
-void write_report(const ExperimentContext& context, const CsvTable& csv, const std::string& markdown);
+void write_report(const ExperimentContext& context, const CsvTable& csv,
+                  const std::string& markdown);
 
 /// The header every report starts with: the experiment, the preset, the machine, the commit
 /// (when the tasks directory is in a git checkout) and the date.
