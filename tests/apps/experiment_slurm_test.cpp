@@ -6,6 +6,7 @@
 // error when sbatch is not there.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <pwd.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
@@ -80,6 +81,8 @@ class LocalSlurmCluster {
   explicit LocalSlurmCluster(const test::ScratchDirectory& dir) : dir_(dir) {
     char host[256] = {};
     ::gethostname(host, sizeof(host) - 1);
+    const passwd* account = ::getpwuid(::getuid());
+    const std::string user = account ? account->pw_name : "root";
     const std::string folder = dir.file("slurm");
     for (const char* sub : {"", "/munge", "/state", "/spool"}) fs::create_directories(folder + sub);
     fs::permissions(folder + "/munge", fs::perms::owner_all);
@@ -92,7 +95,7 @@ class LocalSlurmCluster {
         folder + "/munged.out"));
     std::ostringstream conf;
     conf << "ClusterName=torqtest\nSlurmctldHost=" << host << "(127.0.0.1)\n"
-         << "SlurmUser=root\nSlurmdUser=root\n"
+         << "SlurmUser=" << user << "\nSlurmdUser=" << user << "\n"
          << "SlurmctldPort=" << free_port() << "\nSlurmdPort=" << free_port() << "\n"
          << "AuthType=auth/munge\nCredType=cred/munge\nAuthInfo=socket=" << socket << "\n"
          << "StateSaveLocation=" << folder << "/state\nSlurmdSpoolDir=" << folder << "/spool\n"
