@@ -1,6 +1,7 @@
 // table1: the three reference tasks x {forward, inverse} x barrier strategies x linear
-// solvers x Hessians: minimum time over the trials, iterations and time per iteration
-// (paper, Table I).
+// solvers x Hessians with Ipopt, and torq's own interior-point method (its one strategy,
+// exact Hessians, its knot-structured KKT solver): minimum time over the trials, iterations
+// and time per iteration (paper, Table I).
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -20,8 +21,8 @@ struct Strategy {
 };
 
 struct Configuration {
-  std::string task, dynamics, linear_solver, hessian;
-  auto key() const { return std::tie(task, dynamics, linear_solver, hessian); }
+  std::string task, dynamics, solver, linear_solver, hessian;
+  auto key() const { return std::tie(task, dynamics, solver, linear_solver, hessian); }
   bool operator<(const Configuration& other) const { return key() < other.key(); }
 };
 
@@ -75,28 +76,40 @@ void run_table1_experiment(const ExperimentContext& context) {
   std::vector<RunSpec> runs;
   std::vector<std::pair<Configuration, std::string>> run_keys;  // configuration, strategy
   for (const auto& [task, rate] : plan.tasks)
-    for (const char* dynamics : {"forward", "inverse"})
+    for (const char* dynamics : {"forward", "inverse"}) {
+      auto add_run = [&](const Configuration& configuration, const Strategy& strategy,
+                         std::vector<std::string> options, int trial) {
+        TaskVariant variant = paper_problem(task);
+        if (rate > 0) variant.rate = rate;
+        options.insert(options.end(), {"--max-time", std::to_string(max_time)});
+        options.insert(options.end(), strategy.options.begin(), strategy.options.end());
+        std::string id = task + "-" + dynamics + "-" +
+                         (configuration.solver == "torq" ? std::string("torq-method-") : "") +
+                         configuration.linear_solver + "-" + configuration.hessian + "-" +
+                         strategy.name;
+        for (char& c : id)
+          if (c == ' ') c = '-';
+        if (context.trials > 1) id += "-trial" + std::to_string(trial);
+        runs.push_back(solve_run(context, id, variant, dynamics, options, run_timeout(max_time)));
+        run_keys.push_back({configuration, strategy.name});
+      };
       for (const std::string& linear_solver : plan.linear_solvers)
         for (const std::string& hessian : plan.hessians)
           for (const Strategy& strategy : plan.strategies)
-            for (int trial = 1; trial <= context.trials; ++trial) {
-              TaskVariant variant = paper_problem(task);
-              if (rate > 0) variant.rate = rate;
-              std::vector<std::string> options{"--linear-solver", linear_solver, "--hessian",
-                                               hessian, "--max-time", std::to_string(max_time)};
-              options.insert(options.end(), strategy.options.begin(), strategy.options.end());
-              std::string id = task + "-" + dynamics + "-" + linear_solver + "-" + hessian + "-" +
-                               strategy.name;
-              for (char& c : id)
-                if (c == ' ') c = '-';
-              if (context.trials > 1) id += "-trial" + std::to_string(trial);
-              runs.push_back(solve_run(context, id, variant, dynamics, options, run_timeout(max_time)));
-              run_keys.push_back({{task, dynamics, linear_solver, hessian}, strategy.name});
-            }
+            for (int trial = 1; trial <= context.trials; ++trial)
+              add_run({task, dynamics, "ipopt", linear_solver, hessian}, strategy,
+                      {"--linear-solver", linear_solver, "--hessian", hessian}, trial);
+      // torq's own method has one barrier strategy (monotone, Ipopt's rule) and the exact
+      // Hessian; its Newton steps come from its knot-structured KKT solver.
+      for (int trial = 1; trial <= context.trials; ++trial)
+        add_run({task, dynamics, "torq", "torq", "exact"}, {"monotone", {}},
+                {"--solver", "torq", "--linear-solver", "torq"}, trial);
+    }
   const std::vector<SolveOutcome> outcomes = run_solves(context, runs);
 
-  CsvTable csv({"task", "rate_hz", "dynamics", "linear_solver", "hessian", "barrier_strategy",
-                "trial", "status", "iterations", "solve_time_s", "objective", "run"});
+  CsvTable csv({"task", "rate_hz", "dynamics", "solver", "linear_solver", "hessian",
+                "barrier_strategy", "trial", "status", "iterations", "solve_time_s", "objective",
+                "run"});
   std::map<Configuration, std::map<std::string, std::vector<const SolveOutcome*>>> trials;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const auto& [configuration, strategy] = run_keys[i];
@@ -107,10 +120,11 @@ void run_table1_experiment(const ExperimentContext& context) {
         if (task == configuration.task && r > 0) return std::to_string(r);
       return std::string("task's");
     }();
-    csv.add({configuration.task, rate, configuration.dynamics, configuration.linear_solver,
-             configuration.hessian, strategy, std::to_string(trial), outcomes[i].status(),
-             std::to_string(outcomes[i].iterations()), fixed(outcomes[i].solve_time_s(), 4),
-             scientific(outcomes[i].objective(), 6), relative_to_out(context, outcomes[i].directory)});
+    csv.add({configuration.task, rate, configuration.dynamics, configuration.solver,
+             configuration.linear_solver, configuration.hessian, strategy, std::to_string(trial),
+             outcomes[i].status(), std::to_string(outcomes[i].iterations()),
+             fixed(outcomes[i].solve_time_s(), 4), scientific(outcomes[i].objective(), 6),
+             relative_to_out(context, outcomes[i].directory)});
   }
 
   // The best time per task and formulation is bold, as in the paper.
@@ -126,7 +140,7 @@ void run_table1_experiment(const ExperimentContext& context) {
         entry->second = summary.min_time_s;
     }
 
-  std::vector<std::string> header{"task", "dynamics", "linear solver", "Hessian"};
+  std::vector<std::string> header{"task", "dynamics", "solver", "linear solver", "Hessian"};
   for (const Strategy& strategy : plan.strategies) header.push_back(strategy.name);
   header.push_back("time per iteration (s)");
   header.push_back("[paper: best time (iter.); time per iteration]");
@@ -135,12 +149,19 @@ void run_table1_experiment(const ExperimentContext& context) {
   std::vector<double> per_iteration_ratio, iteration_difference;
   for (const auto& [configuration, by_strategy] : summaries) {
     std::vector<std::string> row{configuration.task, configuration.dynamics,
+                                 configuration.solver == "torq" ? "torq's method" : "Ipopt",
                                  configuration.linear_solver, configuration.hessian};
     std::vector<double> per_iteration;
     for (const Strategy& strategy : plan.strategies) {
-      const TrialSummary& summary = by_strategy.at(strategy.name);
+      const auto found = by_strategy.find(strategy.name);
+      if (found == by_strategy.end()) {  // torq's method has the monotone strategy only
+        row.push_back("—");
+        continue;
+      }
+      const TrialSummary& summary = found->second;
       std::string cell = time_and_iterations(summary);
-      if (summary.solved() && summary.min_time_s == best[{configuration.task, configuration.dynamics}])
+      if (summary.solved() &&
+          summary.min_time_s == best[{configuration.task, configuration.dynamics}])
         cell = "**" + cell + "**";
       row.push_back(cell);
       if (summary.solved()) per_iteration.push_back(summary.time_per_iteration_s());
@@ -151,14 +172,15 @@ void run_table1_experiment(const ExperimentContext& context) {
         if (summary.solved() && other.solved()) {
           ++pairs;
           if (summary.min_time_s < other.min_time_s) ++inverse_faster;
-          per_iteration_ratio.push_back(summary.time_per_iteration_s() / other.time_per_iteration_s());
+          per_iteration_ratio.push_back(summary.time_per_iteration_s() /
+                                        other.time_per_iteration_s());
           iteration_difference.push_back(summary.iterations - other.iterations);
         }
       }
     }
-    row.push_back(per_iteration.empty() ? "—"
-                                        : fixed(mean(per_iteration), 4) + " ± " +
-                                              fixed(spread(per_iteration), 4));
+    row.push_back(per_iteration.empty()
+                      ? "—"
+                      : fixed(mean(per_iteration), 4) + " ± " + fixed(spread(per_iteration), 4));
     const std::optional<paper::BestRow> theirs =
         paper::table1_row(configuration.task, configuration.dynamics);
     row.push_back(theirs ? "[" + fixed(theirs->best_time_s, 2) + " (" +
@@ -170,7 +192,8 @@ void run_table1_experiment(const ExperimentContext& context) {
   }
 
   std::ostringstream findings;
-  findings << "With the same task, linear solver, Hessian and barrier strategy, inverse dynamics "
+  findings << "With the same task, solver, linear solver, Hessian and barrier strategy, inverse "
+              "dynamics "
               "was faster than forward dynamics in "
            << inverse_faster << " of " << pairs << " pairs where both solved";
   if (!per_iteration_ratio.empty())
@@ -195,7 +218,7 @@ void run_table1_experiment(const ExperimentContext& context) {
            << " times the forward one, iterations about the same.] The paper's explanation, "
               "that the problem is not harder with forward dynamics but each iteration costs "
               "more, "
-           << (per_iteration_ratio.empty() ? "cannot be checked here (no pair solved)"
+           << (per_iteration_ratio.empty()     ? "cannot be checked here (no pair solved)"
                : mean(per_iteration_ratio) < 1 ? "holds on torq in the time per iteration"
                                                : "does not hold on torq: its inverse-dynamics "
                                                  "iterations are not cheaper")
@@ -203,13 +226,16 @@ void run_table1_experiment(const ExperimentContext& context) {
 
   std::ostringstream md;
   md << report_preamble(context, "Table I: time and iterations per task, formulation and solver")
-     << "Each cell: Ipopt's solve time in seconds, minimum over the trials, and the iterations in "
-        "parentheses; the best per task and formulation in bold. The last columns: the time per "
+     << "Each cell: the solver's solve time in seconds (Ipopt's, or torq's own interior-point "
+        "method's with its knot-structured KKT solver: monotone barrier, exact Hessian), minimum "
+        "over the trials, and the iterations in parentheses; the best per task and formulation "
+        "in bold. The last columns: the time per "
         "iteration, mean ± standard deviation over the strategies that solved, and the paper's "
         "best cell and its range of time per iteration (Knitro; MA27, MA57, MA97). The tasks "
         "are the paper's problems: the shipped ones without their ground clearance"
      << (context.quick ? "; --quick solves them at coarse rates (iiwa 25 Hz, ANYmal and TALOS "
-                         "20 Hz) and stops each after 30 s of CPU time, so its times are not the paper's problem "
+                         "20 Hz) and stops each after 30 s of CPU time, so its times are not the "
+                         "paper's problem "
                          "sizes"
                        : "")
      << ".\n\n"

@@ -97,6 +97,16 @@ void QuickExperiments::writes_every_report_and_figure() const {
   }
   // The paper's numbers in brackets beside torq's.
   EXPECT_TRUE(Contains(test::read_file(out("table2.md")), "[0.354 (7)]"));
+  // table1 runs torq's own method beside Ipopt: a row per task and formulation, solved.
+  const auto table1 = read_csv(out("table1.csv"));
+  int torq_method_rows = 0;
+  for (std::size_t r = 1; r < table1.size(); ++r)
+    if (table1[r][column(table1, "solver")] == "torq") {
+      ++torq_method_rows;
+      EXPECT_EQ(table1[r][column(table1, "status")], "solved") << table1[r][column(table1, "run")];
+    }
+  EXPECT_EQ(torq_method_rows, 4);  // iiwa and ANYmal, both formulations
+  EXPECT_TRUE(Contains(test::read_file(out("table1.md")), "| torq's method | torq | exact |"));
   EXPECT_TRUE(Contains(test::read_file(out("minimization.md")), "[3.567804e+04]"));
   // One progress line per run, with what is left.
   EXPECT_TRUE(Contains(result_.out, "0 left"));
