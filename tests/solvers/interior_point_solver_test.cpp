@@ -116,51 +116,64 @@ TrajectoryProblem swing_up_with_effort(double final_angle) {
   return problem;
 }
 
-InteriorPointOptions::WarmStart warm_start_of(const SolveResult& solution) {
-  return {solution.constraint_multipliers, solution.lower_bound_multipliers,
-          solution.upper_bound_multipliers};
+/// Solves with "torq" (torq's interior-point method) or "ipopt", warm-started if given.
+SolveResult solve_with(const std::string& solver, Transcription& transcription,
+                       const VectorX<double>& guess,
+                       const std::optional<Multipliers>& warm_start = std::nullopt) {
+  if (solver == "torq") {
+    InteriorPointOptions options;
+    options.warm_start = warm_start;
+    return solve_with_interior_point(transcription, guess, options);
+  }
+  IpoptOptions options;
+  options.warm_start = warm_start;
+  return solve_with_ipopt(transcription, guess, options);
 }
 
-TEST(InteriorPointWarmStart, ResolvesASolutionInAtMostThreeIterations) {
+class WarmStart : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(WarmStart, ResolvesASolutionInAtMostThreeIterations) {
   const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
   Transcription transcription(pendulum, swing_up_with_effort(M_PI));
-  InteriorPointOptions options;
-  const SolveResult cold = solve_with_interior_point(
-      transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options);
+  const SolveResult cold =
+      solve_with(GetParam(), transcription, transcription.initial_guess(VectorX<double>::Zero(1)));
   ASSERT_TRUE(cold.solved()) << cold.message;
   ASSERT_EQ(cold.constraint_multipliers.size(), transcription.num_constraints());
   ASSERT_EQ(cold.lower_bound_multipliers.size(), transcription.num_variables());
+  ASSERT_EQ(cold.upper_bound_multipliers.size(), transcription.num_variables());
   EXPECT_GE(cold.lower_bound_multipliers.minCoeff(), 0);
   EXPECT_GE(cold.upper_bound_multipliers.minCoeff(), 0);
 
-  options.warm_start = warm_start_of(cold);
-  const SolveResult warm = solve_with_interior_point(transcription, cold.x, options);
+  const SolveResult warm = solve_with(GetParam(), transcription, cold.x, cold.multipliers());
   ASSERT_TRUE(warm.solved()) << warm.message;
   EXPECT_LE(warm.iterations, 3) << "cold start: " << cold.iterations;
   EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * cold.objective);
   EXPECT_LT((warm.x - cold.x).lpNorm<Eigen::Infinity>(), 1e-4);
 }
 
-TEST(InteriorPointWarmStart, SolvesANearbyTaskInAFractionOfAColdStart) {
+// From the other solver's solution: the multipliers mean the same to both.
+TEST_P(WarmStart, SolvesANearbyTaskFromTheOtherSolversSolutionInAFractionOfAColdStart) {
+  const std::string other = std::string(GetParam()) == "torq" ? "ipopt" : "torq";
   const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
   Transcription original(pendulum, swing_up_with_effort(M_PI));
   const SolveResult solution =
-      solve_with_interior_point(original, original.initial_guess(VectorX<double>::Zero(1)));
+      solve_with(other, original, original.initial_guess(VectorX<double>::Zero(1)));
   ASSERT_TRUE(solution.solved()) << solution.message;
   // The upright end moved by 0.02 rad (1 cm at the tip).
   Transcription moved(pendulum, swing_up_with_effort(M_PI - 0.02));
   const SolveResult cold =
-      solve_with_interior_point(moved, moved.initial_guess(VectorX<double>::Zero(1)));
+      solve_with(GetParam(), moved, moved.initial_guess(VectorX<double>::Zero(1)));
   ASSERT_TRUE(cold.solved()) << cold.message;
-  InteriorPointOptions options;
-  options.warm_start = warm_start_of(solution);
-  const SolveResult warm = solve_with_interior_point(moved, solution.x, options);
+  const SolveResult warm = solve_with(GetParam(), moved, solution.x, solution.multipliers());
   ASSERT_TRUE(warm.solved()) << warm.message;
-  std::cout << "[ warm     ] cold " << cold.iterations << " iterations, warm " << warm.iterations
-            << "\n";
+  std::cout << "[ warm     ] " << GetParam() << " cold " << cold.iterations << " iterations, warm "
+            << warm.iterations << "\n";
   EXPECT_LE(2 * warm.iterations, cold.iterations);
   EXPECT_NEAR(warm.objective, cold.objective, 1e-5 * cold.objective);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothSolvers, WarmStart, ::testing::Values("torq", "ipopt"),
+                         [](const auto& info) { return std::string(info.param); });
 
 TEST(InteriorPointWarmStart, MultipliersOfTheWrongSizeAreAnEvaluationErrorNotACrash) {
   const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
@@ -207,41 +220,6 @@ TEST(SolverMultipliers, IpoptAndTorqsMethodAgreeOnTheSwingUpWithEffort) {
     if (transcription.variable_lower_bounds()[i] < transcription.variable_upper_bounds()[i]) {
       EXPECT_NEAR(stationarity[i], 0, 1e-6 * scale) << "variable " << i;
     }
-}
-
-TEST(IpoptWarmStart, ResolvesASolutionInAtMostThreeIterations) {
-  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
-  Transcription transcription(pendulum, swing_up_with_effort(M_PI));
-  IpoptOptions options;
-  const SolveResult cold = solve_with_ipopt(
-      transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options);
-  ASSERT_TRUE(cold.solved()) << cold.message;
-  options.warm_start = cold.multipliers();
-  ASSERT_TRUE(options.warm_start);
-  const SolveResult warm = solve_with_ipopt(transcription, cold.x, options);
-  ASSERT_TRUE(warm.solved()) << warm.message;
-  EXPECT_LE(warm.iterations, 3) << "cold start: " << cold.iterations;
-  EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * cold.objective);
-}
-
-TEST(IpoptWarmStart, SolvesANearbyTaskFromTorqsSolutionInAFractionOfAColdStart) {
-  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
-  Transcription original(pendulum, swing_up_with_effort(M_PI));
-  const SolveResult solution =
-      solve_with_interior_point(original, original.initial_guess(VectorX<double>::Zero(1)));
-  ASSERT_TRUE(solution.solved()) << solution.message;
-  Transcription moved(pendulum, swing_up_with_effort(M_PI - 0.02));
-  IpoptOptions options;
-  const SolveResult cold =
-      solve_with_ipopt(moved, moved.initial_guess(VectorX<double>::Zero(1)), options);
-  ASSERT_TRUE(cold.solved()) << cold.message;
-  options.warm_start = solution.multipliers();
-  const SolveResult warm = solve_with_ipopt(moved, solution.x, options);
-  ASSERT_TRUE(warm.solved()) << warm.message;
-  std::cout << "[ warm     ] Ipopt cold " << cold.iterations << " iterations, warm "
-            << warm.iterations << "\n";
-  EXPECT_LE(2 * warm.iterations, cold.iterations);
-  EXPECT_NEAR(warm.objective, cold.objective, 1e-5 * cold.objective);
 }
 
 TEST(IpoptWarmStart, MultipliersOfTheWrongSizeAreRefused) {
