@@ -1,11 +1,23 @@
 #include "torq/transcription/trajectory_variables.hpp"
 
 #include <algorithm>
-#include <cassert>
+#include <string>
 
 #include "torq/algorithms/check.hpp"
+#include "torq/common/error.hpp"
 
 namespace torq {
+
+namespace {
+
+// Index checks hold in every build, not only in debug ones: an index past the end would read
+// or write another knot's variables without a sign.
+// The message is built only on failure: these checks run on every evaluation.
+[[noreturn]] void index_error(const std::string& what) {
+  throw InternalError("torq: internal error: " + what);
+}
+
+}  // namespace
 
 TrajectoryVariables::TrajectoryVariables(int nq, int nv, int num_actuated, int contact_dimension,
                                          int num_knots)
@@ -16,11 +28,14 @@ TrajectoryVariables::TrajectoryVariables(int nq, int nv, int num_actuated, int c
       num_knots_(num_knots),
       knot_stride_(nq + nv + num_actuated + contact_dimension),
       size_((num_knots - 1) * knot_stride_ + nq + nv) {
-  assert(num_knots >= 2);
+  if (num_knots < 2)
+    throw InputError("a trajectory needs at least 2 knots, got " + std::to_string(num_knots));
 }
 
 int TrajectoryVariables::knot_offset(int knot) const {
-  assert(knot >= 0 && knot < num_knots_);
+  if (knot < 0 || knot >= num_knots_)
+    index_error("knot " + std::to_string(knot) + " of a trajectory of " +
+                std::to_string(num_knots_) + " knots");
   return knot * knot_stride_;
 }
 
@@ -33,17 +48,23 @@ VariableBlock TrajectoryVariables::velocity(int knot) const {
 }
 
 VariableBlock TrajectoryVariables::torque(int knot) const {
-  assert(knot < num_knots_ - 1);
+  if (knot >= num_knots_ - 1)
+    index_error("torques at knot " + std::to_string(knot) + " of a trajectory of " +
+                std::to_string(num_knots_) + " knots (the last has none)");
   return {knot_offset(knot) + nq_ + nv_, num_actuated_};
 }
 
 VariableBlock TrajectoryVariables::contact_force(int knot) const {
-  assert(knot < num_knots_ - 1);
+  if (knot >= num_knots_ - 1)
+    index_error("contact forces at knot " + std::to_string(knot) + " of a trajectory of " +
+                std::to_string(num_knots_) + " knots (the last has none)");
   return {knot_offset(knot) + nq_ + nv_ + num_actuated_, contact_dimension_};
 }
 
 int TrajectoryVariables::knot_of(int column) const {
-  assert(column >= 0 && column < size_);
+  if (column < 0 || column >= size_)
+    index_error("column " + std::to_string(column) + " of " + std::to_string(size_) +
+                " decision variables");
   return std::min(column / knot_stride_, num_knots_ - 1);
 }
 

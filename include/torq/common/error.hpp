@@ -17,4 +17,12 @@ class MissingFileError : public InputError {
   using InputError::InputError;
 };
 
+/// A broken internal invariant: a bug in torq, not in the input. Thrown rather than aborting,
+/// so that a caller that embeds torq (the Python bindings, a long-running program) survives
+/// it and can report it; the command line reports it as an internal error (exit 3).
+class InternalError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
 }  // namespace torq

@@ -7,9 +7,9 @@
 //   symmetric twin, and the diagonal block of one variable block keeps its lower half.
 // Structure and values walk the entries in the same order (the for_each_*_entry functions
 // below), so the values can be written without any index bookkeeping in the blocks.
-#include <cstdio>
-#include <cstdlib>
+#include <string>
 
+#include "torq/common/error.hpp"
 #include "torq/transcription/variable_block.hpp"
 
 namespace torq {
@@ -29,12 +29,10 @@ struct HessianBlock {
 };
 
 namespace detail {
-/// Broken internal invariants abort (STYLE.md): they are bugs, not user errors.
+/// Broken internal invariants are bugs, not user errors: they throw InternalError (never
+/// abort, which would take an embedding process such as Python down with it).
 inline void require(bool condition, const char* what) {
-  if (!condition) {
-    std::fprintf(stderr, "torq: internal error: %s\n", what);
-    std::abort();
-  }
+  if (!condition) throw InternalError(std::string("torq: internal error: ") + what);
 }
 }  // namespace detail
 

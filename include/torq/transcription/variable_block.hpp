@@ -2,8 +2,9 @@
 // A variable set of the NLP: a contiguous range of columns of the decision vector x (for
 // example q at knot 3). Constraint blocks describe their Jacobian and Hessian per variable
 // set, with column indices local to it, so moving variables never breaks a derivative.
-#include <cassert>
+#include <string>
 
+#include "torq/common/error.hpp"
 #include "torq/spatial/types.hpp"
 
 namespace torq {
@@ -16,7 +17,11 @@ struct VariableBlock {
   bool empty() const { return size == 0; }
   /// The columns [first, first + count) of this set, in local indices.
   VariableBlock sub(int first, int count) const {
-    assert(first >= 0 && count >= 0 && first + count <= size);
+    // Checked in every build: a wrong index would read another variable's entries silently.
+    if (first < 0 || count < 0 || first + count > size)
+      throw InternalError("torq: internal error: columns [" + std::to_string(first) + ", " +
+                          std::to_string(first + count) + ") of a variable block of " +
+                          std::to_string(size));
     return {offset + first, count};
   }
   bool operator==(const VariableBlock&) const = default;
