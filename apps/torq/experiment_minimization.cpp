@@ -21,7 +21,8 @@ struct Variant {
 /// The first iteration whose infeasibility is under fig. 6's line, or -1.
 int first_feasible_iteration(const io::Json& log) {
   for (const io::Json& entry : log)
-    if (entry["infeasibility"].is_number() && entry["infeasibility"].get<double>() < paper::kFeasibilityLine)
+    if (entry["infeasibility"].is_number() &&
+        entry["infeasibility"].get<double>() < paper::kFeasibilityLine)
       return entry.value("iter", -1);
   return -1;
 }
@@ -37,7 +38,8 @@ PlanExtremes extremes_of(const io::Solution& plan) {
   const int num_joints = static_cast<int>(plan.joint_names.size());
   for (const VectorX<double>& q : plan.q) {
     if (plan.robot.floating_base) extremes.lowest_base_z = std::min(extremes.lowest_base_z, q(2));
-    extremes.largest_joint = std::max(extremes.largest_joint, q.tail(num_joints).cwiseAbs().maxCoeff());
+    extremes.largest_joint =
+        std::max(extremes.largest_joint, q.tail(num_joints).cwiseAbs().maxCoeff());
   }
   if (!plan.robot.floating_base) extremes.lowest_base_z = std::nan("");
   return extremes;
@@ -47,9 +49,11 @@ PlanExtremes extremes_of(const io::Solution& plan) {
 
 void run_minimization_experiment(const ExperimentContext& context) {
   const std::vector<Variant> variants{
-      {"paper", "as the paper wrote it: the effort cost, no ground clearance",
+      {"paper",
+       "as the paper wrote it: the effort cost, no ground clearance",
        {"anymal_jump", std::nullopt, std::string("effort"), true}},
-      {"clearance", "the effort cost with the shipped ground clearance (every link above z = 0)",
+      {"clearance",
+       "the effort cost with the shipped ground clearance (every link above z = 0)",
        {"anymal_jump", std::nullopt, std::string("effort"), false}}};
   // The paper used Knitro's adaptive barrier rule; Ipopt's adaptive one is the nearest.
   // --quick: 10 Hz instead of 100, 20 iterations at most.
@@ -63,7 +67,7 @@ void run_minimization_experiment(const ExperimentContext& context) {
         if (context.quick) task.rate = 10;
         const std::string id = variants[v].name + "-" + dynamics +
                                (context.trials > 1 ? "-trial" + std::to_string(trial) : "");
-        std::vector<std::string> options{"--mu-strategy", "adaptive", "--max-time",
+        std::vector<std::string> options{"--mu-strategy", "adaptive", "--max-cpu-time",
                                          std::to_string(max_time)};
         for (const std::string& option : quick_iteration_cap(context)) options.push_back(option);
         runs.push_back(solve_run(context, id, task, dynamics, options, run_timeout(max_time)));
@@ -78,7 +82,8 @@ void run_minimization_experiment(const ExperimentContext& context) {
   for (std::size_t i = 0; i < outcomes.size(); ++i) trials[keys[i]].push_back(&outcomes[i]);
 
   std::ostringstream md;
-  md << report_preamble(context, "Minimization: the effort cost on the ANYmal jump (sec. V-C, fig. 6)")
+  md << report_preamble(context,
+                        "Minimization: the effort cost on the ANYmal jump (sec. V-C, fig. 6)")
      << "The cost sum_k (tau_k^T tau_k + lambda_k^T lambda_k) / (M - 1) (FORMULATION.md) on "
         "`tasks/anymal_jump.yaml`"
      << (context.quick ? " at 10 Hz and stopped after 20 iterations (--quick; the paper's 100 Hz "
@@ -108,9 +113,11 @@ void run_minimization_experiment(const ExperimentContext& context) {
         std::vector<double> objective, infeasibility, iterations;
         for (const io::Json& entry : log) {
           iterations.push_back(entry.value("iter", 0));
-          objective.push_back(entry["objective"].is_number() ? entry["objective"].get<double>() : std::nan(""));
-          infeasibility.push_back(entry["infeasibility"].is_number() ? entry["infeasibility"].get<double>()
-                                                                      : std::nan(""));
+          objective.push_back(entry["objective"].is_number() ? entry["objective"].get<double>()
+                                                             : std::nan(""));
+          infeasibility.push_back(entry["infeasibility"].is_number()
+                                      ? entry["infeasibility"].get<double>()
+                                      : std::nan(""));
         }
         if (!infeasibility.empty()) final_infeasibility = infeasibility.back();
         if (iterations.size() > iterations_axis.size()) iterations_axis = iterations;
@@ -125,8 +132,8 @@ void run_minimization_experiment(const ExperimentContext& context) {
       }
       for (std::size_t t = 0; t < list.size(); ++t) {
         const SolveOutcome* trial = list[t];
-        csv.add({variants[v].name, dynamics, std::to_string(t + 1),
-                 trial->status(), scientific(trial->objective(), 7), std::to_string(trial->iterations()),
+        csv.add({variants[v].name, dynamics, std::to_string(t + 1), trial->status(),
+                 scientific(trial->objective(), 7), std::to_string(trial->iterations()),
                  fixed(trial->solve_time_s(), 4), std::to_string(feasible_at),
                  scientific(final_infeasibility, 3), fixed(extremes.lowest_base_z, 4),
                  fixed(extremes.largest_joint, 3), relative_to_out(context, trial->directory)});
@@ -137,8 +144,8 @@ void run_minimization_experiment(const ExperimentContext& context) {
                       std::to_string(s.iterations) + " [" + fixed(theirs.iterations, 0) + "]",
                       fixed(s.min_time_s, 3) + " [" + fixed(theirs.time_s, 3) + "]",
                       feasible_at < 0 ? "—" : std::to_string(feasible_at),
-                      scientific(final_infeasibility, 2),
-                      fixed(extremes.lowest_base_z, 3), fixed(extremes.largest_joint, 2)});
+                      scientific(final_infeasibility, 2), fixed(extremes.lowest_base_z, 3),
+                      fixed(extremes.largest_joint, 2)});
     }
     // Each formulation's curve over the longest log's iterations, padded with gaps.
     for (auto* curves : {&objective_curve, &infeasibility_curve})
@@ -160,8 +167,10 @@ void run_minimization_experiment(const ExperimentContext& context) {
        << "\n";
 
     std::ostringstream findings;
-    const double forward = summary["forward"].solved() ? summary["forward"].first->objective() : std::nan("");
-    const double inverse = summary["inverse"].solved() ? summary["inverse"].first->objective() : std::nan("");
+    const double forward =
+        summary["forward"].solved() ? summary["forward"].first->objective() : std::nan("");
+    const double inverse =
+        summary["inverse"].solved() ? summary["inverse"].first->objective() : std::nan("");
     findings << "Findings (" << variants[v].name << "): ";
     if (std::isnan(forward) || std::isnan(inverse)) {
       findings << "not both formulations solved, so they cannot be compared. ";
@@ -172,13 +181,17 @@ void run_minimization_experiment(const ExperimentContext& context) {
                << " % [paper: 0.0001 %], the RMSE between the two solutions over q, v, tau and "
                   "lambda is "
                << fixed(between.all, 3) << " [paper: " << fixed(paper::kMinimizationRmse, 3)
-               << "], and inverse dynamics took " << summary["inverse"].iterations << " iterations and "
-               << fixed(summary["inverse"].min_time_s, 2) << " s against forward's "
-               << summary["forward"].iterations << " and " << fixed(summary["forward"].min_time_s, 2)
+               << "], and inverse dynamics took " << summary["inverse"].iterations
+               << " iterations and " << fixed(summary["inverse"].min_time_s, 2)
+               << " s against forward's " << summary["forward"].iterations << " and "
+               << fixed(summary["forward"].min_time_s, 2)
                << " s [paper: 26 and 6.21 s against 43 and 14.57 s]: inverse dynamics was "
-               << (summary["inverse"].min_time_s < summary["forward"].min_time_s ? "faster" : "slower")
-               << ", as the paper found it " << (summary["inverse"].min_time_s < summary["forward"].min_time_s ? "too" : "faster")
-               << ". torq's objective is " << fixed(std::min(forward, inverse) / paper::kMinimizationInverse.objective, 3)
+               << (summary["inverse"].min_time_s < summary["forward"].min_time_s ? "faster"
+                                                                                 : "slower")
+               << ", as the paper found it "
+               << (summary["inverse"].min_time_s < summary["forward"].min_time_s ? "too" : "faster")
+               << ". torq's objective is "
+               << fixed(std::min(forward, inverse) / paper::kMinimizationInverse.objective, 3)
                << " times the paper's. ";
       const PlanExtremes e = extremes_of(*plans["inverse"]);
       findings << "The inverse-dynamics solution's base origin goes down to z = "

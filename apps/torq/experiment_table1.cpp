@@ -82,15 +82,17 @@ void run_table1_experiment(const ExperimentContext& context) {
             for (int trial = 1; trial <= context.trials; ++trial) {
               TaskVariant variant = paper_problem(task);
               if (rate > 0) variant.rate = rate;
-              std::vector<std::string> options{"--linear-solver", linear_solver, "--hessian",
-                                               hessian, "--max-time", std::to_string(max_time)};
+              std::vector<std::string> options{"--linear-solver", linear_solver,
+                                               "--hessian",       hessian,
+                                               "--max-cpu-time",  std::to_string(max_time)};
               options.insert(options.end(), strategy.options.begin(), strategy.options.end());
-              std::string id = task + "-" + dynamics + "-" + linear_solver + "-" + hessian + "-" +
-                               strategy.name;
+              std::string id =
+                  task + "-" + dynamics + "-" + linear_solver + "-" + hessian + "-" + strategy.name;
               for (char& c : id)
                 if (c == ' ') c = '-';
               if (context.trials > 1) id += "-trial" + std::to_string(trial);
-              runs.push_back(solve_run(context, id, variant, dynamics, options, run_timeout(max_time)));
+              runs.push_back(
+                  solve_run(context, id, variant, dynamics, options, run_timeout(max_time)));
               run_keys.push_back({{task, dynamics, linear_solver, hessian}, strategy.name});
             }
   const std::vector<SolveOutcome> outcomes = run_solves(context, runs);
@@ -110,7 +112,8 @@ void run_table1_experiment(const ExperimentContext& context) {
     csv.add({configuration.task, rate, configuration.dynamics, configuration.linear_solver,
              configuration.hessian, strategy, std::to_string(trial), outcomes[i].status(),
              std::to_string(outcomes[i].iterations()), fixed(outcomes[i].solve_time_s(), 4),
-             scientific(outcomes[i].objective(), 6), relative_to_out(context, outcomes[i].directory)});
+             scientific(outcomes[i].objective(), 6),
+             relative_to_out(context, outcomes[i].directory)});
   }
 
   // The best time per task and formulation is bold, as in the paper.
@@ -140,7 +143,8 @@ void run_table1_experiment(const ExperimentContext& context) {
     for (const Strategy& strategy : plan.strategies) {
       const TrialSummary& summary = by_strategy.at(strategy.name);
       std::string cell = time_and_iterations(summary);
-      if (summary.solved() && summary.min_time_s == best[{configuration.task, configuration.dynamics}])
+      if (summary.solved() &&
+          summary.min_time_s == best[{configuration.task, configuration.dynamics}])
         cell = "**" + cell + "**";
       row.push_back(cell);
       if (summary.solved()) per_iteration.push_back(summary.time_per_iteration_s());
@@ -151,14 +155,15 @@ void run_table1_experiment(const ExperimentContext& context) {
         if (summary.solved() && other.solved()) {
           ++pairs;
           if (summary.min_time_s < other.min_time_s) ++inverse_faster;
-          per_iteration_ratio.push_back(summary.time_per_iteration_s() / other.time_per_iteration_s());
+          per_iteration_ratio.push_back(summary.time_per_iteration_s() /
+                                        other.time_per_iteration_s());
           iteration_difference.push_back(summary.iterations - other.iterations);
         }
       }
     }
-    row.push_back(per_iteration.empty() ? "—"
-                                        : fixed(mean(per_iteration), 4) + " ± " +
-                                              fixed(spread(per_iteration), 4));
+    row.push_back(per_iteration.empty()
+                      ? "—"
+                      : fixed(mean(per_iteration), 4) + " ± " + fixed(spread(per_iteration), 4));
     const std::optional<paper::BestRow> theirs =
         paper::table1_row(configuration.task, configuration.dynamics);
     row.push_back(theirs ? "[" + fixed(theirs->best_time_s, 2) + " (" +
@@ -195,7 +200,7 @@ void run_table1_experiment(const ExperimentContext& context) {
            << " times the forward one, iterations about the same.] The paper's explanation, "
               "that the problem is not harder with forward dynamics but each iteration costs "
               "more, "
-           << (per_iteration_ratio.empty() ? "cannot be checked here (no pair solved)"
+           << (per_iteration_ratio.empty()     ? "cannot be checked here (no pair solved)"
                : mean(per_iteration_ratio) < 1 ? "holds on torq in the time per iteration"
                                                : "does not hold on torq: its inverse-dynamics "
                                                  "iterations are not cheaper")
@@ -209,7 +214,8 @@ void run_table1_experiment(const ExperimentContext& context) {
         "best cell and its range of time per iteration (Knitro; MA27, MA57, MA97). The tasks "
         "are the paper's problems: the shipped ones without their ground clearance"
      << (context.quick ? "; --quick solves them at coarse rates (iiwa 25 Hz, ANYmal and TALOS "
-                         "20 Hz) and stops each after 30 s of CPU time, so its times are not the paper's problem "
+                         "20 Hz) and stops each after 30 s of CPU time, so its times are not the "
+                         "paper's problem "
                          "sizes"
                        : "")
      << ".\n\n"

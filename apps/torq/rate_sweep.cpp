@@ -63,9 +63,10 @@ RateSweep rate_sweep_runs(const ExperimentContext& context, const TaskVariant& v
         at_rate.rate = rate;
         const std::string id = prefix + variant.task + "-" + std::to_string(rate) + "hz-" +
                                dynamics + (trials > 1 ? "-trial" + std::to_string(trial) : "");
-        std::vector<std::string> options{"--max-time", std::to_string(max_time)};
+        std::vector<std::string> options{"--max-cpu-time", std::to_string(max_time)};
         options.insert(options.end(), extra.begin(), extra.end());
-        sweep.runs.push_back(solve_run(context, id, at_rate, dynamics, options, run_timeout(max_time)));
+        sweep.runs.push_back(
+            solve_run(context, id, at_rate, dynamics, options, run_timeout(max_time)));
         sweep.points.push_back({rate, dynamics, trial});
       }
   return sweep;
@@ -100,15 +101,15 @@ std::string rate_sweep_findings(const RateSweep& sweep, const SweepSummaries& su
        << " rates where both solved [paper: " << inverse_faster(theirs).text() << "]. "
        << "From one rate to the next coarser one the inverse-dynamics time fell "
        << inverse_falls.text() << " times [paper: " << falls(theirs.inverse).text()
-       << "] and the forward-dynamics time " << falls(ours.forward).text() << " times [paper: "
-       << falls(theirs.forward).text() << "]";
+       << "] and the forward-dynamics time " << falls(ours.forward).text()
+       << " times [paper: " << falls(theirs.forward).text() << "]";
   text << (unsolved == 0 ? "; every configuration solved."
                          : "; " + std::to_string(unsolved) +
                                " configuration(s) did not solve (their status is in the table).");
   text << " So on torq the paper's finding that inverse dynamics is the faster formulation "
-       << (faster.all() ? "holds at every rate"
-                        : faster.hits * 2 > faster.pairs ? "holds at most rates, not all"
-                                                         : "does not hold")
+       << (faster.all()                     ? "holds at every rate"
+           : faster.hits * 2 > faster.pairs ? "holds at most rates, not all"
+                                            : "does not hold")
        << ", and its finding that the inverse-dynamics time falls steadily as the problem gets "
           "coarser "
        << (inverse_falls.all() ? "holds." : "does not hold at every step.");

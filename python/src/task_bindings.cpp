@@ -87,7 +87,7 @@ void apply(const SolveKeywords& keywords, Task& task) {
     if (!(*keywords.max_time > 0))
       throw InputError("max_time: expected a positive number of seconds, got " +
                        std::to_string(*keywords.max_time));
-    options.max_cpu_time_s = *keywords.max_time;
+    options.max_wall_time_s = *keywords.max_time;  // wall time, as --max-time
   }
   if (keywords.max_iterations) {
     if (*keywords.max_iterations < 0)
@@ -240,7 +240,7 @@ void bind_task(py::module_& module) {
       "(\"inverse\" | \"forward\"), hessian (\"exact\" | \"limited-memory\"), solver "
       "(\"ipopt\" | \"torq\": torq's interior-point method, which takes tolerance, "
       "max_iterations, max_time, print_level and a torq linear solver), tolerance, max_iterations, "
-      "max_time (s), mu_strategy (\"monotone\" | "
+      "max_time (s of wall time; max_cpu_time in ipopt_options), mu_strategy (\"monotone\" | "
       "\"adaptive\"), mu_oracle (\"quality-function\" | \"probing\" | \"loqo\"), scaling "
       "(\"physical\" | \"gradient\"), linear_solver (\"mumps\", \"torq\", ...), print_level "
       "(0..12), ipopt_options (any other Ipopt option: name -> int, float or str).\n\n"

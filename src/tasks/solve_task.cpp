@@ -24,7 +24,8 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
   result.tolerance = options.tolerance;
   result.constraint_violation_tolerance = options.tolerance;
   result.max_iterations = options.max_iterations;
-  result.max_wall_time_s = options.max_cpu_time_s;
+  result.max_wall_time_s = options.max_wall_time_s;
+  result.max_cpu_time_s = options.max_cpu_time_s;
   result.print_level = options.print_level;
   result.on_iteration = options.on_iteration;
   if (is_torq_linear_solver(options.linear_solver))

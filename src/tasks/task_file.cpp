@@ -611,8 +611,8 @@ class TaskReader {
 
   void read_solver(const YamlField& solver) {
     solver.expect_map({"solver", "dynamics", "hessian", "tolerance", "max_iterations", "max_time",
-                       "mu_strategy", "mu_oracle", "linear_solver", "print_level", "scaling",
-                       "options"});
+                       "max_cpu_time", "mu_strategy", "mu_oracle", "linear_solver", "print_level",
+                       "scaling", "options"});
     IpoptOptions& options = task_.solver;
     if (solver["solver"].defined())
       task_.solver_backend = read_word(solver["solver"], kSolverWords);
@@ -625,9 +625,13 @@ class TaskReader {
       options.max_iterations = solver["max_iterations"].integer();
       if (options.max_iterations < 0) solver["max_iterations"].fail("expected a count >= 0");
     }
+    // max_time is the wall time a user waits; max_cpu_time is Ipopt's own max_cpu_time.
     if (solver["max_time"].defined())
-      options.max_cpu_time_s =
+      options.max_wall_time_s =
           solver["max_time"].number_in(1e-300, 1e300, "a positive number of seconds");
+    if (solver["max_cpu_time"].defined())
+      options.max_cpu_time_s =
+          solver["max_cpu_time"].number_in(1e-300, 1e300, "a positive number of seconds");
     if (solver["mu_strategy"].defined())
       options.mu_strategy = read_word(solver["mu_strategy"], kMuStrategyWords);
     if (solver["mu_oracle"].defined())

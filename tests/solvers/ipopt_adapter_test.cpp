@@ -152,6 +152,75 @@ TEST(IpoptAdapter, IterationAndTimeLimitsAreStatuses) {
   EXPECT_EQ(solve_status_name(result.status), "time_limit");
 }
 
+TEST(IpoptAdapter, WallTimeIsALimitOfItsOwnBesideCpuTime) {
+  SwingUp swing_up;
+  IpoptOptions options;
+  options.max_wall_time_s = 1e-9;  // past after the first iteration
+  const SolveResult result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
+  EXPECT_EQ(result.status, SolveStatus::TimeLimit);
+  EXPECT_NE(result.message.find("wall time"), std::string::npos) << result.message;
+  EXPECT_LE(result.iterations, 1);
+}
+
+/// Ipopt's acceptable test made to pass at any point: the solve stops as
+/// solved_to_acceptable_level after `iterations` iterations.
+IpoptOptions acceptable_after(int iterations) {
+  IpoptOptions options;
+  options.tolerance = 1e-30;  // never met: the acceptable test ends the solve
+  options.integer_options["acceptable_iter"] = iterations;
+  for (const char* name : {"acceptable_tol", "acceptable_constr_viol_tol",
+                           "acceptable_dual_inf_tol", "acceptable_compl_inf_tol"})
+    options.numeric_options[name] = 1e20;
+  return options;
+}
+
+TEST(IpoptAdapter, ASolveAtTheAcceptableLevelKeepsThePointItConvergedTo) {
+  // From a feasible point (a solved swing-up), minimizing the effort moves the iterates off
+  // feasibility: the least infeasible iterate is an earlier one, and an unconverged solve
+  // would return it. A converged one must not.
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  TrajectoryProblem problem = test::swing_up_problem(DynamicsFormulation::Inverse);
+  Transcription feasibility(pendulum, problem);
+  const SolveResult feasible = solve_with_ipopt(
+      feasibility, feasibility.initial_guess(VectorX<double>::Zero(1)), IpoptOptions{});
+  ASSERT_TRUE(feasible.solved()) << feasible.message;
+  problem.minimize_effort = true;
+  Transcription transcription(pendulum, problem);
+  const double start_violation = transcription.constraint_violation(feasible.x);
+
+  const SolveResult result = solve_with_ipopt(transcription, feasible.x, acceptable_after(3));
+  ASSERT_EQ(result.status, SolveStatus::SolvedToAcceptableLevel) << result.message;
+  EXPECT_TRUE(result.converged());
+  ASSERT_GT(result.constraint_violation, start_violation)
+      << "the test needs an earlier iterate less infeasible than the last";
+  EXPECT_EQ(result.message.find("least infeasible"), std::string::npos) << result.message;
+  EXPECT_GT(result.iterations, 0);
+  // The point is Ipopt's last iterate: re-evaluated, its violation is the result's.
+  EXPECT_EQ(transcription.constraint_violation(result.x), result.constraint_violation);
+  EXPECT_NE(result.x, feasible.x);
+
+  // The same solve stopped unconverged by the iteration limit at that iteration returns the
+  // less infeasible earlier iterate, as before.
+  IpoptOptions limited = acceptable_after(1000);
+  limited.max_iterations = result.iterations;
+  const SolveResult unconverged = solve_with_ipopt(transcription, feasible.x, limited);
+  ASSERT_EQ(unconverged.status, SolveStatus::IterationLimit) << unconverged.message;
+  EXPECT_NE(unconverged.message.find("least infeasible"), std::string::npos) << unconverged.message;
+  EXPECT_LT(unconverged.constraint_violation, result.constraint_violation);
+}
+
+TEST(IpoptAdapter, WarmStartInitPointSolves) {
+  // Ipopt asks for multipliers with warm_start_init_point=yes; refusing them ended every
+  // such solve as solver_error after 0 iterations.
+  SwingUp swing_up;
+  IpoptOptions options;
+  options.string_options["warm_start_init_point"] = "yes";
+  const SolveResult result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
+  ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
+  EXPECT_GT(result.iterations, 0);
+  EXPECT_LT(result.constraint_violation, 1e-6);
+}
+
 TEST(IpoptAdapter, LogHasEveryIterationWithObjectiveInfeasibilityAndTime) {
   const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
   TrajectoryProblem problem = test::swing_up_problem(DynamicsFormulation::Forward);

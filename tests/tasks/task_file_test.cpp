@@ -525,6 +525,7 @@ TEST(TaskFile, SolverOptionsAndTypedPassThrough) {
   tolerance: 1.0e-5
   max_iterations: 77
   max_time: 12.5
+  max_cpu_time: 30
   mu_strategy: adaptive
   mu_oracle: probing
   linear_solver: mumps
@@ -542,7 +543,8 @@ TEST(TaskFile, SolverOptionsAndTypedPassThrough) {
   EXPECT_EQ(options.hessian, HessianApproximation::LimitedMemory);
   EXPECT_DOUBLE_EQ(options.tolerance, 1e-5);
   EXPECT_EQ(options.max_iterations, 77);
-  EXPECT_DOUBLE_EQ(options.max_cpu_time_s, 12.5);
+  EXPECT_DOUBLE_EQ(options.max_wall_time_s, 12.5);  // max_time is wall time
+  EXPECT_DOUBLE_EQ(options.max_cpu_time_s, 30);
   EXPECT_EQ(options.mu_strategy, MuStrategy::Adaptive);
   ASSERT_TRUE(options.mu_oracle);
   EXPECT_EQ(*options.mu_oracle, MuOracle::Probing);

@@ -92,6 +92,12 @@ struct SolveResult {
   std::string derivative_check_report;
 
   bool solved() const { return status == SolveStatus::Solved; }
+  /// Solved, or solved to the acceptable level (Ipopt's acceptable_tol: a less accurate
+  /// solution, not a failure). Only an unconverged result is replaced by its least
+  /// infeasible iterate.
+  bool converged() const {
+    return status == SolveStatus::Solved || status == SolveStatus::SolvedToAcceptableLevel;
+  }
 };
 
 }  // namespace torq

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 #include <optional>
 
@@ -129,7 +130,8 @@ class InteriorPointMethod {
         m_d_(nlp_.num_inequalities()),
         x_bounded_(nlp_.variable_lower(), nlp_.variable_upper()),
         s_bounded_(nlp_.inequality_lower(), nlp_.inequality_upper()),
-        start_(std::chrono::steady_clock::now()) {}
+        start_(std::chrono::steady_clock::now()),
+        cpu_start_(std::clock()) {}
 
   SolveResult solve(const VectorX<double>& guess);
 
@@ -201,6 +203,7 @@ class InteriorPointMethod {
   double elapsed() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
+  double cpu_seconds() const { return double(std::clock() - cpu_start_) / CLOCKS_PER_SEC; }
   SolveResult finish(SolveStatus status, std::string message, int iterations);
 
   const InteriorPointOptions& options_;
@@ -209,6 +212,7 @@ class InteriorPointMethod {
   const int n_, m_, m_c_, m_d_;
   const Bounded x_bounded_, s_bounded_;
   std::chrono::steady_clock::time_point start_;
+  std::clock_t cpu_start_;
 
   Iterate current_;
   Evaluation evaluation_;                // at the current iterate
@@ -809,7 +813,7 @@ SolveResult InteriorPointMethod::finish(SolveStatus status, std::string message,
       result_.upper_bound_multipliers[nlp_.free_variables()[i]] = current_.z_upper[i] / scale;
     }
   }
-  if (!result_.solved() && least_infeasible_.size() == n_ && least_infeasible_.allFinite()) {
+  if (!result_.converged() && least_infeasible_.size() == n_ && least_infeasible_.allFinite()) {
     const VectorX<double> least = full_point(least_infeasible_);
     const double violation = transcription.constraint_violation(least);
     if (violation < result_.constraint_violation) {
@@ -864,6 +868,8 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
                     iteration);
     if (elapsed() > options_.max_wall_time_s)
       return finish(SolveStatus::TimeLimit, "maximum wall time exceeded", iteration);
+    if (cpu_seconds() > options_.max_cpu_time_s)
+      return finish(SolveStatus::TimeLimit, "maximum CPU time exceeded", iteration);
 
     // The monotone barrier update (Fiacco-McCormick): a smaller mu once the barrier
     // problem is solved to within a multiple of mu.

@@ -128,7 +128,7 @@ StatusMeaning meaning_of(ApplicationReturnStatus status) {
     case Ipopt::Maximum_Iterations_Exceeded:
       return {SolveStatus::IterationLimit, "maximum number of iterations exceeded"};
     case Ipopt::Maximum_CpuTime_Exceeded:
-      return {SolveStatus::TimeLimit, "maximum CPU time exceeded"};
+      return {SolveStatus::TimeLimit, "maximum CPU time exceeded (max_cpu_time)"};
     case Ipopt::Restoration_Failed:
       return {SolveStatus::RestorationFailed, "restoration phase failed"};
     case Ipopt::Not_Enough_Degrees_Of_Freedom:
@@ -213,8 +213,8 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
 
   SolveResult result;
   result.x = initial_guess;
-  Ipopt::SmartPtr<detail::TranscriptionNlp> nlp =
-      new detail::TranscriptionNlp(transcription, initial_guess, result, options.on_iteration);
+  Ipopt::SmartPtr<detail::TranscriptionNlp> nlp = new detail::TranscriptionNlp(
+      transcription, initial_guess, result, options.on_iteration, options.max_wall_time_s);
   const auto start = std::chrono::steady_clock::now();
   std::optional<detail::KnotLinearSolverScope> knot_solver;
   if (is_torq_linear_solver(options.linear_solver))
@@ -233,6 +233,10 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
     result.factorization_time_s = knot_solver->factorization_seconds();
     if (!knot_solver->error().empty()) result.message += "; " + knot_solver->error();
   }
+  if (nlp->wall_time_exceeded()) {
+    result.status = SolveStatus::TimeLimit;
+    result.message = "maximum wall time exceeded";
+  }
   if (!nlp->non_finite_evaluation().empty()) {
     result.status = SolveStatus::EvaluationError;
     result.message = "stopped: " + nlp->non_finite_evaluation();
@@ -242,9 +246,12 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
   }
   // Ipopt reports its own scaled measures; the violation is measured on the problem as posed.
   result.constraint_violation = transcription.constraint_violation(result.x);
-  // A solve that ends unsolved returns its least infeasible iterate, if it beats the last.
+  // A solve that ends unsolved returns its least infeasible iterate, if it beats the last. A
+  // converged one (solved to an acceptable level too) keeps the point Ipopt converged to: an
+  // earlier iterate of smaller violation is no solution (its multipliers, objective and dual
+  // residual are those of an unconverged point).
   const VectorX<double>& least_infeasible = nlp->least_infeasible_iterate();
-  if (!result.solved() && least_infeasible.size() == result.x.size() &&
+  if (!result.converged() && least_infeasible.size() == result.x.size() &&
       least_infeasible.allFinite()) {
     const double least_violation = transcription.constraint_violation(least_infeasible);
     if (least_violation < result.constraint_violation) {

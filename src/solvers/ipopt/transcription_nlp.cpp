@@ -20,12 +20,14 @@ VectorX<double> as_vector(const Ipopt::Number* x, Ipopt::Index n) {
 
 TranscriptionNlp::TranscriptionNlp(Transcription& transcription,
                                    const VectorX<double>& initial_guess, SolveResult& result,
-                                   std::function<bool(const IterationRecord&)> on_iteration)
+                                   std::function<bool(const IterationRecord&)> on_iteration,
+                                   double max_wall_time_s)
     : transcription_(transcription),
       initial_guess_(initial_guess),
       result_(result),
       start_(std::chrono::steady_clock::now()),
-      on_iteration_(std::move(on_iteration)) {}
+      on_iteration_(std::move(on_iteration)),
+      max_wall_time_s_(max_wall_time_s) {}
 
 bool TranscriptionNlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                                     IndexStyleEnum& index_style) {
@@ -71,11 +73,18 @@ bool TranscriptionNlp::get_scaling_parameters(Number& obj_scaling, bool& use_x_s
   return true;
 }
 
-bool TranscriptionNlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*,
-                                          Number*, Index, bool init_lambda, Number*) {
-  // Only a primal starting point: Ipopt's warm start options (init_z, init_lambda) are off.
-  if (init_z || init_lambda) return false;
+bool TranscriptionNlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L,
+                                          Number* z_U, Index m, bool init_lambda, Number* lambda) {
   if (init_x) std::copy_n(initial_guess_.data(), n, x);
+  // Ipopt asks for multipliers only with warm_start_init_point=yes. An initial guess carries
+  // none (solution files hold the primal point), so these are the values of Ipopt's cold
+  // start: bound multipliers of bound_mult_init_val's default 1, constraint multipliers 0;
+  // the warm start then differs from a cold one by its smaller pushes from the bounds.
+  if (init_z) {
+    std::fill_n(z_L, n, 1.0);
+    std::fill_n(z_U, n, 1.0);
+  }
+  if (init_lambda) std::fill_n(lambda, m, 0.0);
   return true;
 }
 
@@ -189,6 +198,10 @@ bool TranscriptionNlp::intermediate_callback(Ipopt::AlgorithmMode mode, Index it
   // A NaN or an infinity stops the solve (Ipopt would otherwise only shorten its step):
   // the point is to say where it came from, not to step around it.
   if (!non_finite_evaluation_.empty()) return false;
+  if (elapsed.count() > max_wall_time_s_) {
+    wall_time_exceeded_ = true;
+    return false;
+  }
   return !on_iteration_ || on_iteration_(result_.log.back());
 }
 

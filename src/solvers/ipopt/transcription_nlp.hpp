@@ -20,7 +20,8 @@ class TranscriptionNlp : public Ipopt::TNLP {
   /// Writes the final point, objective, violation and per-iteration log into `result`.
   TranscriptionNlp(Transcription& transcription, const VectorX<double>& initial_guess,
                    SolveResult& result,
-                   std::function<bool(const IterationRecord&)> on_iteration = {});
+                   std::function<bool(const IterationRecord&)> on_iteration = {},
+                   double max_wall_time_s = std::numeric_limits<double>::infinity());
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override;
@@ -58,6 +59,9 @@ class TranscriptionNlp : public Ipopt::TNLP {
   /// Where the first evaluation that was not finite was not ("the inverse dynamics defect at
   /// knot 57 ..."), or empty. Once there is one, the solve stops at the end of the iteration.
   const std::string& non_finite_evaluation() const { return non_finite_evaluation_; }
+  /// Whether the solve was stopped for having run longer than max_wall_time_s (Ipopt 3.11
+  /// limits CPU time only; torq checks the wall clock at the end of every iteration).
+  bool wall_time_exceeded() const { return wall_time_exceeded_; }
 
  private:
   /// Sets the evaluation point when Ipopt says it is new, then runs `evaluate`, turning an
@@ -71,6 +75,8 @@ class TranscriptionNlp : public Ipopt::TNLP {
   SolveResult& result_;
   std::chrono::steady_clock::time_point start_;
   std::function<bool(const IterationRecord&)> on_iteration_;
+  double max_wall_time_s_;
+  bool wall_time_exceeded_ = false;
   bool last_evaluation_failed_ = false;
   VectorX<double> least_infeasible_;
   double least_infeasibility_ = std::numeric_limits<double>::infinity();

@@ -29,8 +29,10 @@ struct InteriorPointOptions {
   double acceptable_tolerance = 1e-6;
   int acceptable_iterations = 15;
   int max_iterations = 3000;
-  /// Wall time (not CPU time, which is Ipopt's max_cpu_time).
+  /// Wall-clock seconds, and CPU seconds of the process (as Ipopt's max_cpu_time counts
+  /// them): the solve ends time_limit at the first iteration past either.
   double max_wall_time_s = 1e6;
+  double max_cpu_time_s = 1e6;
   /// The initial barrier parameter (Ipopt's mu_init).
   double initial_barrier = 0.1;
   KktElimination elimination = KktElimination::Automatic;

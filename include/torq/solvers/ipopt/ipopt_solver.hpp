@@ -32,7 +32,10 @@ enum class DerivativeTest { None, FirstOrder, SecondOrder };
 struct IpoptOptions {
   double tolerance = 1e-8;      // tol
   int max_iterations = 3000;    // max_iter
-  double max_cpu_time_s = 1e6;  // max_cpu_time
+  double max_cpu_time_s = 1e6;  // max_cpu_time: CPU seconds, Ipopt's own limit
+  /// Wall-clock seconds (a task's max_time, --max-time). Ipopt 3.11 has no max_wall_time:
+  /// torq checks it at the end of every iteration and ends the solve with time_limit.
+  double max_wall_time_s = 1e6;
   HessianApproximation hessian = HessianApproximation::Exact;
   MuStrategy mu_strategy = MuStrategy::Monotone;
   std::optional<MuOracle> mu_oracle;  // for the adaptive strategy; unset: Ipopt's default
