@@ -35,9 +35,10 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
 
   --solver ipopt|torq          Ipopt (default), or torq's interior-point method on its
                                knot-structured KKT solver (exact Hessian, monotone barrier;
-                               it takes --tolerance, --max-iterations, --max-time as wall
-                               time, --print-level, and --linear-solver torq-pivoted or
-                               torq-riccati; the Ipopt-only options are errors)
+                               it takes --tolerance, --max-iterations, --max-time,
+                               --max-cpu-time, --print-level, and --linear-solver
+                               torq-pivoted or torq-riccati; the Ipopt-only options are
+                               errors)
   --dynamics forward|inverse   dynamics defects from forward dynamics (velocity defects) or
                                inverse dynamics (torque defects); default: the task's, else
                                inverse
@@ -45,7 +46,9 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
                                exact Hessian of the Lagrangian (default) or Ipopt's L-BFGS
   --tolerance TOL              Ipopt's tol (default 1e-8)
   --max-iterations N           Ipopt's max_iter (default 3000)
-  --max-time SECONDS           Ipopt's max_cpu_time
+  --max-time SECONDS           wall-clock limit: the solve ends time_limit at the first
+                               iteration past it (default 1e6)
+  --max-cpu-time SECONDS       CPU-time limit (Ipopt's max_cpu_time; default 1e6)
   --mu-strategy monotone|adaptive
   --mu-oracle quality-function|probing|loqo   (with --mu-strategy adaptive)
   --scaling physical|gradient  scale the NLP by physical magnitudes (torques by their
@@ -67,7 +70,8 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
                                in the summary even when solved (an unsolved result always
                                names them; solution.json lists them either way)
 
-exit codes: 0 solved; 4 not solved (iteration or time limit, infeasible, ...: the status
+exit codes: 0 solved (solved_to_acceptable_level too: Ipopt's acceptable tolerances,
+printed as such, the violations named); 4 not solved (iteration or time limit, infeasible, ...: the status
 is printed and written, with the least infeasible iterate); 1 bad input; 2 bad command
 line.
 )";
@@ -78,7 +82,7 @@ struct SolveSettings {
   std::optional<SolverBackend> solver;
   std::optional<DynamicsFormulation> dynamics;
   std::optional<HessianApproximation> hessian;
-  std::optional<double> tolerance, max_time;
+  std::optional<double> tolerance, max_time, max_cpu_time;
   std::optional<int> max_iterations, print_level;
   std::optional<MuStrategy> mu_strategy;
   std::optional<MuOracle> mu_oracle;
@@ -140,6 +144,8 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
       settings.tolerance = positive_number(args, option);
     } else if (name == "--max-time") {
       settings.max_time = positive_number(args, option);
+    } else if (name == "--max-cpu-time") {
+      settings.max_cpu_time = positive_number(args, option);
     } else if (name == "--max-iterations") {
       settings.max_iterations = nonnegative_integer(args, option, 100000000);
     } else if (name == "--print-level") {
@@ -182,7 +188,8 @@ void apply(const SolveSettings& settings, Task& task) {
   IpoptOptions& options = task.solver;
   if (settings.hessian) options.hessian = *settings.hessian;
   if (settings.tolerance) options.tolerance = *settings.tolerance;
-  if (settings.max_time) options.max_cpu_time_s = *settings.max_time;
+  if (settings.max_time) options.max_wall_time_s = *settings.max_time;
+  if (settings.max_cpu_time) options.max_cpu_time_s = *settings.max_cpu_time;
   if (settings.max_iterations) options.max_iterations = *settings.max_iterations;
   if (settings.print_level) options.print_level = *settings.print_level;
   if (settings.mu_strategy) options.mu_strategy = *settings.mu_strategy;
@@ -197,6 +204,32 @@ std::string format_number(double value, int precision = 3) {
   std::ostringstream out;
   out << std::scientific << std::setprecision(precision) << value;
   return out.str();
+}
+
+/// Below this ratio |J^T c| / (|J| |c|) the violated rows' gradient counts as vanished.
+constexpr double kVanishingGradient = 1e-4;
+
+/// For a solve that ended infeasible: whether the violated rows' gradient vanishes there
+/// (Transcription::violation_stationarity), and what to try.
+void print_infeasibility_hint(Transcription& transcription, const SolveResult& result,
+                              const Task& task) {
+  const Transcription::ViolationStationarity stationarity =
+      transcription.violation_stationarity(result.x, task.solver.tolerance);
+  if (stationarity.rows == 0) return;
+  const double ratio = stationarity.relative_gradient();
+  std::cout << "  " << stationarity.rows << " rows stay violated (|c| "
+            << format_number(stationarity.violation_norm) << "); their gradient |J^T c| "
+            << format_number(stationarity.gradient_norm) << " is " << format_number(ratio, 1)
+            << " of |J| |c| (bounds that stop it left out)\n";
+  if (ratio < kVanishingGradient)
+    std::cout << "  hint: the gradient vanishes: the violation is at a stationary point of "
+                 "itself (a local minimum, or a symmetric pose), which need not mean the task "
+                 "is infeasible; perturb the initial guess (--initial-guess) or add an "
+                 "intermediate target\n";
+  else
+    std::cout << "  hint: the gradient does not vanish: the violated rows cannot shrink without "
+                 "violating others (the dynamics, another target) or the bounds (torque, "
+                 "velocity, joint limits); relax a limit or a target, or lengthen the motion\n";
 }
 
 }  // namespace
@@ -281,8 +314,12 @@ int run_solve_command(std::vector<std::string> arguments) {
       std::cout << "  no constraint row or bound violated beyond the tolerance "
                 << format_number(task.solver.tolerance) << "\n";
   }
+  if (result.status == SolveStatus::Infeasible)
+    print_infeasibility_hint(transcription, result, task);
   std::cout << "  wrote " << solution_path.string() << " and " << log_path.string() << "\n";
-  return result.solved() ? 0 : kNotSolved;
+  // A solve that reached Ipopt's acceptable level converged (less accurately): its point is
+  // the one it converged to, and the summary above names what it leaves violated.
+  return result.converged() ? 0 : kNotSolved;
 }
 
 }  // namespace torq::cli

@@ -11,6 +11,7 @@
 #include "torq/transcription/clearance_constraint.hpp"
 #include "torq/transcription/contact_wrench_cone_constraint.hpp"
 #include "torq/transcription/effort_cost.hpp"
+#include "torq/transcription/evident_infeasibility.hpp"
 #include "torq/transcription/forward_dynamics_defect.hpp"
 #include "torq/transcription/frame_orientation_constraint.hpp"
 #include "torq/transcription/frame_position_constraint.hpp"
@@ -131,6 +132,7 @@ Transcription::Transcription(const Model<double>& model, const TrajectoryProblem
   context_ = std::make_unique<TranscriptionContext>(model, contacts_of(model, problem),
                                                     problem.num_knots, problem.time_step);
   validate(problem);
+  check_evident_infeasibility(model, problem);
   const VariableBounds bounds = variable_bounds(problem, *context_);
   variable_lower_ = bounds.lower;
   variable_upper_ = bounds.upper;
@@ -408,12 +410,16 @@ VectorX<double> Transcription::initial_guess(const VectorX<double>& configuratio
 VectorX<double> Transcription::typical_variable_magnitudes() const {
   const Model<double>& m = model();
   VectorX<double> magnitudes = VectorX<double>::Ones(num_variables());
-  const VectorX<double> effort = m.effort_limit.tail(m.num_actuated());
   const double weight = std::max(1.0, m.total_mass() * 9.81);
   for (int k = 0; k + 1 < variables().num_knots(); ++k) {
     const VariableBlock tau = variables().torque(k), lambda = variables().contact_force(k);
-    for (int i = 0; i < tau.size; ++i)
-      magnitudes[tau.offset + i] = std::isfinite(effort[i]) ? std::max(1.0, effort[i]) : 1.0;
+    // The torques' bounds as posed (the task's torque_limit where it overrides the URDF's
+    // effort limit): a torque limited to 5 N m is scaled by 5, not by the URDF's 300.
+    for (int i = 0; i < tau.size; ++i) {
+      const int j = tau.offset + i;
+      const double limit = std::max(std::abs(variable_lower_[j]), std::abs(variable_upper_[j]));
+      magnitudes[j] = std::isfinite(limit) ? std::max(1.0, limit) : 1.0;
+    }
     magnitudes.segment(lambda.offset, lambda.size).setConstant(weight);
   }
   return magnitudes;
@@ -612,8 +618,7 @@ std::string Transcription::variable_name(int column) const {
 
 std::vector<Transcription::Violation> Transcription::worst_violations(const VectorX<double>& x,
                                                                       int count, double threshold) {
-  set_point(x);
-  const VectorX<double>& values = constraint_values();
+  const VectorX<double> values = constraint_values_at(x);
   const double h = context_->time_step;
   const auto amount = [](double value, double lower, double upper) {
     return std::max({0.0, lower - value, value - upper});
@@ -651,16 +656,25 @@ std::vector<Transcription::Violation> Transcription::worst_violations(const Vect
   return rows;
 }
 
+VectorX<double> Transcription::constraint_values_at(const VectorX<double>& x) {
+  check_size(x.size(), num_variables(), "decision variables");
+  if (constraints_ready_ && x == x_) return constraint_values_;
+  // Evaluated beside the cache, not through set_point: a solver holds on to the point it set
+  // (Ipopt's new_x), and a report asked for mid-solve must not move it.
+  VectorX<double> values(num_constraints_);
+  for (PlacedConstraint& placed : constraints_)
+    placed.block->evaluate(x, values.segment(placed.first_row, placed.block->num_rows()), nullptr);
+  return values;
+}
+
 double Transcription::constraint_violation(const VectorX<double>& x) {
-  set_point(x);
   return std::max(
-      largest_bound_violation(constraint_values(), constraint_lower_, constraint_upper_),
+      largest_bound_violation(constraint_values_at(x), constraint_lower_, constraint_upper_),
       largest_bound_violation(x, variable_lower_, variable_upper_));
 }
 
 double Transcription::largest_dynamics_defect(const VectorX<double>& x) {
-  set_point(x);
-  const VectorX<double>& values = constraint_values();
+  const VectorX<double> values = constraint_values_at(x);
   double largest = 0;
   for (const PlacedConstraint& placed : constraints_)
     if (placed.dynamics_defect)
@@ -668,6 +682,48 @@ double Transcription::largest_dynamics_defect(const VectorX<double>& x) {
           largest,
           values.segment(placed.first_row, placed.block->num_rows()).cwiseAbs().maxCoeff());
   return largest;
+}
+
+}  // namespace torq
+
+namespace torq {
+
+Transcription::ViolationStationarity Transcription::violation_stationarity(const VectorX<double>& x,
+                                                                           double threshold) {
+  check_size(x.size(), num_variables(), "decision variables");
+  // Values and Jacobian at x beside the current point, as the other reports.
+  VectorX<double> values(num_constraints_), jacobian(jacobian_values_.size());
+  for (PlacedConstraint& placed : constraints_) {
+    JacobianWriter writer(placed.jacobian, jacobian.data() + placed.first_jacobian_value);
+    placed.block->evaluate(x, values.segment(placed.first_row, placed.block->num_rows()), &writer);
+  }
+  ViolationStationarity result;
+  VectorX<double> signed_violation = VectorX<double>::Zero(num_constraints_);
+  for (int i = 0; i < num_constraints_; ++i) {
+    const double below = constraint_lower_[i] - values[i], above = values[i] - constraint_upper_[i];
+    if (below > threshold) signed_violation[i] = -below;
+    if (above > threshold) signed_violation[i] = above;
+    if (signed_violation[i] != 0) ++result.rows;
+  }
+  result.violation_norm = signed_violation.norm();
+  VectorX<double> gradient = VectorX<double>::Zero(num_variables());
+  double jacobian_squares = 0;
+  for (std::size_t e = 0; e < jacobian_rows_.size(); ++e) {
+    const double c = signed_violation[jacobian_rows_[e]];
+    if (c == 0) continue;
+    gradient[jacobian_columns_[e]] += jacobian[e] * c;
+    jacobian_squares += jacobian[e] * jacobian[e];
+  }
+  result.jacobian_norm = std::sqrt(jacobian_squares);
+  // A bound that stops the descent -gradient is not a direction the violation can use.
+  for (int j = 0; j < num_variables(); ++j) {
+    const bool fixed = variable_lower_[j] == variable_upper_[j];
+    const bool stopped_below = x[j] <= variable_lower_[j] && gradient[j] > 0;
+    const bool stopped_above = x[j] >= variable_upper_[j] && gradient[j] < 0;
+    if (fixed || stopped_below || stopped_above) gradient[j] = 0;
+  }
+  result.gradient_norm = gradient.norm();
+  return result;
 }
 
 }  // namespace torq

@@ -299,6 +299,45 @@ TEST_F(SolveCommand, IterationLimitExitsNotSolvedAndStillWritesBothFiles) {
   expect_log_matches_csv(solution["log"], test::read_file(out() + "/solver_log.csv"));
 }
 
+// Ipopt's acceptable level is a (less accurate) solution: exit 0, the status said as it is,
+// and what it leaves violated named; --max-time is wall time, --max-cpu-time Ipopt's own.
+TEST_F(SolveCommand, AcceptableLevelExitsZeroAndTimeLimitsAreNamed) {
+  std::vector<std::string> acceptable{"--ipopt-option", "tol=1e-30", "--ipopt-option",
+                                      "acceptable_iter=2"};
+  for (const char* name : {"acceptable_tol", "acceptable_constr_viol_tol",
+                           "acceptable_dual_inf_tol", "acceptable_compl_inf_tol"}) {
+    acceptable.push_back("--ipopt-option");
+    acceptable.push_back(std::string(name) + "=1e20");
+  }
+  const test::CliResult result = solve(task(kSwingUpTask), out(), acceptable);
+  ASSERT_TRUE(result.exited) << result;
+  EXPECT_EQ(result.exit_code, kSolved) << result;
+  EXPECT_TRUE(Contains(result.out, "status: solved_to_acceptable_level")) << result;
+  EXPECT_TRUE(Contains(result.out, "constraint violated: ")) << result;
+  EXPECT_EQ(read_json(out() + "/solution.json")["status"], "solved_to_acceptable_level");
+
+  const test::CliResult wall = solve(task(kSwingUpTask), out("wall"), {"--max-time", "1e-9"});
+  EXPECT_EQ(wall.exit_code, kNotSolved) << wall;
+  EXPECT_TRUE(Contains(wall.out, "status: time_limit (maximum wall time exceeded")) << wall;
+  const test::CliResult cpu = solve(task(kSwingUpTask), out("cpu"), {"--max-cpu-time", "1e-9"});
+  EXPECT_EQ(cpu.exit_code, kNotSolved) << cpu;
+  EXPECT_TRUE(Contains(cpu.out, "status: time_limit (maximum CPU time exceeded")) << cpu;
+}
+
+// An infeasible end says whether the violated rows' gradient vanishes, and what to try.
+TEST_F(SolveCommand, AnInfeasibleEndSaysWhetherTheViolatedRowsGradientVanishes) {
+  for (const char* solver : {"ipopt", "torq"}) {
+    const test::CliResult result = solve(task(kInfeasibleTask), out(solver), {"--solver", solver});
+    ASSERT_TRUE(result.exited) << result;
+    EXPECT_EQ(result.exit_code, kNotSolved) << result;
+    EXPECT_TRUE(Contains(result.out, "status: infeasible")) << result;
+    EXPECT_TRUE(Contains(result.out, "rows stay violated (|c| ")) << result;
+    // 0.5 rad in 0.1 s at 0.01 N m: the last configuration defect could shrink, by moving
+    // q at knot 4, only by breaking the dynamics rows before it.
+    EXPECT_TRUE(Contains(result.out, "hint: the gradient does not vanish")) << result;
+  }
+}
+
 // An unsolved result says which rows stay violated, by name, in the summary and in
 // solution.json; the worst of them is the constraint violation the summary gives.
 TEST_F(SolveCommand, AnUnsolvedResultNamesTheWorstViolations) {

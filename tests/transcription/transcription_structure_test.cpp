@@ -137,13 +137,19 @@ TEST(TranscriptionLayout, BlocksOverFixedVariablesOnlyAreCheckedAndLeftOut) {
     EXPECT_EQ(block.name.find("contact position of frame 'tip' at knot 0"), std::string::npos);
   EXPECT_EQ(transcription.constraint_blocks().size(), 3u + 1u + 2u);  // defects, contact, friction
 
-  problem.contacts[0].stances[0].position.x() += 0.01;  // no longer where the start puts the tip
+  // No longer where the start puts the tip: named before the constant block's own check
+  // (evident_infeasibility.hpp), by the stance and the configuration that contradicts it.
+  problem.contacts[0].stances[0].position.x() += 0.01;
   try {
     Transcription inconsistent(model, problem);
     ADD_FAILURE() << "no error for a violated constant block";
   } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("contact position of frame 'tip' at knot 0"),
+    EXPECT_NE(std::string(error.what()).find("contacts[0].stances[0]: contact 'tip' rests at ["),
               std::string::npos)
+        << error.what();
+    EXPECT_NE(
+        std::string(error.what()).find("at knot 0 (t = 0 s), where the initial configuration"),
+        std::string::npos)
         << error.what();
   }
 }

@@ -42,8 +42,9 @@ class Transcription {
   const VectorX<double>& constraint_upper_bounds() const { return constraint_upper_; }
 
   /// A typical magnitude of each decision variable, for scaling the NLP: 1 for
-  /// configurations and velocities, the effort limit for torques (1 if unlimited), the
-  /// robot's weight for contact forces and wrenches.
+  /// configurations and velocities, the torque's bound for torques (the task's torque_limit
+  /// or else the URDF's effort limit; 1 if unlimited, at least 1), the robot's weight for
+  /// contact forces and wrenches.
   VectorX<double> typical_variable_magnitudes() const;
 
   /// FORMULATION.md's initial guess: `configuration` at every knot, zero v, tau and lambda.
@@ -90,7 +91,8 @@ class Transcription {
   /// A constraint row or a variable bound violated at a point, named for a report.
   struct Violation {
     bool bound = false;  // a variable's bound, not a constraint row
-    std::string where;   // the block ("inverse dynamics defect at knot 57") or variable ("q")
+    std::string where;   // the block ("inverse dynamics defect at knot 57") or, for a bound,
+                         // "variable bounds at knot 3" (the variable is in `row`)
     std::string row;     // what the row or variable measures ("generalized force base linear z")
     int knot = 0;
     double time = 0;   // s
@@ -100,11 +102,33 @@ class Transcription {
   };
   /// The constraint rows and, separately, the variable bounds that x violates by more than
   /// `threshold`, each list worst first and at most `count` long: the constraint rows, then
-  /// the bounds.
+  /// the bounds. Leaves the current point as it is.
   std::vector<Violation> worst_violations(const VectorX<double>& x, int count,
                                           double threshold = 0);
+  /// Whether the violation at x is at a stationary point of itself: for the constraint rows
+  /// violated by more than `threshold`, c (each row's amount outside its bounds, signed) and
+  /// the gradient J^T c of |c|^2 / 2, without the components that only a variable's bound
+  /// stops (fixed variables, and variables at a bound that the descent -J^T c would cross).
+  /// A gradient that vanishes against |c| |J| means no small step reduces the violation:
+  /// a local minimum or a saddle of it (a symmetric pose, say), not a proof of infeasibility.
+  struct ViolationStationarity {
+    int rows = 0;               // violated rows
+    double violation_norm = 0;  // |c|
+    double gradient_norm = 0;   // |J^T c|, projected on the bounds
+    double jacobian_norm = 0;   // Frobenius norm of the violated rows of J
+    /// |J^T c| / (|J| |c|), in [0, 1]; 0 when nothing is violated.
+    double relative_gradient() const {
+      const double scale = jacobian_norm * violation_norm;
+      return scale > 0 ? gradient_norm / scale : 0;
+    }
+  };
+  ViolationStationarity violation_stationarity(const VectorX<double>& x, double threshold);
+
   /// What variable `column` of x is, e.g. "q LF_KFE" or "lambda LF_FOOT z".
   std::string variable_name(int column) const;
+
+  // The three reports below evaluate at x beside the current point: they leave set_point's
+  // point and what was computed there as they were (safe to call mid-solve).
 
   /// The largest violation of a constraint or variable bound at x (0 if x is feasible).
   double constraint_violation(const VectorX<double>& x);
@@ -125,6 +149,8 @@ class Transcription {
   void check_constant_block(ConstraintBlock& block) const;
   void build_sparsity();
   void build_knot_layout();
+  /// The constraint values at x without moving the current point (the cache when x is it).
+  VectorX<double> constraint_values_at(const VectorX<double>& x);
 
   DynamicsFormulation dynamics_;
   std::unique_ptr<TranscriptionContext> context_;
