@@ -1,7 +1,9 @@
 #include "torq/transcription/evident_infeasibility.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -66,7 +68,10 @@ ChainReach chain_reach(const Model<double>& model, int frame, const BoundOverrid
     else
       reach.anchor = model.joint_placements[body].translation;
   }
-  if (f.body == 0) reach.anchor = f.placement.translation, reach.radius = 0;
+  if (f.body == 0) {  // a frame on the world itself stays where it is
+    reach.anchor = f.placement.translation;
+    reach.radius = 0;
+  }
   return reach;
 }
 

@@ -198,11 +198,13 @@ bool TranscriptionNlp::intermediate_callback(Ipopt::AlgorithmMode mode, Index it
   // A NaN or an infinity stops the solve (Ipopt would otherwise only shorten its step):
   // the point is to say where it came from, not to step around it.
   if (!non_finite_evaluation_.empty()) return false;
+  // The iteration is reported first (its progress line), then the clock checked.
+  if (on_iteration_ && !on_iteration_(result_.log.back())) return false;
   if (elapsed.count() > max_wall_time_s_) {
     wall_time_exceeded_ = true;
     return false;
   }
-  return !on_iteration_ || on_iteration_(result_.log.back());
+  return true;
 }
 
 }  // namespace torq::detail
