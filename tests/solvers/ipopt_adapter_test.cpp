@@ -191,8 +191,10 @@ TEST(IpoptAdapter, ASolveAtTheAcceptableLevelKeepsThePointItConvergedTo) {
   const SolveResult result = solve_with_ipopt(transcription, feasible.x, acceptable_after(3));
   ASSERT_EQ(result.status, SolveStatus::SolvedToAcceptableLevel) << result.message;
   EXPECT_TRUE(result.converged());
+  // The last iterate is more infeasible than the start (else the test shows nothing); a
+  // result below the start is an earlier iterate put in the converged point's place.
   ASSERT_GT(result.constraint_violation, start_violation)
-      << "the test needs an earlier iterate less infeasible than the last";
+      << "the point returned is not the last iterate: " << result.message;
   EXPECT_EQ(result.message.find("least infeasible"), std::string::npos) << result.message;
   EXPECT_GT(result.iterations, 0);
   // The point is Ipopt's last iterate: re-evaluated, its violation is the result's.
