@@ -17,6 +17,7 @@
 #include "torq/transcription/frame_position_constraint.hpp"
 #include "torq/transcription/friction_pyramid_constraint.hpp"
 #include "torq/transcription/inverse_dynamics_defect.hpp"
+#include "torq/transcription/memory_estimate.hpp"
 #include "torq/transcription/variable_bounds.hpp"
 
 namespace torq {
@@ -129,6 +130,8 @@ Transcription::Transcription(const Model<double>& model, const TrajectoryProblem
                      std::to_string(problem.num_knots));
   if (!(problem.time_step > 0) || !std::isfinite(problem.time_step))
     throw InputError("trajectory problem: time_step: expected a positive number of seconds");
+  // Before anything of the problem's size is allocated.
+  check_memory_need(model, problem);
   context_ = std::make_unique<TranscriptionContext>(model, contacts_of(model, problem),
                                                     problem.num_knots, problem.time_step);
   validate(problem);
