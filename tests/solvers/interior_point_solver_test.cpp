@@ -175,3 +175,35 @@ TEST(InteriorPointWarmStart, MultipliersOfTheWrongSizeAreAnEvaluationErrorNotACr
 
 }  // namespace
 }  // namespace torq
+
+namespace torq {
+namespace {
+
+TEST(InteriorPointAcceptableLevel, KeepsThePointItConvergedTo) {
+  // As for Ipopt (ipopt_adapter_test.cpp): from a feasible swing-up, the effort cost moves
+  // the iterates off feasibility, so the least infeasible iterate is an earlier one; a solve
+  // that ends at the acceptable level must return its own last point, not that one.
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  TrajectoryProblem problem = test::swing_up_problem(DynamicsFormulation::Inverse);
+  Transcription feasibility(pendulum, problem);
+  const SolveResult feasible = solve_with_interior_point(
+      feasibility, feasibility.initial_guess(VectorX<double>::Zero(1)), InteriorPointOptions{});
+  ASSERT_TRUE(feasible.solved()) << feasible.message;
+  problem.minimize_effort = true;
+  Transcription transcription(pendulum, problem);
+  const double start_violation = transcription.constraint_violation(feasible.x);
+  InteriorPointOptions options;
+  options.tolerance = 1e-30;  // never met: the acceptable test ends the solve
+  options.acceptable_tolerance = 1e20;
+  options.acceptable_iterations = 3;
+  const SolveResult result = solve_with_interior_point(transcription, feasible.x, options);
+  ASSERT_EQ(result.status, SolveStatus::SolvedToAcceptableLevel) << result.message;
+  ASSERT_GT(result.constraint_violation, start_violation)
+      << "the point returned is not the last iterate: " << result.message;
+  EXPECT_EQ(result.message.find("least infeasible"), std::string::npos) << result.message;
+  EXPECT_EQ(result.constraint_multipliers.size(), transcription.num_constraints())
+      << "the converged point keeps its multipliers";
+}
+
+}  // namespace
+}  // namespace torq
