@@ -81,7 +81,7 @@ void run_table1_experiment(const ExperimentContext& context) {
                          std::vector<std::string> options, int trial) {
         TaskVariant variant = paper_problem(task);
         if (rate > 0) variant.rate = rate;
-        options.insert(options.end(), {"--max-time", std::to_string(max_time)});
+        options.insert(options.end(), {"--max-cpu-time", std::to_string(max_time)});
         options.insert(options.end(), strategy.options.begin(), strategy.options.end());
         std::string id = task + "-" + dynamics + "-" +
                          (configuration.solver == "torq" ? std::string("torq-method-") : "") +
