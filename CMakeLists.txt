@@ -230,7 +230,8 @@ add_custom_command(
   COMMENT "Embedding the viewer's page and script")
 file(GLOB_RECURSE TORQ_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/viewer/*.cpp)
 add_library(torq_viewer ${TORQ_VIEWER_SOURCES} ${TORQ_EMBEDDED_VIEWER_CPP})
-target_link_libraries(torq_viewer PUBLIC torq)
+# It reads solution files (torq_io) for the command line and the Python module alike.
+target_link_libraries(torq_viewer PUBLIC torq torq_io)
 target_link_libraries(torq_cli PRIVATE torq_viewer)
 foreach(tests torq_viewer_tests torq_apps_tests)
   if(TARGET ${tests})

@@ -5,8 +5,7 @@
 
 #include "command_line.hpp"
 #include "json_io.hpp"
-#include "torq/viewer/view_page.hpp"
-#include "view_data.hpp"
+#include "torq/viewer/view_data.hpp"
 
 namespace torq::cli {
 namespace {
@@ -57,12 +56,9 @@ int run_view_command(std::vector<std::string> arguments) {
     out = (std::filesystem::path(paths.front()).parent_path() / "view.html").string();
 
   // Every file is read and checked before anything is written: a bad one leaves no page.
-  Json data;
-  data["solutions"] = Json::array();
-  for (const std::string& path : paths) data["solutions"].push_back(view_data_of_solution(path));
-  // Invalid UTF-8 in names from a URDF is replaced, as in every JSON torq writes.
-  const std::string text = data.dump(-1, ' ', false, Json::error_handler_t::replace);
-  write_file_atomically(out, viewer::view_page_html(text));
+  std::vector<Json> solutions;
+  for (const std::string& path : paths) solutions.push_back(viewer::view_data_of_solution(path));
+  write_file_atomically(out, viewer::view_page_of_solutions(solutions));
   std::cout << "wrote " << out << "\n";
   return 0;
 }

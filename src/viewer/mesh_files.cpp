@@ -1,10 +1,10 @@
-#include "mesh_files.hpp"
+#include "torq/viewer/mesh_files.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 
-namespace torq::cli {
+namespace torq::viewer {
 namespace {
 
 bool is_file(const std::filesystem::path& path) {
@@ -69,4 +69,4 @@ std::string base64(std::string_view bytes) {
   return text;
 }
 
-}  // namespace torq::cli
+}  // namespace torq::viewer

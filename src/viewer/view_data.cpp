@@ -1,4 +1,4 @@
-#include "view_data.hpp"
+#include "torq/viewer/view_data.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -10,15 +10,22 @@
 #include <optional>
 #include <sstream>
 
-#include "mesh_files.hpp"
 #include "torq/algorithms/kinematics.hpp"
 #include "torq/common/error.hpp"
 #include "torq/io/solution_file.hpp"
 #include "torq/model/robot_library.hpp"
 #include "torq/viewer/link_placements.hpp"
+#include "torq/viewer/mesh_files.hpp"
+#include "torq/viewer/view_page.hpp"
 
-namespace torq::cli {
+namespace torq::viewer {
 namespace {
+
+using io::describe_json_value;
+using io::Json;
+using io::JsonLocation;
+using io::read_finite_numbers;
+using io::read_string;
 
 // Rounding keeps a 1000-knot page to a few megabytes: 10 micrometres and 1e-6 of a
 // quaternion are far below what a screen shows. Given as steps per unit: an integer divided
@@ -402,8 +409,7 @@ Json series_data(const Model<double>& model, const std::vector<io::SolutionConta
 
 }  // namespace
 
-Json view_data_of_solution(const std::string& path) {
-  const io::SolutionFile file = io::read_solution_file(path);
+Json view_data(const io::SolutionFile& file, const std::string& path) {
   const Json& solution = file.document;
   const JsonLocation root(path);
   const Robot& robot = file.robot;
@@ -439,4 +445,15 @@ Json view_data_of_solution(const std::string& path) {
   return data;
 }
 
-}  // namespace torq::cli
+Json view_data_of_solution(const std::string& path) {
+  return view_data(io::read_solution_file(path), path);
+}
+
+std::string view_page_of_solutions(const std::vector<Json>& solutions) {
+  Json data;
+  data["solutions"] = solutions;
+  // Invalid UTF-8 in names from a URDF is replaced, as in every JSON torq writes.
+  return view_page_html(data.dump(-1, ' ', false, Json::error_handler_t::replace));
+}
+
+}  // namespace torq::viewer

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-namespace torq::cli {
+namespace torq::viewer {
 
 /// The file a URDF's <mesh filename> names, if it exists: "file://" paths as they are,
 /// "package://PACKAGE/PATH" as PATH under a folder PACKAGE in the URDF's folder or one above
@@ -20,4 +20,4 @@ std::string mesh_format(const std::string& path);
 /// Standard base64 (RFC 4648) with padding.
 std::string base64(std::string_view bytes);
 
-}  // namespace torq::cli
+}  // namespace torq::viewer
