@@ -9,13 +9,14 @@
 
 #include "command_line.hpp"
 #include "json_io.hpp"
-#include "solution_file.hpp"
 #include "stop_on_signal.hpp"
 #include "torq/common/error.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/tasks/option_words.hpp"
+#include "torq/tasks/solution_guess.hpp"
 #include "torq/tasks/solve_task.hpp"
 #include "torq/tasks/task.hpp"
+#include "torq/tasks/task_solution.hpp"
 
 namespace torq::cli {
 namespace {
