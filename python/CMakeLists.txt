@@ -16,12 +16,15 @@ file(GLOB TORQ_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/
 pybind11_add_module(torq_python ${TORQ_PYTHON_SOURCES})
 set_target_properties(torq_python PROPERTIES OUTPUT_NAME torq LIBRARY_OUTPUT_DIRECTORY
                                                                ${TORQ_PYTHON_DIR})
-target_link_libraries(torq_python PRIVATE torq_tasks torq_io)
-# The type stubs beside the module, where type checkers and editors look.
+target_link_libraries(torq_python PRIVATE torq_tasks torq_io torq_viewer torq_simulation)
+# The type stubs beside the module, where type checkers and editors look. A rule of their
+# own (not a step after linking), so that a change to the stubs alone is copied too.
 add_custom_command(
-  TARGET torq_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/torq.pyi
-          ${TORQ_PYTHON_DIR}/torq.pyi)
+  OUTPUT ${TORQ_PYTHON_DIR}/torq.pyi
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/torq.pyi ${TORQ_PYTHON_DIR}/torq.pyi
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/torq.pyi)
+add_custom_target(torq_python_stubs ALL DEPENDS ${TORQ_PYTHON_DIR}/torq.pyi)
+add_dependencies(torq_python torq_python_stubs)
 
 # pytest through ctest, with the module of this build and the command line to compare with.
 set(TORQ_PYTHON_TESTS_DIR ${CMAKE_SOURCE_DIR}/tests/python)

@@ -1,6 +1,7 @@
 # Type stubs of the torq module (python/src): signatures and types; the docstrings are the
 # module's own (help(torq.solve)).
-from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
+import os
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -9,6 +10,8 @@ ArrayLike = npt.ArrayLike
 Array = npt.NDArray[np.float64]
 Frame = Union[str, int]
 ContactSpec = Union[str, Tuple[str, str]]
+SolutionLike = Union[Solution, str, os.PathLike]
+Gain = Union[float, ArrayLike]
 
 class Model:
     @property
@@ -191,6 +194,7 @@ def solve(
     dynamics: Optional[str] = None,
     hessian: Optional[str] = None,
     solver: Optional[str] = None,
+    initial_guess: Optional[SolutionLike] = None,
     callback: Optional[Callable[[IterationRecord], Optional[bool]]] = None,
     tolerance: Optional[float] = None,
     max_iterations: Optional[int] = None,
@@ -202,3 +206,27 @@ def solve(
     print_level: Optional[int] = None,
     ipopt_options: Dict[str, Union[int, float, str]] = {},
 ) -> Solution: ...
+
+def view(solutions: Union[SolutionLike, Sequence[SolutionLike]], path: Union[str, os.PathLike]) -> None: ...
+
+class Simulation(Solution):
+    @property
+    def followed(self) -> bool: ...
+    @property
+    def failures(self) -> List[str]: ...
+    @property
+    def summary(self) -> Dict[str, Any]: ...
+    @property
+    def settings(self) -> Dict[str, Any]: ...
+    @property
+    def tracking_csv(self) -> str: ...
+
+def simulate(
+    solution: SolutionLike,
+    *,
+    controller: str = "feedforward-pd",
+    control_rate: Optional[float] = None,
+    sim_rate: Optional[float] = None,
+    gains: Optional[Tuple[Gain, Gain]] = None,
+    duration: Optional[float] = None,
+) -> Simulation: ...

@@ -16,5 +16,9 @@ void bind_dynamics(pybind11::module_& module);
 void bind_solution(pybind11::module_& module);
 /// Task and solve.
 void bind_task(pybind11::module_& module);
+/// view: the page of `torq view`.
+void bind_view(pybind11::module_& module);
+/// Simulation and simulate: playback in MuJoCo (`torq simulate`).
+void bind_simulation(pybind11::module_& module);
 
 }  // namespace torq::python

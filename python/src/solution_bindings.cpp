@@ -77,8 +77,8 @@ auto view_of(Matrix SolutionRecord::*member) {
 
 }  // namespace
 
-SolutionRecord::SolutionRecord(io::Json solution_document)
-    : document(std::move(solution_document)) {
+SolutionRecord::SolutionRecord(io::Json solution_document, std::string source_file)
+    : document(std::move(solution_document)), source(std::move(source_file)) {
   const io::Json& times_json = document.at("times");
   times.resize(static_cast<Eigen::Index>(times_json.size()));
   for (std::size_t k = 0; k < times_json.size(); ++k)
@@ -165,7 +165,7 @@ void bind_solution(py::module_& module) {
       .def_static(
           "load",
           [](const std::string& path) {
-            return std::make_shared<SolutionRecord>(io::read_solution_file(path).document);
+            return std::make_shared<SolutionRecord>(io::read_solution_file(path).document, path);
           },
           py::arg("path"),
           "Reads a solution file, checking it against the robot it names. Raises "

@@ -13,9 +13,11 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 struct SolutionRecord {
   /// Reads the trajectory out of a document that is a valid solution file (one a solve wrote,
   /// or one io::read_solution_file has checked).
-  explicit SolutionRecord(io::Json solution_document);
+  explicit SolutionRecord(io::Json solution_document, std::string source_file = "");
 
   io::Json document;
+  /// The file it was read from (Solution.load), empty for a solve's result.
+  std::string source;
   VectorX<double> times;
   RowMatrix q, v, tau, lambda;  // one row per knot (q, v) or per interval (tau, lambda)
 };

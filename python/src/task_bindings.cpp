@@ -11,6 +11,7 @@
 #include "solution_record.hpp"
 #include "torq/common/error.hpp"
 #include "torq/tasks/option_words.hpp"
+#include "torq/tasks/solution_guess.hpp"
 #include "torq/tasks/solve_task.hpp"
 #include "torq/tasks/task.hpp"
 #include "torq/tasks/task_solution.hpp"
@@ -111,12 +112,32 @@ void apply(const SolveKeywords& keywords, Task& task) {
   }
 }
 
+/// The initial guess: the task's nominal configuration at every knot, or the trajectory of a
+/// Solution or a solution file (as `torq solve --initial-guess` reads it: sizes checked).
+VectorX<double> guess_of(const py::object& initial_guess, const Task& task,
+                         const Transcription& transcription) {
+  if (initial_guess.is_none()) return transcription.initial_guess(task.nominal_configuration);
+  if (py::isinstance<SolutionRecord>(initial_guess)) {
+    const SolutionRecord& solution = initial_guess.cast<const SolutionRecord&>();
+    return solution_as_guess(solution.document,
+                             solution.source.empty() ? "initial_guess" : solution.source,
+                             transcription);
+  }
+  if (py::isinstance<py::str>(initial_guess) || py::hasattr(initial_guess, "__fspath__"))
+    return read_solution_as_guess(
+        py::module_::import("os").attr("fspath")(initial_guess).cast<std::string>(), transcription);
+  throw py::type_error(
+      "initial_guess: expected a torq.Solution or the path of a solution file, got " +
+      py::str(py::type::of(initial_guess).attr("__name__")).cast<std::string>());
+}
+
 std::shared_ptr<SolutionRecord> solve_for_python(const Task& given, const SolveKeywords& keywords,
+                                                 const py::object& initial_guess,
                                                  const py::object& callback) {
   Task task = given;  // the keywords apply to this solve, not to the Task object
   apply(keywords, task);
   Transcription transcription(task.model(), task.problem);
-  const VectorX<double> guess = transcription.initial_guess(task.nominal_configuration);
+  const VectorX<double> guess = guess_of(initial_guess, task, transcription);
   check_solver_options(task);
 
   // Ipopt calls back from this thread with the GIL released: each iteration takes it back to
@@ -214,28 +235,31 @@ void bind_task(py::module_& module) {
   module.def(
       "solve",
       [](const Task& task, std::optional<std::string> dynamics, std::optional<std::string> hessian,
-         std::optional<std::string> solver, const py::object& callback,
-         std::optional<double> tolerance, std::optional<int> max_iterations,
-         std::optional<double> max_time, std::optional<std::string> mu_strategy,
-         std::optional<std::string> mu_oracle, std::optional<std::string> scaling,
-         std::optional<std::string> linear_solver, std::optional<int> print_level,
-         std::map<std::string, IpoptOptionValue> ipopt_options) {
+         std::optional<std::string> solver, const py::object& initial_guess,
+         const py::object& callback, std::optional<double> tolerance,
+         std::optional<int> max_iterations, std::optional<double> max_time,
+         std::optional<std::string> mu_strategy, std::optional<std::string> mu_oracle,
+         std::optional<std::string> scaling, std::optional<std::string> linear_solver,
+         std::optional<int> print_level, std::map<std::string, IpoptOptionValue> ipopt_options) {
         SolveKeywords keywords{dynamics,  hessian,        solver,        mu_strategy,
                                mu_oracle, scaling,        linear_solver, tolerance,
                                max_time,  max_iterations, print_level,   std::move(ipopt_options)};
-        return solve_for_python(task, keywords, callback);
+        return solve_for_python(task, keywords, initial_guess, callback);
       },
       py::arg("task"), py::kw_only(), py::arg("dynamics") = py::none(),
       py::arg("hessian") = py::none(), py::arg("solver") = py::none(),
-      py::arg("callback") = py::none(), py::arg("tolerance") = py::none(),
-      py::arg("max_iterations") = py::none(), py::arg("max_time") = py::none(),
-      py::arg("mu_strategy") = py::none(), py::arg("mu_oracle") = py::none(),
-      py::arg("scaling") = py::none(), py::arg("linear_solver") = py::none(),
-      py::arg("print_level") = py::none(),
+      py::arg("initial_guess") = py::none(), py::arg("callback") = py::none(),
+      py::arg("tolerance") = py::none(), py::arg("max_iterations") = py::none(),
+      py::arg("max_time") = py::none(), py::arg("mu_strategy") = py::none(),
+      py::arg("mu_oracle") = py::none(), py::arg("scaling") = py::none(),
+      py::arg("linear_solver") = py::none(), py::arg("print_level") = py::none(),
       py::arg("ipopt_options") = std::map<std::string, IpoptOptionValue>{},
-      "Transcribes the task and solves it from its nominal configuration with Ipopt or "
-      "torq's own interior-point method, as `torq solve` does; returns a Solution (any "
-      "status: check solution.status).\n\n"
+      "Transcribes the task and solves it with Ipopt or torq's own interior-point method, as "
+      "`torq solve` does; returns a Solution (any status: check solution.status).\n\n"
+      "initial_guess: None (the task's nominal configuration at every knot, zero velocities, "
+      "torques and forces), or a Solution or the path of a solution file of the same task's "
+      "sizes (knots, joints, contacts), whose q, v, tau and lambda the solve starts from, as "
+      "`torq solve --initial-guess FILE` does.\n\n"
       "Keywords override the task's solver section, as torq solve's options do: dynamics "
       "(\"inverse\" | \"forward\"), hessian (\"exact\" | \"limited-memory\"), solver "
       "(\"ipopt\" | \"torq\": torq's interior-point method, which takes tolerance, "

@@ -142,3 +142,42 @@ def test_ctrl_c_interrupts_the_solve(tmp_path):
         torq.solve(task, callback=lambda record: seen.append(record.iteration))
     timer.join()
     assert full.status == "solved" and len(seen) < full.iterations, (len(seen), full.iterations)
+
+
+def test_initial_guess_equals_torq_solve_initial_guess(iiwa_task_file, tmp_path):
+    task = torq.Task.from_file(str(iiwa_task_file))
+    # A solve stopped after three iterations is the starting point.
+    partial = torq.solve(task, max_iterations=3)
+    assert partial.status == "iteration_limit"
+    guess_file = tmp_path / "guess.json"
+    partial.save(str(guess_file))
+    out = tmp_path / "cli"
+    run_cli("solve", iiwa_task_file, "--initial-guess", guess_file, "--quiet", "--out", out)
+    expected = json.loads((out / "solution.json").read_text())
+
+    from_nominal = torq.solve(task)
+    for guess in (guess_file, str(guess_file), partial, torq.Solution.load(str(guess_file))):
+        solution = torq.solve(task, initial_guess=guess)
+        assert solution.status == expected["status"] == "solved"
+        assert solution.iterations == expected["iterations"]
+        np.testing.assert_allclose(solution.q, np.array(expected["q"]), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(solution.tau, np.array(expected["tau"]), rtol=0, atol=1e-12)
+        first = solution.log["infeasibility"][0]
+        assert first == pytest.approx(expected["log"][0]["infeasibility"], rel=1e-12)
+        # The guess is used: the first iterate is the partial solve's, not the nominal one.
+        assert first < 0.1 * from_nominal.log["infeasibility"][0]
+
+
+def test_initial_guess_of_another_task_or_type_raises(iiwa_task_file, tmp_path):
+    task = torq.Task.from_file(str(iiwa_task_file))
+    other = torq.Task.from_file(str(coarse_task_file("iiwa_circle", 5, tmp_path)))
+    coarser = torq.solve(other, max_iterations=1)
+    with pytest.raises(ValueError, match=r"initial_guess: q: expected 21 rows \(the task has 21"):
+        torq.solve(task, initial_guess=coarser)
+    coarser.save(str(tmp_path / "coarse.json"))
+    with pytest.raises(ValueError, match=r"coarse.json: q: expected 21 rows"):
+        torq.solve(task, initial_guess=tmp_path / "coarse.json")
+    with pytest.raises(FileNotFoundError, match="missing.json"):
+        torq.solve(task, initial_guess=tmp_path / "missing.json")
+    with pytest.raises(TypeError, match="initial_guess: expected a torq.Solution or the path"):
+        torq.solve(task, initial_guess=np.zeros(3))

@@ -6,7 +6,7 @@ import pathlib
 import torq
 
 STUBS = pathlib.Path(torq.__file__).with_name("torq.pyi")
-ALIASES = {"ArrayLike", "Array", "Frame", "ContactSpec"}  # the stubs' own type names
+ALIASES = {"ArrayLike", "Array", "Frame", "ContactSpec", "SolutionLike", "Gain"}  # the stubs' own type names
 
 
 def public(names):
