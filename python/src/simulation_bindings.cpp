@@ -41,14 +41,26 @@ double positive(const char* keyword, std::optional<double> value) {
   return *value;
 }
 
+std::string type_name(const py::handle& value) {
+  return py::str(py::type::of(value).attr("__name__")).cast<std::string>();
+}
+
 /// kp or kd: one number for every actuated joint, or one per joint in v order.
 VectorX<double> gain_of(const char* name, const py::handle& value, const Model<double>& model) {
   const int n = model.num_actuated();
   VectorX<double> gains;
-  if (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value))
+  if (!py::isinstance<py::sequence>(value) && py::hasattr(value, "__float__"))  // NumPy scalars too
     gains = VectorX<double>::Constant(n, value.cast<double>());
+  else if (!py::isinstance<py::str>(value) && py::isinstance<py::sequence>(value))
+    try {
+      gains = value.cast<VectorX<double>>();
+    } catch (const py::cast_error&) {
+      throw py::type_error(std::string("gains: ") + name + ": expected numbers, got " +
+                           py::str(value).cast<std::string>());
+    }
   else
-    gains = value.cast<VectorX<double>>();
+    throw py::type_error(std::string("gains: ") + name + ": expected a number or a list, got " +
+                         type_name(value));
   if (gains.size() != n)
     throw InputError(std::string("gains: ") + name + ": expected a number or " + std::to_string(n) +
                      " (one per actuated joint of robot '" + model.name + "'), got " +
@@ -72,7 +84,10 @@ std::shared_ptr<SimulationRecord> simulate(const py::object& solution,
   options.simulation_rate = positive("sim_rate", sim_rate);
   options.duration = positive("duration", duration);
   if (!gains.is_none()) {
-    const py::tuple pair = gains.cast<py::tuple>();
+    if (py::isinstance<py::str>(gains) || py::isinstance<py::dict>(gains) ||
+        !py::isinstance<py::sequence>(gains))
+      throw py::type_error("gains: expected a pair (kp, kd), got " + type_name(gains));
+    const py::sequence pair = gains.cast<py::sequence>();
     if (pair.size() != 2) throw InputError("gains: expected a pair (kp, kd)");
     const Model<double>& model = plan.file.robot.model;
     options.gains = simulation::Gains{gain_of("kp", pair[0], model), gain_of("kd", pair[1], model)};

@@ -58,7 +58,7 @@ def test_a_loaded_solution_and_per_joint_gains(anymal_solution, tmp_path):
     (tmp_path / "gains.json").write_text(json.dumps({"kp": kp.tolist(), "kd": 2}))
     expected, csv, _ = simulate_with_cli(anymal_solution, tmp_path / "cli", "--gains-file",
                                          tmp_path / "gains.json", "--duration", "0.6")
-    simulation = torq.simulate(plan, gains=(kp, 2), duration=0.6)
+    simulation = torq.simulate(plan, gains=(kp, np.int64(2)), duration=0.6)
     assert json.loads(simulation.to_json()) == expected  # plan: the loaded file's path
     assert simulation.tracking_csv == csv
 
@@ -76,6 +76,12 @@ def test_bad_options_raise(anymal_solution, tmp_path):
         torq.simulate(anymal_solution, gains=(-1, 2))
     with pytest.raises(ValueError, match=r"gains: expected a pair \(kp, kd\)"):
         torq.simulate(anymal_solution, gains=(1, 2, 3))
+    with pytest.raises(TypeError, match=r"gains: expected a pair \(kp, kd\), got int"):
+        torq.simulate(anymal_solution, gains=100)
+    with pytest.raises(TypeError, match=r"gains: kp: expected numbers, got \['a'\]"):
+        torq.simulate(anymal_solution, gains=(["a"], 2))
+    with pytest.raises(TypeError, match=r"gains: kd: expected a number or a list, got str"):
+        torq.simulate(anymal_solution, gains=(1, "2"))
     with pytest.raises(FileNotFoundError, match="missing.json"):
         torq.simulate(tmp_path / "missing.json")
     with pytest.raises(TypeError, match="simulate: expected a torq.Solution"):
