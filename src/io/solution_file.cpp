@@ -9,17 +9,6 @@
 namespace torq::io {
 namespace {
 
-const Json& required(const Json& object, const JsonLocation& where, const char* key) {
-  if (!object.contains(key))
-    where.key(key).fail("missing (expected a solution file of torq solve)");
-  return object.at(key);
-}
-
-std::string optional_text(const Json& object, const JsonLocation& where, const char* key,
-                          const std::string& fallback) {
-  return object.contains(key) ? read_string(object.at(key), where.key(key)) : fallback;
-}
-
 Json rows_json(const std::vector<VectorX<double>>& rows) {
   Json array = Json::array();
   for (const VectorX<double>& row : rows) array.push_back(to_json(row));
@@ -38,10 +27,10 @@ Json stances_json(const std::vector<SolutionStance>& stances) {
 
 SolutionRobot read_robot(const Json& document, const JsonLocation& root) {
   const JsonLocation where = root.key("robot");
-  const Json& robot = required(document, root, "robot");
+  const Json& robot = required_solution_field(document, root, "robot");
   if (!robot.is_object()) where.fail("expected an object, got " + describe_json_value(robot));
   SolutionRobot result;
-  result.model = read_string(required(robot, where, "model"), where.key("model"));
+  result.model = read_string(required_solution_field(robot, where, "model"), where.key("model"));
   if (robot.contains("floating_base")) {
     if (!robot.at("floating_base").is_boolean())
       where.key("floating_base").fail("expected true or false");
@@ -87,7 +76,7 @@ std::vector<VectorX<double>> read_rows(const Json& document, const JsonLocation&
                                        const char* key, std::size_t count, int size,
                                        const std::string& count_note) {
   const JsonLocation where = root.key(key);
-  const Json& value = required(document, root, key);
+  const Json& value = required_solution_field(document, root, key);
   if (!value.is_array() || value.size() != count)
     where.fail(
         "expected " + std::to_string(count) + " rows (" + count_note + "), got " +
@@ -107,7 +96,7 @@ std::vector<SolutionStance> read_stances(const Json& stances, const JsonLocation
     const Json& stance = stances[s];
     if (!stance.is_object()) at.fail("expected an object {first_knot, last_knot, position}");
     auto knot = [&](const char* key) {
-      const Json& k = required(stance, at, key);
+      const Json& k = required_solution_field(stance, at, key);
       if (!k.is_number_integer() || k.get<int>() < 0 || k.get<int>() >= num_knots)
         at.key(key).fail("expected a knot in [0, " + std::to_string(num_knots - 1) + "]");
       return k.get<int>();
@@ -117,7 +106,8 @@ std::vector<SolutionStance> read_stances(const Json& stances, const JsonLocation
     entry.last_knot = knot("last_knot");
     if (entry.last_knot < entry.first_knot)
       at.key("last_knot").fail("expected a knot >= first_knot");
-    entry.position = read_finite_numbers(required(stance, at, "position"), at.key("position"), 3);
+    entry.position =
+        read_finite_numbers(required_solution_field(stance, at, "position"), at.key("position"), 3);
     if (stance.contains("rotation")) {
       const Json& rows = stance.at("rotation");
       if (!rows.is_array() || rows.size() != 3) at.key("rotation").fail("expected 3 rows");
@@ -133,7 +123,7 @@ std::vector<SolutionStance> read_stances(const Json& stances, const JsonLocation
 std::vector<SolutionContact> read_contacts(const Json& document, const JsonLocation& root,
                                            const Model<double>& model, int num_knots) {
   const JsonLocation where = root.key("contacts");
-  const Json& contacts = required(document, root, "contacts");
+  const Json& contacts = required_solution_field(document, root, "contacts");
   if (!contacts.is_array()) where.fail("expected a list, got " + describe_json_value(contacts));
   std::vector<SolutionContact> entries;
   for (std::size_t c = 0; c < contacts.size(); ++c) {
@@ -141,10 +131,11 @@ std::vector<SolutionContact> read_contacts(const Json& document, const JsonLocat
     const Json& contact = contacts[c];
     if (!contact.is_object()) at.fail("expected an object {frame, type, dim}");
     SolutionContact entry;
-    entry.frame = read_string(required(contact, at, "frame"), at.key("frame"));
+    entry.frame = read_string(required_solution_field(contact, at, "frame"), at.key("frame"));
     if (!model.has_frame(entry.frame))
       at.key("frame").fail("unknown frame '" + entry.frame + "' of robot '" + model.name + "'");
-    const std::string type = read_string(required(contact, at, "type"), at.key("type"));
+    const std::string type =
+        read_string(required_solution_field(contact, at, "type"), at.key("type"));
     if (type != "point" && type != "surface")
       at.key("type").fail("expected point or surface, got '" + type + "'");
     entry.type = type == "point" ? ContactType::Point : ContactType::Surface;
@@ -170,6 +161,18 @@ std::vector<SolutionContact> read_contacts(const Json& document, const JsonLocat
 }
 
 }  // namespace
+
+const Json& required_solution_field(const Json& object, const JsonLocation& where,
+                                    const char* key) {
+  if (!object.contains(key))
+    where.key(key).fail("missing (expected a solution file of torq solve)");
+  return object.at(key);
+}
+
+std::string optional_solution_text(const Json& object, const JsonLocation& where, const char* key,
+                                   const std::string& fallback) {
+  return object.contains(key) ? read_string(object.at(key), where.key(key)) : fallback;
+}
 
 int Solution::contact_dimension() const {
   int dimension = 0;
@@ -227,12 +230,14 @@ SolutionFile read_solution_text(const std::string& text, const std::string& path
   solution.robot.floating_base = model.floating_base;
   solution.robot.locked_joints = model.locked_joints;
 
-  solution.task = optional_text(document, root, "task", std::filesystem::path(path).stem());
-  solution.dynamics = optional_text(document, root, "dynamics", "");
-  solution.hessian = optional_text(document, root, "hessian", "");
+  solution.task =
+      optional_solution_text(document, root, "task", std::filesystem::path(path).stem());
+  solution.dynamics = optional_solution_text(document, root, "dynamics", "");
+  solution.hessian = optional_solution_text(document, root, "hessian", "");
 
   const JsonLocation times_at = root.key("times");
-  const VectorX<double> times = read_finite_numbers(required(document, root, "times"), times_at);
+  const VectorX<double> times =
+      read_finite_numbers(required_solution_field(document, root, "times"), times_at);
   const int M = static_cast<int>(times.size());
   if (M < 2) times_at.fail("expected at least 2 knots, got " + std::to_string(M));
   for (int k = 1; k < M; ++k)

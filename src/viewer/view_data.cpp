@@ -52,17 +52,6 @@ void append_pose(Json& row, const SE3<double>& placement) {
   for (const Json& x : quaternion_json(placement.rotation)) row.push_back(x);
 }
 
-const Json& required(const Json& object, const JsonLocation& where, const char* key) {
-  if (!object.contains(key))
-    where.key(key).fail("missing (expected a solution file of torq solve)");
-  return object.at(key);
-}
-
-std::string optional_text(const Json& object, const JsonLocation& where, const char* key,
-                          const std::string& fallback) {
-  return object.contains(key) ? read_string(object.at(key), where.key(key)) : fallback;
-}
-
 /// A number the header shows; null (not finite) or absent shows as null.
 Json optional_number(const Json& object, const JsonLocation& where, const char* key) {
   if (!object.contains(key) || object.at(key).is_null()) return nullptr;
@@ -254,10 +243,11 @@ Json read_targets(const Json& solution, const JsonLocation& root, const Model<do
     const JsonLocation at = where.index(t);
     const Json& target = list[t];
     if (!target.is_object()) at.fail("expected an object {frame, knot, position}");
-    const std::string frame = read_string(required(target, at, "frame"), at.key("frame"));
+    const std::string frame =
+        read_string(io::required_solution_field(target, at, "frame"), at.key("frame"));
     if (!model.has_frame(frame))
       at.key("frame").fail("unknown frame '" + frame + "' of robot '" + model.name + "'");
-    const Json& knot = required(target, at, "knot");
+    const Json& knot = io::required_solution_field(target, at, "knot");
     if (!knot.is_number_integer() || knot.get<int>() < 0 || knot.get<int>() >= num_knots)
       at.key("knot").fail("expected a knot in [0, " + std::to_string(num_knots - 1) + "]");
     if (!target.contains("position")) continue;  // an orientation alone: nothing to mark
@@ -426,9 +416,9 @@ Json view_data(const io::SolutionFile& file, const std::string& path) {
   data["file"] = path;
   data["task"] = file.solution.task;
   data["robot"] = robot.builtin ? robot.source : model.name;
-  data["dynamics"] = optional_text(solution, root, "dynamics", "-");
-  data["hessian"] = optional_text(solution, root, "hessian", "-");
-  data["status"] = optional_text(solution, root, "status", "-");
+  data["dynamics"] = io::optional_solution_text(solution, root, "dynamics", "-");
+  data["hessian"] = io::optional_solution_text(solution, root, "hessian", "-");
+  data["status"] = io::optional_solution_text(solution, root, "status", "-");
   data["iterations"] = optional_number(solution, root, "iterations");
   data["solve_time_s"] = optional_number(solution, root, "solve_time_s");
   data["objective"] = optional_number(solution, root, "objective");

@@ -42,3 +42,13 @@ def coarse_task_file(name, rate, tmp_path):
 @pytest.fixture
 def source_dir():
     return SOURCE_DIR
+
+
+@pytest.fixture(scope="session")
+def anymal_solution(tmp_path_factory):
+    """A coarse ANYmal jump (10 Hz: contacts, stances, targets) solved by the command line:
+    its solution.json."""
+    directory = tmp_path_factory.mktemp("anymal_solution")
+    task = coarse_task_file("anymal_jump", 10, directory)
+    run_cli("solve", task, "--quiet", "--out", directory / "out")
+    return directory / "out" / "solution.json"

@@ -7,16 +7,7 @@ import numpy as np
 import pytest
 
 import torq
-from conftest import coarse_task_file, run_cli
-
-
-@pytest.fixture(scope="module")
-def anymal_solution(tmp_path_factory):
-    """A coarse ANYmal jump (10 Hz) solved by the command line."""
-    directory = tmp_path_factory.mktemp("simulate")
-    task = coarse_task_file("anymal_jump", 10, directory)
-    run_cli("solve", task, "--quiet", "--out", directory / "out")
-    return directory / "out" / "solution.json"
+from conftest import run_cli
 
 
 def simulate_with_cli(solution, out, *options):

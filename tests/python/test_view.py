@@ -18,15 +18,6 @@ def page_data(path):
     return json.loads(match.group(1))
 
 
-@pytest.fixture(scope="module")
-def anymal_solution(tmp_path_factory):
-    """A coarse ANYmal jump solved by the command line: contacts, stances and targets."""
-    directory = tmp_path_factory.mktemp("view")
-    task = coarse_task_file("anymal_jump", 10, directory)
-    run_cli("solve", task, "--quiet", "--out", directory / "out")
-    return directory / "out" / "solution.json"
-
-
 def test_the_page_of_a_file_equals_torq_view(anymal_solution, tmp_path):
     run_cli("view", anymal_solution, "--out", tmp_path / "cli.html")
     torq.view(str(anymal_solution), tmp_path / "from_path.html")  # a str or a PathLike

@@ -60,6 +60,13 @@ struct Solution {
 /// fields (a solve's status and log, a simulation's summary) to it.
 Json solution_json(const Solution& solution);
 
+/// For readers of a solution file's own fields (the viewer's): `object[key]`, or InputError
+/// naming `where` and the key when the file has no such field.
+const Json& required_solution_field(const Json& object, const JsonLocation& where, const char* key);
+/// `object[key]` as text, or `fallback` when the file has no such field.
+std::string optional_solution_text(const Json& object, const JsonLocation& where, const char* key,
+                                   const std::string& fallback);
+
 /// A solution read back with the robot it names.
 struct SolutionFile {
   Solution solution;
