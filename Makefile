@@ -7,7 +7,7 @@ APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxm
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev \
   libqhull-dev coinor-libipopt-dev libyaml-cpp-dev \
   libopenblas0-serial chromium fonts-dejavu-core \
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml python3-venv
 # Node.js and npm build the viewer's page (viewer/, npm ci at build time). Installed from
 # Debian only when no node and npm are on the PATH: a Node.js from elsewhere that bundles
 # npm conflicts with Debian's npm package.
