@@ -57,28 +57,43 @@ def _build_module(build_dir):
     """Configures build_dir if it is new, builds the module target, returns the module file.
     A folder configured before keeps its settings: its Python must be this interpreter's ABI."""
     cache_file = build_dir / "CMakeCache.txt"
+    suffix = sysconfig.get_config_var("EXT_SUFFIX")
     if cache_file.exists():
         cache = cache_file.read_text()
         home = _cache_value(cache, "CMAKE_HOME_DIRECTORY")
         if home and pathlib.Path(home).resolve() != SOURCE_DIR:
             raise BuildError(f"build-dir {build_dir} is the build of {home}, not of {SOURCE_DIR}; "
                              "give another build-dir (--config-settings build-dir=DIR)")
+        # Refused before building: a module for another ABI would not import here.
+        python = _cache_value(cache, "Python_EXECUTABLE")
+        if python and _extension_suffix(python) != suffix:
+            raise BuildError(
+                f"build-dir {build_dir} builds the module for {python} "
+                f"({NAME}{_extension_suffix(python)}), not for this Python ({sys.executable}, "
+                f"{NAME}{suffix}); install with that Python's pip, or give another build-dir "
+                "(--config-settings build-dir=DIR)")
     else:
         # The interpreter behind a virtual environment: Debian's pybind11 and NumPy belong to it.
         python = getattr(sys, "_base_executable", sys.executable)
         _run(["cmake", "-S", SOURCE_DIR, "-B", build_dir, "-DCMAKE_BUILD_TYPE=Release",
               f"-DPython_EXECUTABLE={python}"])
     _run(["cmake", "--build", build_dir, "--target", "torq_python", f"-j{os.cpu_count() or 1}"])
-    suffix = sysconfig.get_config_var("EXT_SUFFIX")
     module = build_dir / "python" / f"{NAME}{suffix}"
     if not module.exists():
-        built = sorted(path.name for path in (build_dir / "python").glob(f"{NAME}.*.so"))
-        python = _cache_value(cache_file.read_text(), "Python_EXECUTABLE")
-        raise BuildError(
-            f"{build_dir} builds the module for {python} ({', '.join(built) or 'nothing built'}), "
-            f"not for this Python ({sys.executable}, {NAME}{suffix}); install with that Python's "
-            "pip, or give another build-dir (--config-settings build-dir=DIR)")
+        built = sorted(path.name for path in (build_dir / "python").glob(f"{NAME}.*"))
+        raise BuildError(f"{build_dir}: the build made {', '.join(built) or 'no module'}, not "
+                         f"{module.name} for this Python ({sys.executable})")
     return module
+
+
+def _extension_suffix(python):
+    """The file name ending of `python`'s extension modules (".cpython-311-x86_64-linux-gnu.so")."""
+    asked = subprocess.run([python, "-c", "import sysconfig; "
+                            "print(sysconfig.get_config_var('EXT_SUFFIX'))"],
+                           capture_output=True, text=True)
+    if asked.returncode != 0:
+        raise BuildError(f"the build's Python {python} does not run: {asked.stderr.strip()}")
+    return asked.stdout.strip()
 
 
 def _wheel_tag():

@@ -7,12 +7,14 @@ import os
 import pathlib
 import subprocess
 import sys
+import sysconfig
 
 import numpy as np
 import pytest
 
 from conftest import SOURCE_DIR
 
+EXT_SUFFIX = sysconfig.get_config_var("EXT_SUFFIX")  # the venv's Python is this one
 BUILD_DIR = pathlib.Path(os.environ.get("TORQ_BUILD_DIR", SOURCE_DIR / "build"))
 
 # A task of the bundled arm (no file of the source tree), 11 knots.
@@ -60,6 +62,25 @@ def test_a_build_dir_of_another_tree_is_refused(venv, tmp_path):
     installed = pip_install(venv / "bin" / "python", other, tmp_path)
     assert installed.returncode != 0
     assert "is the build of /somewhere/else" in installed.stdout + installed.stderr
+    assert not list(venv.rglob("torq*.so"))
+
+
+def test_a_build_dir_for_another_python_is_refused_before_building(venv, tmp_path):
+    # A build of this tree whose Python makes modules of another ABI (a stand-in interpreter
+    # that answers as no real CPython does).
+    other_python = tmp_path / "python3.0"
+    other_python.write_text("#!/bin/sh\necho .cpython-30-elsewhere.so\n")
+    other_python.chmod(0o755)
+    other = tmp_path / "other-build"
+    other.mkdir()
+    (other / "CMakeCache.txt").write_text(f"CMAKE_HOME_DIRECTORY:INTERNAL={SOURCE_DIR}\n"
+                                          f"Python_EXECUTABLE:FILEPATH={other_python}\n")
+    installed = pip_install(venv / "bin" / "python", other, tmp_path)
+    output = installed.stdout + installed.stderr
+    assert installed.returncode != 0
+    assert f"builds the module for {other_python} (torq.cpython-30-elsewhere.so)" in output
+    assert f"not for this Python ({venv / 'bin' / 'python'}, torq{EXT_SUFFIX})" in output
+    assert "cmake --build" not in output  # nothing was built
     assert not list(venv.rglob("torq*.so"))
 
 
