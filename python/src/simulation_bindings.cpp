@@ -41,10 +41,6 @@ double positive(const char* keyword, std::optional<double> value) {
   return *value;
 }
 
-std::string type_name(const py::handle& value) {
-  return py::str(py::type::of(value).attr("__name__")).cast<std::string>();
-}
-
 /// kp or kd: one number for every actuated joint, or one per joint in v order.
 VectorX<double> gain_of(const char* name, const py::handle& value, const Model<double>& model) {
   const int n = model.num_actuated();
@@ -60,7 +56,7 @@ VectorX<double> gain_of(const char* name, const py::handle& value, const Model<d
     }
   else
     throw py::type_error(std::string("gains: ") + name + ": expected a number or a list, got " +
-                         type_name(value));
+                         python_type_name(value));
   if (gains.size() != n)
     throw InputError(std::string("gains: ") + name + ": expected a number or " + std::to_string(n) +
                      " (one per actuated joint of robot '" + model.name + "'), got " +
@@ -86,7 +82,7 @@ std::shared_ptr<SimulationRecord> simulate(const py::object& solution,
   if (!gains.is_none()) {
     if (py::isinstance<py::str>(gains) || py::isinstance<py::dict>(gains) ||
         !py::isinstance<py::sequence>(gains))
-      throw py::type_error("gains: expected a pair (kp, kd), got " + type_name(gains));
+      throw py::type_error("gains: expected a pair (kp, kd), got " + python_type_name(gains));
     const py::sequence pair = gains.cast<py::sequence>();
     if (pair.size() != 2) throw InputError("gains: expected a pair (kp, kd)");
     const Model<double>& model = plan.file.robot.model;

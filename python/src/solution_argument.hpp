@@ -4,6 +4,7 @@
 // command line reads its files.
 #include <pybind11/pybind11.h>
 
+#include <optional>
 #include <string>
 
 #include "torq/io/solution_file.hpp"
@@ -16,6 +17,12 @@ struct SolutionArgument {
   /// "solution of task NAME".
   std::string source;
 };
+
+/// The path a str or an os.PathLike names; nullopt for anything else.
+std::optional<std::string> path_argument(const pybind11::handle& value);
+
+/// The name of a value's Python type, for TypeError's messages.
+std::string python_type_name(const pybind11::handle& value);
 
 /// Raises TypeError for anything but a Solution, a str or an os.PathLike; FileNotFoundError
 /// or ValueError (naming the file and field) for a missing or malformed file.

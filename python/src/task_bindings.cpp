@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "bindings.hpp"
+#include "solution_argument.hpp"
 #include "solution_record.hpp"
 #include "torq/common/error.hpp"
 #include "torq/tasks/option_words.hpp"
@@ -123,12 +124,11 @@ VectorX<double> guess_of(const py::object& initial_guess, const Task& task,
                              solution.source.empty() ? "initial_guess" : solution.source,
                              transcription);
   }
-  if (py::isinstance<py::str>(initial_guess) || py::hasattr(initial_guess, "__fspath__"))
-    return read_solution_as_guess(
-        py::module_::import("os").attr("fspath")(initial_guess).cast<std::string>(), transcription);
+  if (const std::optional<std::string> path = path_argument(initial_guess))
+    return read_solution_as_guess(*path, transcription);
   throw py::type_error(
       "initial_guess: expected a torq.Solution or the path of a solution file, got " +
-      py::str(py::type::of(initial_guess).attr("__name__")).cast<std::string>());
+      python_type_name(initial_guess));
 }
 
 std::shared_ptr<SolutionRecord> solve_for_python(const Task& given, const SolveKeywords& keywords,

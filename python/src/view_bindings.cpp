@@ -25,15 +25,18 @@ std::vector<py::handle> solutions_of(const py::handle& solutions) {
 }
 
 void view(const py::object& solutions, const py::object& path) {
-  const std::string out = py::module_::import("os").attr("fspath")(path).cast<std::string>();
-  if (out.empty()) throw py::value_error("view: the page's path is empty");
+  const std::optional<std::string> out = path_argument(path);
+  if (!out)
+    throw py::type_error("view: path: expected a str or os.PathLike, got " +
+                         python_type_name(path));
+  if (out->empty()) throw py::value_error("view: the page's path is empty");
   // Every solution is read and checked before anything is written: a bad one leaves no page.
   std::vector<io::Json> data;
   for (const py::handle& solution : solutions_of(solutions)) {
     const SolutionArgument argument = solution_argument(solution, "view");
     data.push_back(viewer::view_data(argument.file, argument.source));
   }
-  io::write_file_atomically(out, viewer::view_page_of_solutions(data));
+  io::write_file_atomically(*out, viewer::view_page_of_solutions(data));
 }
 
 }  // namespace

@@ -61,4 +61,6 @@ def test_bad_arguments_raise_and_write_nothing(anymal_solution, tmp_path):
         torq.view(42, page)
     with pytest.raises(ValueError, match="at least one solution"):
         torq.view([], page)
+    with pytest.raises(TypeError, match="view: path: expected a str or os.PathLike, got int"):
+        torq.view(anymal_solution, 3)
     assert not page.exists()
