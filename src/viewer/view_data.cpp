@@ -1,4 +1,4 @@
-#include "view_data.hpp"
+#include "torq/viewer/view_data.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -10,15 +10,22 @@
 #include <optional>
 #include <sstream>
 
-#include "mesh_files.hpp"
 #include "torq/algorithms/kinematics.hpp"
 #include "torq/common/error.hpp"
 #include "torq/io/solution_file.hpp"
 #include "torq/model/robot_library.hpp"
 #include "torq/viewer/link_placements.hpp"
+#include "torq/viewer/mesh_files.hpp"
+#include "torq/viewer/view_page.hpp"
 
-namespace torq::cli {
+namespace torq::viewer {
 namespace {
+
+using io::describe_json_value;
+using io::Json;
+using io::JsonLocation;
+using io::read_finite_numbers;
+using io::read_string;
 
 // Rounding keeps a 1000-knot page to a few megabytes: 10 micrometres and 1e-6 of a
 // quaternion are far below what a screen shows. Given as steps per unit: an integer divided
@@ -43,17 +50,6 @@ Json quaternion_json(const Matrix3<double>& rotation) {
 void append_pose(Json& row, const SE3<double>& placement) {
   for (const Json& x : position_json(placement.translation)) row.push_back(x);
   for (const Json& x : quaternion_json(placement.rotation)) row.push_back(x);
-}
-
-const Json& required(const Json& object, const JsonLocation& where, const char* key) {
-  if (!object.contains(key))
-    where.key(key).fail("missing (expected a solution file of torq solve)");
-  return object.at(key);
-}
-
-std::string optional_text(const Json& object, const JsonLocation& where, const char* key,
-                          const std::string& fallback) {
-  return object.contains(key) ? read_string(object.at(key), where.key(key)) : fallback;
 }
 
 /// A number the header shows; null (not finite) or absent shows as null.
@@ -247,10 +243,11 @@ Json read_targets(const Json& solution, const JsonLocation& root, const Model<do
     const JsonLocation at = where.index(t);
     const Json& target = list[t];
     if (!target.is_object()) at.fail("expected an object {frame, knot, position}");
-    const std::string frame = read_string(required(target, at, "frame"), at.key("frame"));
+    const std::string frame =
+        read_string(io::required_solution_field(target, at, "frame"), at.key("frame"));
     if (!model.has_frame(frame))
       at.key("frame").fail("unknown frame '" + frame + "' of robot '" + model.name + "'");
-    const Json& knot = required(target, at, "knot");
+    const Json& knot = io::required_solution_field(target, at, "knot");
     if (!knot.is_number_integer() || knot.get<int>() < 0 || knot.get<int>() >= num_knots)
       at.key("knot").fail("expected a knot in [0, " + std::to_string(num_knots - 1) + "]");
     if (!target.contains("position")) continue;  // an orientation alone: nothing to mark
@@ -402,8 +399,7 @@ Json series_data(const Model<double>& model, const std::vector<io::SolutionConta
 
 }  // namespace
 
-Json view_data_of_solution(const std::string& path) {
-  const io::SolutionFile file = io::read_solution_file(path);
+Json view_data(const io::SolutionFile& file, const std::string& path) {
   const Json& solution = file.document;
   const JsonLocation root(path);
   const Robot& robot = file.robot;
@@ -420,9 +416,9 @@ Json view_data_of_solution(const std::string& path) {
   data["file"] = path;
   data["task"] = file.solution.task;
   data["robot"] = robot.builtin ? robot.source : model.name;
-  data["dynamics"] = optional_text(solution, root, "dynamics", "-");
-  data["hessian"] = optional_text(solution, root, "hessian", "-");
-  data["status"] = optional_text(solution, root, "status", "-");
+  data["dynamics"] = io::optional_solution_text(solution, root, "dynamics", "-");
+  data["hessian"] = io::optional_solution_text(solution, root, "hessian", "-");
+  data["status"] = io::optional_solution_text(solution, root, "status", "-");
   data["iterations"] = optional_number(solution, root, "iterations");
   data["solve_time_s"] = optional_number(solution, root, "solve_time_s");
   data["objective"] = optional_number(solution, root, "objective");
@@ -439,4 +435,15 @@ Json view_data_of_solution(const std::string& path) {
   return data;
 }
 
-}  // namespace torq::cli
+Json view_data_of_solution(const std::string& path) {
+  return view_data(io::read_solution_file(path), path);
+}
+
+std::string view_page_of_solutions(const std::vector<Json>& solutions) {
+  Json data;
+  data["solutions"] = solutions;
+  // Invalid UTF-8 in names from a URDF is replaced, as in every JSON torq writes.
+  return view_page_html(data.dump(-1, ' ', false, Json::error_handler_t::replace));
+}
+
+}  // namespace torq::viewer

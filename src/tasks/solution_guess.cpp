@@ -1,13 +1,16 @@
-#include "solution_file.hpp"
+#include "torq/tasks/solution_guess.hpp"
 
-#include "json_io.hpp"
+#include <optional>
+#include <vector>
 
-namespace torq::cli {
+#include "torq/transcription/dynamics_formulation.hpp"
+#include "torq/transcription/trajectory_variables.hpp"
 
-VectorX<double> read_solution_as_guess(const std::string& path,
-                                       const Transcription& transcription) {
-  const Json json = read_json_file(path);
-  const JsonLocation root(path);
+namespace torq {
+
+VectorX<double> solution_as_guess(const io::Json& json, const std::string& source,
+                                  const Transcription& transcription) {
+  const io::JsonLocation root(source);
   if (!json.is_object()) root.fail("expected a solution object (solution.json)");
   const TrajectoryVariables& variables = transcription.variables();
   const Model<double>& model = transcription.model();
@@ -15,16 +18,16 @@ VectorX<double> read_solution_as_guess(const std::string& path,
   const int contact_dimension = variables.contact_force(0).size;  // all contacts, stacked
   Trajectory trajectory;
   auto read_rows = [&](const char* key, int count, int size, std::vector<VectorX<double>>& out) {
-    const JsonLocation where = root.key(key);
+    const io::JsonLocation where = root.key(key);
     if (!json.contains(key)) where.fail("missing (a solution file has q, v, tau and lambda)");
-    const Json& value = json.at(key);
+    const io::Json& value = json.at(key);
     if (!value.is_array() || static_cast<int>(value.size()) != count)
-      where.fail(
-          "expected " + std::to_string(count) + " rows (the task has " + std::to_string(M) +
-          " knots), got " +
-          (value.is_array() ? std::to_string(value.size()) + " rows" : describe_json_value(value)));
+      where.fail("expected " + std::to_string(count) + " rows (the task has " + std::to_string(M) +
+                 " knots), got " +
+                 (value.is_array() ? std::to_string(value.size()) + " rows"
+                                   : io::describe_json_value(value)));
     for (std::size_t i = 0; i < value.size(); ++i)
-      out.push_back(read_finite_numbers(value[i], where.index(i), size));
+      out.push_back(io::read_finite_numbers(value[i], where.index(i), size));
   };
   read_rows("q", M, model.nq, trajectory.q);
   read_rows("v", M, model.nv, trajectory.v);
@@ -33,11 +36,15 @@ VectorX<double> read_solution_as_guess(const std::string& path,
   return variables.pack(trajectory);
 }
 
-std::optional<Multipliers> read_solution_multipliers(const std::string& path,
-                                                     const Transcription& transcription,
-                                                     std::string& why_not) {
-  const Json json = read_json_file(path);
-  const JsonLocation root(path);
+VectorX<double> read_solution_as_guess(const std::string& path,
+                                       const Transcription& transcription) {
+  return solution_as_guess(io::read_json_file(path), path, transcription);
+}
+
+std::optional<Multipliers> solution_multipliers(const io::Json& json, const std::string& source,
+                                                const Transcription& transcription,
+                                                std::string& why_not) {
+  const io::JsonLocation root(source);
   if (!json.is_object()) root.fail("expected a solution object (solution.json)");
   if (!json.contains("multipliers")) {
     why_not = "it has no multipliers";
@@ -48,25 +55,25 @@ std::optional<Multipliers> read_solution_multipliers(const std::string& path,
     why_not = "its multipliers are of the other formulation";
     return {};
   }
-  const JsonLocation where = root.key("multipliers");
-  const Json& multipliers = json.at("multipliers");
+  const io::JsonLocation where = root.key("multipliers");
+  const io::Json& multipliers = json.at("multipliers");
   if (!multipliers.is_object())
     where.fail(
         "expected an object with constraints, variable_lower_bounds and "
         "variable_upper_bounds, got " +
-        describe_json_value(multipliers));
+        io::describe_json_value(multipliers));
   auto read = [&](const char* key, int size, VectorX<double>& out) {
-    const JsonLocation field = where.key(key);
+    const io::JsonLocation field = where.key(key);
     if (!multipliers.contains(key)) field.fail("missing");
-    const Json& value = multipliers.at(key);
+    const io::Json& value = multipliers.at(key);
     if (!value.is_array())
-      field.fail("expected an array of numbers, got " + describe_json_value(value));
+      field.fail("expected an array of numbers, got " + io::describe_json_value(value));
     if (static_cast<int>(value.size()) != size) {
       why_not = std::string("its multipliers are of a problem of another size (") + key + ": " +
                 std::to_string(value.size()) + ", this task's: " + std::to_string(size) + ")";
       return false;
     }
-    out = read_finite_numbers(value, field, size);
+    out = io::read_finite_numbers(value, field, size);
     return true;
   };
   Multipliers result;
@@ -78,4 +85,10 @@ std::optional<Multipliers> read_solution_multipliers(const std::string& path,
   return result;
 }
 
-}  // namespace torq::cli
+std::optional<Multipliers> read_solution_multipliers(const std::string& path,
+                                                     const Transcription& transcription,
+                                                     std::string& why_not) {
+  return solution_multipliers(io::read_json_file(path), path, transcription, why_not);
+}
+
+}  // namespace torq
