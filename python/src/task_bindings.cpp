@@ -114,18 +114,28 @@ void apply(const SolveKeywords& keywords, Task& task) {
 }
 
 /// The initial guess: the task's nominal configuration at every knot, or the trajectory of a
-/// Solution or a solution file (as `torq solve --initial-guess` reads it: sizes checked).
-VectorX<double> guess_of(const py::object& initial_guess, const Task& task,
-                         const Transcription& transcription) {
-  if (initial_guess.is_none()) return transcription.initial_guess(task.nominal_configuration);
+/// Solution or a solution file (as `torq solve --initial-guess` reads it: sizes checked), with
+/// its multipliers for a warm start where they are of this problem's sizes and formulation.
+struct Guess {
+  VectorX<double> x;
+  std::optional<Multipliers> warm_start;
+};
+
+Guess guess_of(const py::object& initial_guess, const Task& task,
+               const Transcription& transcription) {
+  if (initial_guess.is_none()) return {transcription.initial_guess(task.nominal_configuration), {}};
+  std::string why_not;  // the command line prints it; here the solution's log tells
   if (py::isinstance<SolutionRecord>(initial_guess)) {
     const SolutionRecord& solution = initial_guess.cast<const SolutionRecord&>();
-    return solution_as_guess(solution.document,
-                             solution.source.empty() ? "initial_guess" : solution.source,
-                             transcription);
+    const std::string source = solution.source.empty() ? "initial_guess" : solution.source;
+    return {solution_as_guess(solution.document, source, transcription),
+            solution_multipliers(solution.document, source, transcription, why_not)};
   }
-  if (const std::optional<std::string> path = path_argument(initial_guess))
-    return read_solution_as_guess(*path, transcription);
+  if (const std::optional<std::string> path = path_argument(initial_guess)) {
+    const io::Json document = io::read_json_file(*path);
+    return {solution_as_guess(document, *path, transcription),
+            solution_multipliers(document, *path, transcription, why_not)};
+  }
   throw py::type_error(
       "initial_guess: expected a torq.Solution or the path of a solution file, got " +
       python_type_name(initial_guess));
@@ -137,7 +147,7 @@ std::shared_ptr<SolutionRecord> solve_for_python(const Task& given, const SolveK
   Task task = given;  // the keywords apply to this solve, not to the Task object
   apply(keywords, task);
   Transcription transcription(task.model(), task.problem);
-  const VectorX<double> guess = guess_of(initial_guess, task, transcription);
+  const Guess guess = guess_of(initial_guess, task, transcription);
   check_solver_options(task);
 
   // Ipopt calls back from this thread with the GIL released: each iteration takes it back to
@@ -159,7 +169,7 @@ std::shared_ptr<SolutionRecord> solve_for_python(const Task& given, const SolveK
   SolveResult result;
   {
     py::gil_scoped_release release;
-    result = solve_task(task, transcription, guess);
+    result = solve_task(task, transcription, guess.x, guess.warm_start);
   }
   if (python_error) throw std::move(*python_error);
   const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
@@ -258,8 +268,9 @@ void bind_task(py::module_& module) {
       "`torq solve` does; returns a Solution (any status: check solution.status).\n\n"
       "initial_guess: None (the task's nominal configuration at every knot, zero velocities, "
       "torques and forces), or a Solution or the path of a solution file of the same task's "
-      "sizes (knots, joints, contacts), whose q, v, tau and lambda the solve starts from, as "
-      "`torq solve --initial-guess FILE` does.\n\n"
+      "sizes (knots, joints, contacts), whose q, v, tau and lambda the solve starts from, and, "
+      "where its multipliers are of a problem of the same sizes and formulation, a warm start "
+      "from them too, as `torq solve --initial-guess FILE` does.\n\n"
       "Keywords override the task's solver section, as torq solve's options do: dynamics "
       "(\"inverse\" | \"forward\"), hessian (\"exact\" | \"limited-memory\"), solver "
       "(\"ipopt\" | \"torq\": torq's interior-point method, which takes tolerance, "

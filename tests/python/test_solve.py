@@ -181,3 +181,22 @@ def test_initial_guess_of_another_task_or_type_raises(iiwa_task_file, tmp_path):
         torq.solve(task, initial_guess=tmp_path / "missing.json")
     with pytest.raises(TypeError, match="initial_guess: expected a torq.Solution or the path"):
         torq.solve(task, initial_guess=np.zeros(3))
+
+
+def test_initial_guess_with_multipliers_is_a_warm_start_as_in_torq_solve(iiwa_task_file, tmp_path):
+    task = torq.Task.from_file(str(iiwa_task_file))
+    for solver in ("ipopt", "torq"):
+        cold = torq.solve(task, solver=solver)
+        assert cold.status == "solved"
+        cold_file = tmp_path / (solver + ".json")
+        cold.save(str(cold_file))
+        assert "multipliers" in json.loads(cold_file.read_text())
+        out = tmp_path / ("cli-" + solver)
+        run_cli("solve", iiwa_task_file, "--solver", solver, "--initial-guess", cold_file,
+                "--quiet", "--out", out)
+        expected = json.loads((out / "solution.json").read_text())
+        for guess in (cold, cold_file):
+            warm = torq.solve(task, solver=solver, initial_guess=guess)
+            assert warm.status == expected["status"] == "solved"
+            assert warm.iterations == expected["iterations"] <= 3 < cold.iterations
+            np.testing.assert_allclose(warm.q, np.array(expected["q"]), rtol=0, atol=1e-12)
