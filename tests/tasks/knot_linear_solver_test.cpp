@@ -108,6 +108,52 @@ TEST(AutomaticElimination, FallsBackToRiccatiWhereThePivotedStops) {
   expect_agrees_with_mumps(m, KktElimination::Automatic, 1e-9);
 }
 
+// After the Riccati elimination served where the pivoted one stopped, the solver tries it
+// first on the next matrices: the same matrix again has MUMPS's solution, and one made
+// indefinite (a primal diagonal entry lowered by 1e6) is not reported as a minimizer's: the
+// pivoted elimination's status stands (here a breakdown, as on the first matrix), never an
+// uncertified Riccati count.
+TEST(AutomaticElimination, AfterARiccatiFallbackTheNextMatricesAreStillRight) {
+  const std::vector<test::CapturedKktMatrix> matrices =
+      test::capture_kkt_matrices(coarse_task("iiwa_circle", 150), DynamicsFormulation::Inverse, 1);
+  ASSERT_FALSE(matrices.empty());
+  test::CapturedKktMatrix m = matrices.front();
+  const int n = static_cast<int>(m.layout.stage.size());
+  KnotKktSolver torq(m.layout, m.rows, m.columns, KktElimination::Automatic);
+  for (int round = 0; round < 2; ++round) {
+    SCOPED_TRACE("factorization " + std::to_string(round));
+    ASSERT_EQ(torq.factorize(m.values.data()), KktFactorizationStatus::Success) << torq.diagnosis();
+    test::MumpsFactorization mumps(n, m.rows, m.columns);
+    ASSERT_TRUE(mumps.factorize(m.values.data()));
+    Eigen::VectorXd b(n);
+    for (int j = 0; j < n; ++j) b[j] = std::sin(1.0 + j);
+    Eigen::VectorXd x_torq = b, x_mumps = b;
+    torq.solve(x_torq.data());
+    mumps.solve(x_mumps.data());
+    EXPECT_LE((x_torq - x_mumps).cwiseAbs().maxCoeff(),
+              1e-5 * std::max(1.0, x_mumps.cwiseAbs().maxCoeff()));
+  }
+  std::size_t diagonal = 0;
+  while (diagonal < m.rows.size() && !(m.rows[diagonal] == m.columns[diagonal] &&
+                                       m.layout.kind[m.rows[diagonal]] == KktIndexKind::Primal))
+    ++diagonal;
+  ASSERT_LT(diagonal, m.rows.size());
+  m.values[diagonal] -= 1e6;
+  test::MumpsFactorization mumps(n, m.rows, m.columns);
+  ASSERT_TRUE(mumps.factorize(m.values.data()));
+  ASSERT_GT(mumps.negative_eigenvalues(), torq.num_dual()) << "the premise: an indefinite matrix";
+  const KktFactorizationStatus status = torq.factorize(m.values.data());
+  EXPECT_TRUE(status == KktFactorizationStatus::Breakdown ||
+              status == KktFactorizationStatus::WrongInertia)
+      << static_cast<int>(status) << ": " << torq.diagnosis();
+  if (status == KktFactorizationStatus::WrongInertia) {
+    EXPECT_EQ(torq.inertia().negative, mumps.negative_eigenvalues());
+  }
+  // And the original matrix once more: the Riccati elimination serves it again.
+  m.values[diagonal] += 1e6;
+  EXPECT_EQ(torq.factorize(m.values.data()), KktFactorizationStatus::Success) << torq.diagnosis();
+}
+
 class KnotLinearSolverFullSolve : public ::testing::TestWithParam<RealIterateCase> {};
 
 // Where torq's solver keeps its accuracy through the whole solve, Ipopt takes about the

@@ -4,7 +4,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -142,7 +141,8 @@ struct KnotKktSolver::Impl {
   KktFactorizationStatus factorize(const double* values_in);
   KktFactorizationStatus factorize_once(const double* values_in);
   KktElimination elimination = KktElimination::Automatic;
-  bool pivoted = true;  // the elimination of the last factorization: pivoted, or Riccati
+  bool pivoted = true;          // the elimination of the last factorization: pivoted, or Riccati
+  bool prefer_riccati = false;  // Automatic: try the Riccati elimination first (factorize)
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   KktFactorizationStatus pair_links_with_state(int k);
   void substitute_state(int k, const Eigen::Ref<const MatrixXd>& V, Eigen::Ref<MatrixXd> out);
@@ -457,8 +457,26 @@ void KnotKktSolver::Impl::analyse() {
 // matrices where the pivoted elimination stops, it is mostly the cancellation's, and the
 // caller's regularization (the answer to a singular matrix) serves the solve better
 // (ANYmal jump, 100 Hz, inverse: 16 iterations, against 37 when such counts are taken).
+//
+// Once the Riccati elimination has served where the pivoted one stopped, the next matrices
+// (an interior-point method's next iterates, of the same problem) try it first, and the
+// pivoted elimination only where it certifies nothing: where the pivoted fronts stop on one
+// iterate they stop on the next too, so trying them first wasted a factorization each time
+// (the paper's iiwa circle with torq's method: 1.24 -> 0.73 s of factorizations, the same
+// iterates). A matrix the pivoted elimination factorizes again (with any inertia) turns the
+// preference back.
 KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   if (elimination != KktElimination::Automatic) return factorize_once(values_in);
+  if (prefer_riccati) {
+    pivoted = false;
+    if (factorize_once(values_in) == KktFactorizationStatus::Success)
+      return KktFactorizationStatus::Success;
+    pivoted = true;
+    const KktFactorizationStatus status = factorize_once(values_in);
+    if (status == KktFactorizationStatus::Success || status == KktFactorizationStatus::WrongInertia)
+      prefer_riccati = false;
+    return status;
+  }
   pivoted = true;
   const KktFactorizationStatus status = factorize_once(values_in);
   if (status != KktFactorizationStatus::Singular && status != KktFactorizationStatus::Breakdown)
@@ -466,8 +484,10 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   const std::string pivoted_diagnosis = diagnosis;
   const KktInertia pivoted_inertia = inertia;
   pivoted = false;
-  if (factorize_once(values_in) == KktFactorizationStatus::Success)
+  if (factorize_once(values_in) == KktFactorizationStatus::Success) {
+    prefer_riccati = true;
     return KktFactorizationStatus::Success;
+  }
   pivoted = true;
   factorized = false;
   inertia = pivoted_inertia;
