@@ -18,7 +18,7 @@ class ConstraintBlock {
   virtual std::string name() const = 0;
   virtual int num_rows() const = 0;
   /// What row `row` (0 <= row < num_rows()) measures, for messages and reports: "z",
-  /// "torque LF_KFE", "facet 2". "row N" unless overridden.
+  /// "generalized force LF_KFE", "facet 2". "row N" unless overridden.
   virtual std::string row_name(int row) const { return "row " + std::to_string(row); }
   /// Lower and upper bounds of the rows; equalities g = 0 unless overridden.
   virtual void bounds(Eigen::Ref<VectorX<double>> lower, Eigen::Ref<VectorX<double>> upper) const;
