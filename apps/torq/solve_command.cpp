@@ -252,14 +252,10 @@ int run_solve_command(std::vector<std::string> arguments) {
   Task task = load_task(*settings.task_path);
   apply(settings, task);
   Transcription transcription(task.model(), task.problem);
-  const VectorX<double> guess = settings.initial_guess
-                                    ? read_solution_as_guess(*settings.initial_guess, transcription)
-                                    : transcription.initial_guess(task.nominal_configuration);
-  std::string no_warm_start;
-  const std::optional<Multipliers> warm_start =
+  const SolutionStart start =
       settings.initial_guess
-          ? read_solution_multipliers(*settings.initial_guess, transcription, no_warm_start)
-          : std::nullopt;
+          ? read_solution_start(*settings.initial_guess, transcription)
+          : SolutionStart{transcription.initial_guess(task.nominal_configuration), {}, {}};
   check_solver_options(task);  // a bad option must not leave an --out directory behind
   const std::filesystem::path directory = create_output_directory(settings.out);
 
@@ -274,8 +270,8 @@ int run_solve_command(std::vector<std::string> arguments) {
             << transcription.hessian_rows().size() << " Hessian nonzeros\n";
   if (settings.initial_guess)
     std::cout << "  initial guess " << *settings.initial_guess
-              << (warm_start ? ": a warm start from its trajectory and multipliers\n"
-                             : ": its trajectory only (" + no_warm_start + ")\n");
+              << (start.warm_start ? ": a warm start from its trajectory and multipliers\n"
+                                   : ": its trajectory only (" + start.no_warm_start + ")\n");
   if (!settings.quiet) {
     std::cout << "  iter   objective      infeasibility  time (s)\n" << std::flush;
     task.solver.on_iteration = [](const IterationRecord& record) {
@@ -289,7 +285,7 @@ int run_solve_command(std::vector<std::string> arguments) {
   }
   // Until the files are written: a signal stops the solve at the end of an iteration.
   const StopOnSignal stop_on_signal(task.solver.on_iteration);
-  const SolveResult result = solve_task(task, transcription, guess, warm_start);
+  const SolveResult result = solve_task(task, transcription, start.guess, start.warm_start);
   const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);
   const std::vector<Transcription::Violation> violations =
       reported_violations(task, transcription, result);

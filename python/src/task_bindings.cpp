@@ -116,26 +116,18 @@ void apply(const SolveKeywords& keywords, Task& task) {
 /// The initial guess: the task's nominal configuration at every knot, or the trajectory of a
 /// Solution or a solution file (as `torq solve --initial-guess` reads it: sizes checked), with
 /// its multipliers for a warm start where they are of this problem's sizes and formulation.
-struct Guess {
-  VectorX<double> x;
-  std::optional<Multipliers> warm_start;
-};
-
-Guess guess_of(const py::object& initial_guess, const Task& task,
-               const Transcription& transcription) {
-  if (initial_guess.is_none()) return {transcription.initial_guess(task.nominal_configuration), {}};
-  std::string why_not;  // the command line prints it; here the solution's log tells
+SolutionStart guess_of(const py::object& initial_guess, const Task& task,
+                       const Transcription& transcription) {
+  if (initial_guess.is_none())
+    return {transcription.initial_guess(task.nominal_configuration), {}, {}};
   if (py::isinstance<SolutionRecord>(initial_guess)) {
     const SolutionRecord& solution = initial_guess.cast<const SolutionRecord&>();
-    const std::string source = solution.source.empty() ? "initial_guess" : solution.source;
-    return {solution_as_guess(solution.document, source, transcription),
-            solution_multipliers(solution.document, source, transcription, why_not)};
+    return solution_start(solution.document,
+                          solution.source.empty() ? "initial_guess" : solution.source,
+                          transcription);
   }
-  if (const std::optional<std::string> path = path_argument(initial_guess)) {
-    const io::Json document = io::read_json_file(*path);
-    return {solution_as_guess(document, *path, transcription),
-            solution_multipliers(document, *path, transcription, why_not)};
-  }
+  if (const std::optional<std::string> path = path_argument(initial_guess))
+    return read_solution_start(*path, transcription);
   throw py::type_error(
       "initial_guess: expected a torq.Solution or the path of a solution file, got " +
       python_type_name(initial_guess));
@@ -147,7 +139,7 @@ std::shared_ptr<SolutionRecord> solve_for_python(const Task& given, const SolveK
   Task task = given;  // the keywords apply to this solve, not to the Task object
   apply(keywords, task);
   Transcription transcription(task.model(), task.problem);
-  const Guess guess = guess_of(initial_guess, task, transcription);
+  const SolutionStart start = guess_of(initial_guess, task, transcription);
   check_solver_options(task);
 
   // Ipopt calls back from this thread with the GIL released: each iteration takes it back to
@@ -169,7 +161,7 @@ std::shared_ptr<SolutionRecord> solve_for_python(const Task& given, const SolveK
   SolveResult result;
   {
     py::gil_scoped_release release;
-    result = solve_task(task, transcription, guess.x, guess.warm_start);
+    result = solve_task(task, transcription, start.guess, start.warm_start);
   }
   if (python_error) throw std::move(*python_error);
   const double max_dynamics_defect = transcription.largest_dynamics_defect(result.x);

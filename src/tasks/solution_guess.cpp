@@ -36,11 +36,6 @@ VectorX<double> solution_as_guess(const io::Json& json, const std::string& sourc
   return variables.pack(trajectory);
 }
 
-VectorX<double> read_solution_as_guess(const std::string& path,
-                                       const Transcription& transcription) {
-  return solution_as_guess(io::read_json_file(path), path, transcription);
-}
-
 std::optional<Multipliers> solution_multipliers(const io::Json& json, const std::string& source,
                                                 const Transcription& transcription,
                                                 std::string& why_not) {
@@ -85,10 +80,16 @@ std::optional<Multipliers> solution_multipliers(const io::Json& json, const std:
   return result;
 }
 
-std::optional<Multipliers> read_solution_multipliers(const std::string& path,
-                                                     const Transcription& transcription,
-                                                     std::string& why_not) {
-  return solution_multipliers(io::read_json_file(path), path, transcription, why_not);
+SolutionStart solution_start(const io::Json& document, const std::string& source,
+                             const Transcription& transcription) {
+  SolutionStart start;
+  start.guess = solution_as_guess(document, source, transcription);
+  start.warm_start = solution_multipliers(document, source, transcription, start.no_warm_start);
+  return start;
+}
+
+SolutionStart read_solution_start(const std::string& path, const Transcription& transcription) {
+  return solution_start(io::read_json_file(path), path, transcription);
 }
 
 }  // namespace torq

@@ -98,8 +98,7 @@ TEST_F(SolutionGuess, SizeMismatchesNameTheSourceAndTheField) {
 }
 
 TEST_F(SolutionGuess, AMissingFileIsAMissingFileError) {
-  EXPECT_THROW(read_solution_as_guess("/nonexistent/solution.json", transcription_),
-               MissingFileError);
+  EXPECT_THROW(read_solution_start("/nonexistent/solution.json", transcription_), MissingFileError);
 }
 
 }  // namespace

@@ -18,9 +18,6 @@ namespace torq {
 VectorX<double> solution_as_guess(const io::Json& document, const std::string& source,
                                   const Transcription& transcription);
 
-/// The same for a solution file. Throws MissingFileError for a missing file.
-VectorX<double> read_solution_as_guess(const std::string& path, const Transcription& transcription);
-
 /// The multipliers a solution document keeps (`multipliers`, written by torq solve), for a
 /// warm start of the same problem or a nearby one: empty, with `why_not` saying why, when the
 /// document has none or they are of a problem of other sizes or the other formulation.
@@ -29,9 +26,18 @@ std::optional<Multipliers> solution_multipliers(const io::Json& document, const 
                                                 const Transcription& transcription,
                                                 std::string& why_not);
 
-/// The same for a solution file.
-std::optional<Multipliers> read_solution_multipliers(const std::string& path,
-                                                     const Transcription& transcription,
-                                                     std::string& why_not);
+/// A solve's start from a solution: its trajectory, and its multipliers where they serve.
+struct SolutionStart {
+  VectorX<double> guess;
+  std::optional<Multipliers> warm_start;
+  std::string no_warm_start;  // why warm_start is empty ("it has no multipliers", ...)
+};
+
+/// solution_as_guess and solution_multipliers of one document.
+SolutionStart solution_start(const io::Json& document, const std::string& source,
+                             const Transcription& transcription);
+
+/// The same for a solution file, read once. Throws MissingFileError for a missing file.
+SolutionStart read_solution_start(const std::string& path, const Transcription& transcription);
 
 }  // namespace torq
