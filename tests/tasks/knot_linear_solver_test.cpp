@@ -7,28 +7,19 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdlib>
-#include <filesystem>
-#include <regex>
 #include <string>
 #include <vector>
 
 #include "support/kkt_capture.hpp"
 #include "support/mumps_factorization.hpp"
-#include "torq/common/text_file.hpp"
+#include "tasks/coarse_task.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/tasks/task.hpp"
 
 namespace torq {
 namespace {
 
-Task coarse_task(const std::string& name, int rate) {
-  const std::filesystem::path path =
-      std::filesystem::path(TORQ_SOURCE_DIR) / "tasks" / (name + ".yaml");
-  const std::string text = read_text_file(path.string(), "task file");
-  const std::regex rate_line("^rate:[^\n]*$", std::regex::multiline);
-  return parse_task(std::regex_replace(text, rate_line, "rate: " + std::to_string(rate)),
-                    path.string(), path.parent_path().string());
-}
+using test::coarse_task;
 
 struct RealIterateCase {
   const char* task;

@@ -12,20 +12,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <numbers>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "solvers/solver_test_problems.hpp"
+#include "tasks/coarse_task.hpp"
 #include "torq/algorithms/kinematics.hpp"
-#include "torq/common/text_file.hpp"
 #include "torq/model/data.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/tasks/option_words.hpp"
@@ -104,18 +102,9 @@ void PrintTo(const ReferenceCase& reference, std::ostream* out) {
   *out << reference.task << " at " << reference.coarse_rate << " Hz";
 }
 
-/// The shipped task file with its `rate:` line replaced.
+/// The shipped task file at the reference's coarse rate.
 Task load_coarse_task(const ReferenceCase& reference) {
-  const std::filesystem::path path =
-      std::filesystem::path(TORQ_SOURCE_DIR) / "tasks" / (std::string(reference.task) + ".yaml");
-  const std::string text = read_text_file(path.string(), "task file");
-  const std::regex rate_line("^rate:[^\n]*$", std::regex::multiline);
-  std::ptrdiff_t rate_lines =
-      std::distance(std::sregex_iterator(text.begin(), text.end(), rate_line), {});
-  EXPECT_EQ(rate_lines, 1) << path;
-  const std::string coarse =
-      std::regex_replace(text, rate_line, "rate: " + std::to_string(reference.coarse_rate));
-  return parse_task(coarse, path.string(), path.parent_path().string());
+  return test::coarse_task(reference.task, reference.coarse_rate);
 }
 
 bool in_flight(const ReferenceCase& reference, const Task& task, int knot) {

@@ -6,11 +6,9 @@
 // by torq's method) and the ANYmal jump's first 5 iterations at 10 Hz.
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <regex>
 #include <string>
 
-#include "torq/common/text_file.hpp"
+#include "tasks/coarse_task.hpp"
 #include "torq/tasks/solve_task.hpp"
 #include "torq/tasks/task.hpp"
 #include "torq/transcription/transcription.hpp"
@@ -18,15 +16,7 @@
 namespace torq {
 namespace {
 
-/// The shipped task `name` at `rate` knots per second.
-Task coarse_task(const std::string& name, int rate) {
-  const std::filesystem::path path =
-      std::filesystem::path(TORQ_SOURCE_DIR) / "tasks" / (name + ".yaml");
-  const std::string text = read_text_file(path.string(), "task file");
-  const std::string coarse = std::regex_replace(
-      text, std::regex("^rate:[^\n]*$", std::regex::multiline), "rate: " + std::to_string(rate));
-  return parse_task(coarse, path.string(), path.parent_path().string());
-}
+using test::coarse_task;
 
 /// Solves `task` with a fresh transcription from its nominal guess.
 SolveResult solve_fresh(const Task& task) {

@@ -6,12 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <random>
-#include <regex>
 
+#include "tasks/coarse_task.hpp"
 #include "torq/common/error.hpp"
-#include "torq/common/text_file.hpp"
 #include "torq/tasks/task.hpp"
 #include "torq/transcription/trajectory_variables.hpp"
 
@@ -21,14 +19,7 @@ namespace {
 using ::testing::HasSubstr;
 
 /// The shipped ANYmal jump (four point contacts) at 10 knots per second: 21 knots.
-Task coarse_anymal_jump() {
-  const std::filesystem::path path =
-      std::filesystem::path(TORQ_SOURCE_DIR) / "tasks/anymal_jump.yaml";
-  const std::string text = read_text_file(path.string(), "task file");
-  const std::regex rate_line("^rate:[^\n]*$", std::regex::multiline);
-  return parse_task(std::regex_replace(text, rate_line, "rate: 10"), path.string(),
-                    path.parent_path().string());
-}
+Task coarse_anymal_jump() { return test::coarse_task("anymal_jump", 10); }
 
 /// A solution document's q, v, tau and lambda rows, as solution files hold them.
 io::Json rows_document(const Trajectory& trajectory) {
