@@ -100,7 +100,7 @@ std::vector<RunRecord> run_sweep(const ExperimentContext& context,
                                  const std::vector<RunSpec>& runs) {
   if (!context.slurm) return run_all(runs, context.scheduler);
   SlurmSettings settings = *context.slurm;
-  settings.resume = settings.resume || context.scheduler.resume;
+  settings.resume = context.scheduler.resume;
   settings.job_name = "torq-" + context.name;
   return run_on_slurm(runs, context.slurm_directory(), settings, context.scheduler.progress);
 }

@@ -96,12 +96,6 @@ std::string outcome_text(const RunRecord& record) {
   return record.status == "timed_out" ? "timed out" : "could not be started";
 }
 
-/// A resumed run is one that ended by itself or ran into its timeout: running it again
-/// would give the same. A crash may have been the kill of an interrupted sweep.
-bool reusable(const std::optional<RunRecord>& record) {
-  return record && (record->status == "exited" || record->status == "timed_out");
-}
-
 class ProgressReporter {
  public:
   ProgressReporter(std::ostream* out, std::size_t total, int jobs)
@@ -154,6 +148,10 @@ std::string duration_text(double seconds) {
   return text.str();
 }
 
+bool reusable(const std::optional<RunRecord>& record) {
+  return record && (record->status == "exited" || record->status == "timed_out");
+}
+
 std::optional<RunRecord> read_run_record(const fs::path& directory) {
   const fs::path path = directory / kRecordFile;
   if (!fs::exists(path)) return std::nullopt;
@@ -176,7 +174,8 @@ std::vector<RunRecord> run_all(const std::vector<RunSpec>& runs, const Scheduler
   std::deque<std::size_t> pending;
   std::size_t skipped = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    std::optional<RunRecord> old = options.resume ? read_run_record(runs[i].directory) : std::nullopt;
+    std::optional<RunRecord> old =
+        options.resume ? read_run_record(runs[i].directory) : std::nullopt;
     if (reusable(old) && old->id == runs[i].id) {
       records[i] = *old;
       records[i].reused = true;
@@ -197,8 +196,8 @@ std::vector<RunRecord> run_all(const std::vector<RunSpec>& runs, const Scheduler
       std::error_code error;
       fs::create_directories(run.directory, error);
       if (error)
-        throw InputError(run.directory.string() + ": cannot create the run's directory: " +
-                         error.message());
+        throw InputError(run.directory.string() +
+                         ": cannot create the run's directory: " + error.message());
       fs::remove(run.directory / kRecordFile, error);  // no stale record while it runs
       RunningChild child{i, spawn(run), Clock::now(), false};
       if (child.pid == 0) {

@@ -14,7 +14,7 @@ namespace torq::cli {
 /// One run: a program and its arguments, and the directory that gets its output
 /// (stdout.txt, stderr.txt, run.json, and whatever the program writes there).
 struct RunSpec {
-  std::string id;  // unique in a sweep; names the run in progress lines
+  std::string id;                    // unique in a sweep; names the run in progress lines
   std::vector<std::string> command;  // command[0] is the program's path
   std::filesystem::path directory;
   double timeout_s = 0;  // 0: none
@@ -45,6 +45,11 @@ struct SchedulerOptions {
 /// order of `runs`. Never throws for a run that fails; throws InputError when a run's
 /// directory cannot be created.
 std::vector<RunRecord> run_all(const std::vector<RunSpec>& runs, const SchedulerOptions& options);
+
+/// Whether --resume keeps a run with this record: one that ended by itself or ran into its
+/// timeout (running it again would give the same). A crash may have been the kill of an
+/// interrupted sweep.
+bool reusable(const std::optional<RunRecord>& record);
 
 /// The record in DIR/run.json, if there is a readable one.
 std::optional<RunRecord> read_run_record(const std::filesystem::path& directory);

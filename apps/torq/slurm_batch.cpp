@@ -85,9 +85,7 @@ std::vector<RunRecord> run_on_slurm(const std::vector<RunSpec>& runs, const fs::
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::optional<RunRecord> record = read_run_record(runs[i].directory);
     const bool on_disk = record && record->id == runs[i].id;
-    if (on_disk &&
-        (settings.continuation ||
-         (settings.resume && (record->status == "exited" || record->status == "timed_out")))) {
+    if (on_disk && (settings.continuation || (settings.resume && reusable(record)))) {
       records[i] = *record;
       records[i].reused = true;
     } else if (settings.continuation && fs::exists(runs[i].directory / kSubmittedMarker)) {

@@ -687,10 +687,6 @@ double Transcription::largest_dynamics_defect(const VectorX<double>& x) {
   return largest;
 }
 
-}  // namespace torq
-
-namespace torq {
-
 Transcription::ViolationStationarity Transcription::violation_stationarity(const VectorX<double>& x,
                                                                            double threshold) {
   check_size(x.size(), num_variables(), "decision variables");

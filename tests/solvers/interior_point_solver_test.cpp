@@ -232,12 +232,6 @@ TEST(IpoptWarmStart, MultipliersOfTheWrongSizeAreRefused) {
                std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace torq
-
-namespace torq {
-namespace {
-
 TEST(InteriorPointAcceptableLevel, KeepsThePointItConvergedTo) {
   // As for Ipopt (ipopt_adapter_test.cpp): from a feasible swing-up, the effort cost moves
   // the iterates off feasibility, so the least infeasible iterate is an earlier one; a solve
