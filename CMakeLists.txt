@@ -84,7 +84,10 @@ target_include_directories(torq PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/inc
 # malloc and free, whose blocks any build can release. The vector instructions stay.
 # include/torq/spatial/types.hpp refuses to compile without these definitions.
 target_compile_definitions(torq PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
-target_link_libraries(torq PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML2)
+# Threads: the transcription evaluates its knots in parallel (common/worker_pool.hpp).
+find_package(Threads REQUIRED)
+target_link_libraries(torq PUBLIC Eigen3::Eigen Threads::Threads PRIVATE urdfdom::urdfdom_model
+                                  PkgConfig::TINYXML2)
 
 # --- command line -------------------------------------------------------------------------
 file(GLOB TORQ_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/torq/*.cpp)

@@ -46,7 +46,7 @@ test: deps
 # command line, the simulator and the viewer, with the full solves of the tasks, stay with
 # `make test`: built and run under the sanitizers they would more than double CI's time.
 SANITIZE_DIR ?= build-sanitize
-SANITIZE_LAYERS := spatial model algorithms fuzz
+SANITIZE_LAYERS := common spatial model algorithms fuzz
 sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DTORQ_SANITIZE=ON $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_DIR) -j$(JOBS) --target $(foreach layer,$(SANITIZE_LAYERS),torq_$(layer)_tests)

@@ -1,8 +1,9 @@
 // Full solves of the three reference tasks (FORMULATION.md, paper sec. V-A) at the paper's
 // resolutions, as shipped in tasks/: each task with both dynamics formulations, with Ipopt
-// (both Hessian options) and with torq's interior-point method (exact Hessian), the
-// solvers interleaved within each repetition, timed, and printed as one table beside the
-// paper's best times
+// (both Hessian options) and with torq's interior-point method (exact Hessian), with the
+// evaluations on one thread (as the paper's) and, for the exact Hessians, on every core
+// (Transcription::set_threads), the variants interleaved within each repetition, timed, and
+// printed as one table beside the paper's best times
 // (Table I: Knitro, the best of three linear solvers and three barrier rules, on a 4 GHz
 // i7-6700K). Not a test: it takes minutes, and its figures depend on the machine.
 //
@@ -19,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "torq/common/worker_pool.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/tasks/option_words.hpp"
 #include "torq/tasks/solve_task.hpp"
@@ -54,16 +56,21 @@ struct Settings {
   double max_time_s = 600;
 };
 
-/// A solver and Hessian option measured on every task: Ipopt with both Hessians, torq's
-/// interior-point method with the exact one (it has no quasi-Newton option).
+/// A solver, Hessian option and thread count measured on every task: Ipopt with both
+/// Hessians, torq's interior-point method with the exact one (it has no quasi-Newton
+/// option), on one thread and (exact Hessians, whose evaluation is the larger share) on
+/// every core.
 struct Variant {
   SolverBackend solver;
   HessianApproximation hessian;
+  int threads;  // 0: one per core
 };
 constexpr Variant kVariants[] = {
-    {SolverBackend::Ipopt, HessianApproximation::Exact},
-    {SolverBackend::Ipopt, HessianApproximation::LimitedMemory},
-    {SolverBackend::Torq, HessianApproximation::Exact},
+    {SolverBackend::Ipopt, HessianApproximation::Exact, 1},
+    {SolverBackend::Ipopt, HessianApproximation::Exact, 0},
+    {SolverBackend::Ipopt, HessianApproximation::LimitedMemory, 1},
+    {SolverBackend::Torq, HessianApproximation::Exact, 1},
+    {SolverBackend::Torq, HessianApproximation::Exact, 0},
 };
 
 void print_usage(std::ostream& out) {
@@ -71,7 +78,8 @@ void print_usage(std::ostream& out) {
       << "                        [--max-time SECONDS]\n"
       << "Solves the reference tasks of tasks/ at the paper's resolutions, with both dynamics\n"
       << "formulations, with Ipopt (both Hessian options) and torq's interior-point method\n"
-      << "(exact Hessian), interleaved, and prints a table of times.\n"
+      << "(exact Hessian), on one thread and on every core, interleaved, and prints a\n"
+      << "table of times.\n"
       << "  --repetitions N     solves per case (default 3)\n"
       << "  --task NAME         only this task (iiwa_circle, anymal_jump, talos_jump);\n"
       << "                      repeatable\n"
@@ -138,6 +146,7 @@ std::string cpu_model() {
 
 struct CaseResult {
   std::string task, dynamics, solver, hessian, status;
+  int threads = 1;
   int iterations = 0;  // of the last repetition (the solves are deterministic)
   bool same_iterations = true;
   double min_s = 0, median_s = 0, paper_s = 0;
@@ -156,10 +165,13 @@ std::vector<CaseResult> run_cases(const ReferenceTask& reference, DynamicsFormul
   const std::string path = std::string(TORQ_SOURCE_DIR) + "/tasks/" + reference.name + ".yaml";
   const Task loaded = load_task(path);
   std::vector<Variant> variants;
-  for (const Variant& variant : kVariants)
+  for (const Variant& variant : kVariants) {
+    // On one core the all-cores variant would repeat the one-thread one.
+    if (variant.threads == 0 && WorkerPool::hardware_threads() == 1) continue;
     if (settings.solvers.empty() || std::find(settings.solvers.begin(), settings.solvers.end(),
                                               variant.solver) != settings.solvers.end())
       variants.push_back(variant);
+  }
   std::vector<CaseResult> results(variants.size());
   std::vector<std::vector<double>> times(variants.size());
   std::vector<std::optional<int>> first_iterations(variants.size());
@@ -171,6 +183,7 @@ std::vector<CaseResult> run_cases(const ReferenceTask& reference, DynamicsFormul
       task.problem.dynamics = dynamics;
       task.solver_backend = variants[v].solver;
       task.solver.hessian = variants[v].hessian;
+      task.threads = variants[v].threads;
       task.solver.max_cpu_time_s = settings.max_time_s;
       task.solver.print_level = 0;
       CaseResult& result = results[v];
@@ -178,6 +191,8 @@ std::vector<CaseResult> run_cases(const ReferenceTask& reference, DynamicsFormul
       result.dynamics = dynamics_formulation_name(dynamics);
       result.solver = option_word_text(kSolverWords, variants[v].solver);
       result.hessian = option_word_text(kHessianWords, variants[v].hessian);
+      result.threads =
+          variants[v].threads == 0 ? WorkerPool::hardware_threads() : variants[v].threads;
       result.paper_s = dynamics == DynamicsFormulation::Forward ? reference.paper_forward_s
                                                                 : reference.paper_inverse_s;
       // A fresh transcription per solve: nothing carries over between repetitions.
@@ -190,9 +205,10 @@ std::vector<CaseResult> run_cases(const ReferenceTask& reference, DynamicsFormul
       if (first_iterations[v] && *first_iterations[v] != solve.iterations)
         result.same_iterations = false;
       first_iterations[v] = solve.iterations;
-      std::fprintf(stderr, "  %s %s %s %s #%d: %s, %d iterations, %.3f s\n", reference.name,
-                   result.dynamics.c_str(), result.solver.c_str(), result.hessian.c_str(), r + 1,
-                   result.status.c_str(), solve.iterations, solve.solve_time_s);
+      std::fprintf(stderr, "  %s %s %s %s, %d thread(s) #%d: %s, %d iterations, %.3f s\n",
+                   reference.name, result.dynamics.c_str(), result.solver.c_str(),
+                   result.hessian.c_str(), result.threads, r + 1, result.status.c_str(),
+                   solve.iterations, solve.solve_time_s);
       timed_out[v] = solve.status == SolveStatus::TimeLimit;
     }
   for (std::size_t v = 0; v < variants.size(); ++v) {
@@ -220,13 +236,14 @@ void print_table(const std::vector<CaseResult>& results, const Settings& setting
   std::printf(
       "paper:       best of Table I (Knitro, MA27/57/97, 3 barrier rules; "
       "i7-6700K at 4.0 GHz)\n\n");
-  std::printf("%-12s %-8s %-6s %-15s %-27s %6s %10s %10s %10s %9s\n", "task", "dynamics", "solver",
-              "hessian", "status", "iters", "min (s)", "median (s)", "s/iter", "paper (s)");
+  std::printf("%-12s %-8s %-6s %-15s %7s %-27s %6s %10s %10s %10s %9s\n", "task", "dynamics",
+              "solver", "hessian", "threads", "status", "iters", "min (s)", "median (s)", "s/iter",
+              "paper (s)");
   for (const CaseResult& r : results) {
     const std::string iterations = std::to_string(r.iterations) + (r.same_iterations ? "" : "*");
-    std::printf("%-12s %-8s %-6s %-15s %-27s %6s %10.3f %10.3f %10.4f %9.2f\n", r.task.c_str(),
-                r.dynamics.c_str(), r.solver.c_str(), r.hessian.c_str(), r.status.c_str(),
-                iterations.c_str(), r.min_s, r.median_s,
+    std::printf("%-12s %-8s %-6s %-15s %7d %-27s %6s %10.3f %10.3f %10.4f %9.2f\n",
+                r.task.c_str(), r.dynamics.c_str(), r.solver.c_str(), r.hessian.c_str(), r.threads,
+                r.status.c_str(), iterations.c_str(), r.min_s, r.median_s,
                 r.iterations > 0 ? r.min_s / r.iterations : 0.0, r.paper_s);
   }
   if (std::any_of(results.begin(), results.end(),

@@ -205,6 +205,7 @@ def solve(
     linear_solver: Optional[str] = None,
     print_level: Optional[int] = None,
     ipopt_options: Dict[str, Union[int, float, str]] = {},
+    threads: Optional[int] = None,
 ) -> Solution: ...
 
 def view(solutions: Union[SolutionLike, Sequence[SolutionLike]], path: Union[str, os.PathLike]) -> None: ...

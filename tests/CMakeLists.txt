@@ -25,7 +25,7 @@ add_library(torq_test_support STATIC ${TORQ_TEST_SUPPORT})
 target_include_directories(torq_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(torq_test_support PUBLIC torq GTest::gtest)
 
-foreach(layer spatial model algorithms apps transcription solvers tasks viewer simulation)
+foreach(layer common spatial model algorithms apps transcription solvers tasks viewer simulation)
   torq_add_test_layer(${layer})
   if(TARGET torq_${layer}_tests)
     target_link_libraries(torq_${layer}_tests PRIVATE torq_test_support)

@@ -52,7 +52,9 @@ RunSpec solve_run(const ExperimentContext& context, const std::string& id,
   std::vector<std::string> command{
       context.torq, "solve",           (directory / "task.yaml").string(),
       "--dynamics", dynamics,          "--quiet",
-      "--out",      directory.string()};
+      "--out",      directory.string(),
+      // One thread, as the paper's times were taken; `--jobs` runs solves side by side.
+      "--threads",  "1"};
   command.insert(command.end(), extra.begin(), extra.end());
   return {id, command, directory, context.timeout_s > 0 ? context.timeout_s : timeout_s};
 }

@@ -49,7 +49,8 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
   --max-iterations N           Ipopt's max_iter (default 3000)
   --max-time SECONDS           wall-clock limit: the solve ends time_limit at the first
                                iteration past it (default 1e6)
-  --max-cpu-time SECONDS       CPU-time limit (Ipopt's max_cpu_time; default 1e6)
+  --max-cpu-time SECONDS       CPU-time limit (Ipopt's max_cpu_time; default 1e6), the
+                               CPU time of every thread
   --mu-strategy monotone|adaptive
   --mu-oracle quality-function|probing|loqo   (with --mu-strategy adaptive)
   --scaling physical|gradient  scale the NLP by physical magnitudes (torques by their
@@ -60,6 +61,9 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
                                alone) or one this Ipopt offers (here: mumps; HSL solvers
                                when a libhsl is installed)
   --print-level N              Ipopt's own console output, 0..12 (default 0)
+  --threads N                  threads that evaluate the constraints, their Jacobian and
+                               Hessian, split over the knots (default 0: one per core);
+                               the solution is the same bit for bit for every N
   --ipopt-option NAME=VALUE    any other Ipopt option; repeatable (VALUE typed as an
                                integer, a number or a word)
   --initial-guess FILE         start from the trajectory in a solution.json of the same
@@ -86,7 +90,7 @@ struct SolveSettings {
   std::optional<DynamicsFormulation> dynamics;
   std::optional<HessianApproximation> hessian;
   std::optional<double> tolerance, max_time, max_cpu_time;
-  std::optional<int> max_iterations, print_level;
+  std::optional<int> max_iterations, print_level, threads;
   std::optional<MuStrategy> mu_strategy;
   std::optional<MuOracle> mu_oracle;
   std::optional<bool> physical_scaling;
@@ -151,6 +155,8 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
       settings.max_cpu_time = positive_number(args, option);
     } else if (name == "--max-iterations") {
       settings.max_iterations = nonnegative_integer(args, option, 100000000);
+    } else if (name == "--threads") {
+      settings.threads = nonnegative_integer(args, option, kMaxThreads);
     } else if (name == "--print-level") {
       settings.print_level = nonnegative_integer(args, option, 12);
     } else if (name == "--mu-strategy") {
@@ -188,6 +194,7 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
 void apply(const SolveSettings& settings, Task& task) {
   if (settings.solver) task.solver_backend = *settings.solver;
   if (settings.dynamics) task.problem.dynamics = *settings.dynamics;
+  if (settings.threads) task.threads = *settings.threads;
   IpoptOptions& options = task.solver;
   if (settings.hessian) options.hessian = *settings.hessian;
   if (settings.tolerance) options.tolerance = *settings.tolerance;

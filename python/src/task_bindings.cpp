@@ -64,6 +64,7 @@ struct SolveKeywords {
   std::optional<double> tolerance, max_time;
   std::optional<int> max_iterations, print_level;
   std::map<std::string, IpoptOptionValue> ipopt_options;
+  std::optional<int> threads;
 };
 
 void apply(const SolveKeywords& keywords, Task& task) {
@@ -96,6 +97,12 @@ void apply(const SolveKeywords& keywords, Task& task) {
       throw InputError("max_iterations: expected a nonnegative integer, got " +
                        std::to_string(*keywords.max_iterations));
     options.max_iterations = *keywords.max_iterations;
+  }
+  if (keywords.threads) {
+    if (*keywords.threads < 0 || *keywords.threads > kMaxThreads)
+      throw InputError("threads: expected 0 (one per core) or a count of threads up to " +
+                       std::to_string(kMaxThreads) + ", got " + std::to_string(*keywords.threads));
+    task.threads = *keywords.threads;
   }
   if (keywords.print_level) {
     if (*keywords.print_level < 0 || *keywords.print_level > 12)
@@ -242,10 +249,12 @@ void bind_task(py::module_& module) {
          std::optional<int> max_iterations, std::optional<double> max_time,
          std::optional<std::string> mu_strategy, std::optional<std::string> mu_oracle,
          std::optional<std::string> scaling, std::optional<std::string> linear_solver,
-         std::optional<int> print_level, std::map<std::string, IpoptOptionValue> ipopt_options) {
+         std::optional<int> print_level, std::map<std::string, IpoptOptionValue> ipopt_options,
+         std::optional<int> threads) {
         SolveKeywords keywords{dynamics,  hessian,        solver,        mu_strategy,
                                mu_oracle, scaling,        linear_solver, tolerance,
-                               max_time,  max_iterations, print_level,   std::move(ipopt_options)};
+                               max_time,  max_iterations, print_level,   std::move(ipopt_options),
+                               threads};
         return solve_for_python(task, keywords, initial_guess, callback);
       },
       py::arg("task"), py::kw_only(), py::arg("dynamics") = py::none(),
@@ -256,6 +265,7 @@ void bind_task(py::module_& module) {
       py::arg("mu_oracle") = py::none(), py::arg("scaling") = py::none(),
       py::arg("linear_solver") = py::none(), py::arg("print_level") = py::none(),
       py::arg("ipopt_options") = std::map<std::string, IpoptOptionValue>{},
+      py::arg("threads") = py::none(),
       "Transcribes the task and solves it with Ipopt or torq's own interior-point method, as "
       "`torq solve` does; returns a Solution (any status: check solution.status).\n\n"
       "initial_guess: None (the task's nominal configuration at every knot, zero velocities, "
@@ -270,7 +280,9 @@ void bind_task(py::module_& module) {
       "max_time (s of wall time; max_cpu_time in ipopt_options), mu_strategy (\"monotone\" | "
       "\"adaptive\"), mu_oracle (\"quality-function\" | \"probing\" | \"loqo\"), scaling "
       "(\"physical\" | \"gradient\"), linear_solver (\"mumps\", \"torq\", ...), print_level "
-      "(0..12), ipopt_options (any other Ipopt option: name -> int, float or str).\n\n"
+      "(0..12), ipopt_options (any other Ipopt option: name -> int, float or str), threads "
+      "(threads that evaluate the constraints and derivatives, split over the knots; 0: one "
+      "per core, the default; the solution does not depend on it).\n\n"
       "callback(record: IterationRecord) is called after every iteration; returning False "
       "stops the solve with the status user_stop, and an exception it raises stops it and is "
       "raised. The GIL is released while the solver works. Raises ValueError for a bad option.");

@@ -43,6 +43,7 @@ void check_solver_options(const Task& task) {
 SolveResult solve_task(const Task& task, Transcription& transcription,
                        const VectorX<double>& initial_guess,
                        const std::optional<Multipliers>& warm_start) {
+  transcription.set_threads(task.threads);
   if (task.solver_backend == SolverBackend::Torq) {
     InteriorPointOptions options = interior_point_options(task.solver);
     options.warm_start = warm_start;

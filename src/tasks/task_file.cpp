@@ -612,7 +612,7 @@ class TaskReader {
   void read_solver(const YamlField& solver) {
     solver.expect_map({"solver", "dynamics", "hessian", "tolerance", "max_iterations", "max_time",
                        "max_cpu_time", "mu_strategy", "mu_oracle", "linear_solver", "print_level",
-                       "scaling", "options"});
+                       "scaling", "threads", "options"});
     IpoptOptions& options = task_.solver;
     if (solver["solver"].defined())
       task_.solver_backend = read_word(solver["solver"], kSolverWords);
@@ -639,6 +639,12 @@ class TaskReader {
     if (solver["linear_solver"].defined()) options.linear_solver = solver["linear_solver"].text();
     if (solver["scaling"].defined())
       options.physical_scaling = read_word(solver["scaling"], kScalingWords);
+    if (solver["threads"].defined()) {
+      task_.threads = solver["threads"].integer();
+      if (task_.threads < 0 || task_.threads > kMaxThreads)
+        solver["threads"].fail("expected 0 (one per core) or a count of threads up to " +
+                               std::to_string(kMaxThreads));
+    }
     if (solver["print_level"].defined()) {
       options.print_level = solver["print_level"].integer();
       if (options.print_level < 0 || options.print_level > 12)

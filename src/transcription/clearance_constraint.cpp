@@ -155,7 +155,7 @@ std::vector<HessianBlock> ClearanceConstraint::hessian_structure() const {
 void ClearanceConstraint::evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<double>> values,
                                    JacobianWriter* jacobian) {
   const Model<double>& model = context_.model;
-  Data<double>& data = context_.data;
+  Data<double>& data = context_.work().data;
   q_value_ = segment(x, q_);
   compute_supporting_joint_jacobians(model, data, q_value_, body_);
   for (int i = 0; i < num_rows(); ++i) {
@@ -186,10 +186,10 @@ void ClearanceConstraint::add_hessian(const VectorX<double>& x,
     offset += multipliers[i] * offsets_[i];
   }
   q_value_ = segment(x, q_);
-  const MatrixX<double>& full = context_.second_order.body_point_hessian(
+  const MatrixX<double>& full = context_.work().second_order.body_point_hessian(
       q_value_, body_, weight, offset, Vector3<double>::UnitZ());
   const int n = static_cast<int>(support_coordinates_.size());
-  auto local = TranscriptionContext::work_block(context_.local_hessian, n, n);
+  auto local = TranscriptionContext::work_block(context_.work().local_hessian, n, n);
   detail::gather_local_hessian(full, support_coordinates_, local);
   hessian_.write(local, hessian);
 }

@@ -69,7 +69,7 @@ std::vector<HessianBlock> ForwardDynamicsDefect::hessian_structure() const {
 
 void ForwardDynamicsDefect::integrate_velocity(const VectorX<double>& x, bool with_derivatives) {
   const Model<double>& model = context_.model;
-  Data<double>& data = context_.data;
+  Data<double>& data = context_.work().data;
   const double h = context_.time_step;
   q_value_ = segment(x, q_);
   v_value_ = segment(x, v_);
@@ -110,9 +110,9 @@ void ForwardDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<Vector
   // dq*/d(.) = h G(q_k) dv*/d(.), plus I + h d(G(q) v*)/dq at fixed v* for q_k.
   const MatrixX<double>& D = next_velocity_derivative_;
   auto configuration_derivative =
-      TranscriptionContext::work_block(context_.configuration_derivative, nq, D.cols());
+      TranscriptionContext::work_block(context_.work().configuration_derivative, nq, D.cols());
   configuration_rate_matrix_product(model, q_value_, h, D, configuration_derivative);
-  auto rate_derivative = TranscriptionContext::work_block(context_.configuration_map, nq, nq);
+  auto rate_derivative = TranscriptionContext::work_block(context_.work().configuration_map, nq, nq);
   configuration_rate_derivative_into(model, q_value_, next_velocity_, rate_derivative);
   auto by_q = configuration_derivative.middleCols(hessian_.offset(kQ), nq);
   by_q += h * rate_derivative;
@@ -141,20 +141,20 @@ void ForwardDynamicsDefect::add_hessian(const VectorX<double>& x,
   // the cross terms h d2(mu_q^T G(q) w)/dq dw dv*/d(.).
   fd_weights_ = h * mu_v;
   add_configuration_rate_transpose_product(model, q_value_, h * h, mu_q, fd_weights_);
-  const MatrixX<double>& fd_hessian = context_.second_order.forward_dynamics_hessian(
+  const MatrixX<double>& fd_hessian = context_.work().second_order.forward_dynamics_hessian(
       q_value_, v_value_, generalized_force_, context_.contacts, lambda_value_, fd_weights_);
 
   // From FD's arguments (q, v, generalized forces, lambda) to (q_k, v_k, tau_k, lambda_k).
   const int n = hessian_.size();
-  auto local = TranscriptionContext::work_block(context_.local_hessian, n, n);
+  auto local = TranscriptionContext::work_block(context_.work().local_hessian, n, n);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) local(i, j) = fd_hessian(fd_index_[i], fd_index_[j]);
 
   if (model.floating_base) {
     const MatrixX<double>& rate_hessian =
-        context_.second_order.configuration_rate_hessian(q_value_, next_velocity_, mu_q);
+        context_.work().second_order.configuration_rate_hessian(q_value_, next_velocity_, mu_q);
     local.topLeftCorner(nq, nq) += h * rate_hessian.topLeftCorner(nq, nq);
-    auto cross = TranscriptionContext::work_block(context_.mapped_columns, nq, n);
+    auto cross = TranscriptionContext::work_block(context_.work().mapped_columns, nq, n);
     cross.noalias() = h * rate_hessian.topRightCorner(nq, nv) * next_velocity_derivative_;
     local.topRows(nq) += cross;
     local.leftCols(nq) += cross.transpose();

@@ -56,7 +56,7 @@ void FrameConstraint::add_hessian(const VectorX<double>& x,
   q_value_ = segment(x, q_);
   const MatrixX<double>& full = frame_function_hessian(q_value_, multipliers.head<3>());
   const int n = static_cast<int>(support_coordinates_.size());
-  auto local = TranscriptionContext::work_block(context_.local_hessian, n, n);
+  auto local = TranscriptionContext::work_block(context_.work().local_hessian, n, n);
   detail::gather_local_hessian(full, support_coordinates_, local);
   hessian_.write(local, hessian);
 }

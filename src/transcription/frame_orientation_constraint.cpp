@@ -12,7 +12,7 @@ FrameOrientationConstraint::FrameOrientationConstraint(TranscriptionContext& con
 Vector3<double> FrameOrientationConstraint::frame_function(const VectorX<double>& q,
                                                            Matrix3X<double>* derivative) {
   const Model<double>& model = context_.model;
-  Data<double>& data = context_.data;
+  Data<double>& data = context_.work().data;
   if (!derivative) {
     forward_kinematics(model, data, q);
     return rotation_log_vector<double>(target_.transpose() *
@@ -20,12 +20,12 @@ Vector3<double> FrameOrientationConstraint::frame_function(const VectorX<double>
   }
   compute_joint_jacobians(model, data, q);
   return frame_orientation_error_derivative(model, data, q, frame_, target_,
-                                            context_.frame_jacobian, *derivative);
+                                            context_.work().frame_jacobian, *derivative);
 }
 
 const MatrixX<double>& FrameOrientationConstraint::frame_function_hessian(
     const VectorX<double>& q, const Vector3<double>& mu) {
-  return context_.second_order.frame_orientation_error_hessian(q, frame_, target_, mu);
+  return context_.work().second_order.frame_orientation_error_hessian(q, frame_, target_, mu);
 }
 
 }  // namespace torq

@@ -77,7 +77,7 @@ void InverseDynamicsDefect::read_arguments(const VectorX<double>& x) {
 void InverseDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<double>> values,
                                      JacobianWriter* jacobian) {
   const Model<double>& model = context_.model;
-  Data<double>& data = context_.data;
+  Data<double>& data = context_.work().data;
   const int nq = model.nq, nv = model.nv;
   const double h = context_.time_step;
   read_arguments(x);
@@ -93,7 +93,7 @@ void InverseDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<Vector
   values.tail(model.num_actuated()) -= segment(x, tau_);
   if (!jacobian) return;
 
-  auto map = TranscriptionContext::work_block(context_.configuration_map, nq, nq);
+  auto map = TranscriptionContext::work_block(context_.work().configuration_map, nq, nq);
   configuration_rate_derivative_into(model, q_value_, next_v_value_, map);
   map *= h;
   map.diagonal().array() += 1.0;
@@ -120,7 +120,7 @@ void InverseDynamicsDefect::add_hessian(const VectorX<double>& x,
   read_arguments(x);
   const auto mu_q = multipliers.head(nq);
   const auto mu_tau = multipliers.tail(nv);
-  const MatrixX<double>& id_hessian = context_.second_order.inverse_dynamics_hessian(
+  const MatrixX<double>& id_hessian = context_.work().second_order.inverse_dynamics_hessian(
       q_value_, v_value_, acceleration_, context_.contacts, lambda_value_, mu_tau);
 
   // ID's arguments (q, v, a, lambda) = T (q_k, v_k, v_{k+1}, lambda_k), a = (v_{k+1} - v_k)
@@ -130,12 +130,12 @@ void InverseDynamicsDefect::add_hessian(const VectorX<double>& x,
   const int in_q = 0, in_v = nq, in_a = nq + nv, in_lambda = nq + 2 * nv;  // rows of H
   const int lq = hessian_.offset(kQ), lv = hessian_.offset(kV), lnext = hessian_.offset(kNextV),
             ll = hessian_.offset(kLambda);
-  auto HT = TranscriptionContext::work_block(context_.mapped_columns, nz, n);
+  auto HT = TranscriptionContext::work_block(context_.work().mapped_columns, nz, n);
   HT.middleCols(lq, nq) = id_hessian.middleCols(in_q, nq);
   HT.middleCols(lv, nv) = id_hessian.middleCols(in_v, nv) - id_hessian.middleCols(in_a, nv) / h;
   HT.middleCols(lnext, nv) = id_hessian.middleCols(in_a, nv) / h;
   HT.middleCols(ll, nl) = id_hessian.middleCols(in_lambda, nl);
-  auto local = TranscriptionContext::work_block(context_.local_hessian, n, n);
+  auto local = TranscriptionContext::work_block(context_.work().local_hessian, n, n);
   local.middleRows(lq, nq) = HT.middleRows(in_q, nq);
   local.middleRows(lv, nv) = HT.middleRows(in_v, nv) - HT.middleRows(in_a, nv) / h;
   local.middleRows(lnext, nv) = HT.middleRows(in_a, nv) / h;
@@ -144,7 +144,7 @@ void InverseDynamicsDefect::add_hessian(const VectorX<double>& x,
   if (model.floating_base) {
     // h mu_q^T G(q_k) v_{k+1}, over (q_k, v_{k+1}).
     const MatrixX<double>& rate_hessian =
-        context_.second_order.configuration_rate_hessian(q_value_, next_v_value_, mu_q);
+        context_.work().second_order.configuration_rate_hessian(q_value_, next_v_value_, mu_q);
     local.block(lq, lq, nq, nq) += h * rate_hessian.topLeftCorner(nq, nq);
     local.block(lnext, lq, nv, nq) += h * rate_hessian.bottomLeftCorner(nv, nq);
     local.block(lq, lnext, nq, nv) += h * rate_hessian.topRightCorner(nq, nv);

@@ -146,6 +146,7 @@ Transcription::Transcription(const Model<double>& model, const TrajectoryProblem
                                        problem.num_knots));
   build_sparsity();
   build_knot_layout();
+  build_parts(1);
   x_ = initial_guess(VectorX<double>::Zero(model.nq));
   gradient_.setZero(num_variables());
   constraint_values_.setZero(num_constraints_);
@@ -402,6 +403,88 @@ void Transcription::build_knot_layout() {
         "a Hessian entry couples knots that are not adjacent");
 }
 
+void Transcription::set_threads(int threads) {
+  if (threads < 0)
+    throw InputError("threads: expected 0 (one per core) or a positive number, got " +
+                     std::to_string(threads));
+  const int count = threads == 0 ? WorkerPool::hardware_threads() : threads;
+  if (count == this->threads()) return;
+  pool_.reset();
+  build_parts(count);
+  context_->ensure_workspaces(count);
+  if (count > 1) pool_ = std::make_unique<WorkerPool>(count);
+}
+
+void Transcription::build_parts(int count) {
+  const int K = knot_layout_.num_knots;
+  const auto block_knot = [&](const PlacedConstraint& placed) {
+    return placed.block->num_rows() > 0 ? knot_layout_.row_knot[placed.first_row] : 0;
+  };
+  // The work of each knot, roughly: its blocks' Jacobian and Hessian entries.
+  std::vector<double> work(K, 0.0);
+  for (const PlacedConstraint& placed : constraints_) {
+    double entries = 1 + placed.hessian_value_index.size();
+    for (const JacobianBlock& block : placed.jacobian) entries += block.rows * block.columns.size;
+    work[block_knot(placed)] += entries;
+  }
+  // A cut before knot b is allowed unless a Hessian entry has writers on both sides of it.
+  std::vector<int> first_writer(hessian_rows_.size(), K), last_writer(hessian_rows_.size(), -1);
+  for (const PlacedConstraint& placed : constraints_)
+    for (int e : placed.hessian_value_index) {
+      first_writer[e] = std::min(first_writer[e], block_knot(placed));
+      last_writer[e] = std::max(last_writer[e], block_knot(placed));
+    }
+  std::vector<int> spanning(K + 1, 0);  // entries spanning the cut before knot b, by differences
+  for (std::size_t e = 0; e < first_writer.size(); ++e)
+    if (first_writer[e] < last_writer[e]) {
+      ++spanning[first_writer[e] + 1];
+      --spanning[last_writer[e] + 1];
+    }
+  std::vector<bool> can_cut(K + 1, false);
+  for (int b = 1, open = spanning[0]; b < K; ++b) {
+    open += spanning[b];
+    can_cut[b] = open == 0;
+  }
+  // Cuts where the work done before them is nearest to equal shares.
+  double total = 0;
+  for (double w : work) total += w;
+  std::vector<int> cuts = {0};
+  double before = 0;
+  int b = 0;
+  for (int part = 1; part < count; ++part) {
+    const double share = total * part / count;
+    while (b < K && (before + work[b] < share || !can_cut[b + 1])) before += work[b++];
+    if (b + 1 >= K) break;
+    before += work[b++];
+    cuts.push_back(b);
+  }
+  cuts.push_back(K);
+  parts_.assign(count, {});  // parts beyond the cuts found stay empty
+  for (std::size_t i = 0; i < constraints_.size(); ++i) {
+    const int knot = block_knot(constraints_[i]);
+    const int part =
+        static_cast<int>(std::upper_bound(cuts.begin(), cuts.end(), knot) - cuts.begin()) - 1;
+    parts_[part].push_back(static_cast<int>(i));
+  }
+}
+
+int Transcription::threads_with_work() const {
+  return static_cast<int>(std::count_if(
+      parts_.begin(), parts_.end(), [](const std::vector<int>& part) { return !part.empty(); }));
+}
+
+void Transcription::for_each_constraint_block(
+    const std::function<void(PlacedConstraint&)>& evaluate_block) {
+  const auto run_part = [&](int part) {
+    const TranscriptionContext::ScopedWorkspace workspace(part);
+    for (int i : parts_[part]) evaluate_block(constraints_[i]);
+  };
+  if (pool_)
+    pool_->run(run_part);
+  else
+    run_part(0);
+}
+
 VectorX<double> Transcription::initial_guess(const VectorX<double>& configuration) const {
   check_size(configuration.size(), model().nq, "initial guess configuration");
   VectorX<double> x = VectorX<double>::Zero(num_variables());
@@ -461,9 +544,10 @@ const VectorX<double>& Transcription::objective_gradient() {
 
 const VectorX<double>& Transcription::constraint_values() {
   if (!constraints_ready_) {
-    for (PlacedConstraint& placed : constraints_)
+    for_each_constraint_block([&](PlacedConstraint& placed) {
       placed.block->evaluate(
           x_, constraint_values_.segment(placed.first_row, placed.block->num_rows()), nullptr);
+    });
     constraints_ready_ = true;
   }
   return constraint_values_;
@@ -471,13 +555,13 @@ const VectorX<double>& Transcription::constraint_values() {
 
 const VectorX<double>& Transcription::jacobian_values() {
   if (!jacobian_ready_) {
-    for (PlacedConstraint& placed : constraints_) {
+    for_each_constraint_block([&](PlacedConstraint& placed) {
       JacobianWriter writer(placed.jacobian, jacobian_values_.data() + placed.first_jacobian_value);
       placed.block->evaluate(
           x_, constraint_values_.segment(placed.first_row, placed.block->num_rows()), &writer);
       detail::require(writer.finished(),
                       "a constraint block wrote fewer Jacobian blocks than declared");
-    }
+    });
     jacobian_ready_ = constraints_ready_ = true;
   }
   return jacobian_values_;
@@ -487,16 +571,16 @@ const VectorX<double>& Transcription::hessian_values(double objective_factor,
                                                      const VectorX<double>& multipliers) {
   check_size(multipliers.size(), num_constraints_, "constraint multipliers");
   hessian_values_.setZero();
-  for (PlacedConstraint& placed : constraints_) {
-    if (placed.hessian.empty()) continue;
+  for_each_constraint_block([&](PlacedConstraint& placed) {
+    if (placed.hessian.empty()) return;
     const auto block_multipliers = multipliers.segment(placed.first_row, placed.block->num_rows());
     // A block without weight adds nothing: skip its second derivatives.
-    if (block_multipliers.isZero(0)) continue;
+    if (block_multipliers.isZero(0)) return;
     HessianWriter writer(placed.hessian, placed.hessian_value_index, hessian_values_.data());
     placed.block->add_hessian(x_, block_multipliers, writer);
     detail::require(writer.finished(),
                     "a constraint block wrote fewer Hessian blocks than declared");
-  }
+  });
   if (objective_factor != 0)
     for (const PlacedCost& placed : costs_) {
       HessianWriter writer(placed.hessian, placed.hessian_value_index, hessian_values_.data());

@@ -524,6 +524,7 @@ TEST_F(SolveCommand, BadCommandLinesAreUsageErrors) {
       {{"solve", task_path, "--ipopt-option", "=5"}, "expected NAME=VALUE"},
       {{"solve", task_path, "--max-iterations", "-1"}, "--max-iterations: expected an integer"},
       {{"solve", task_path, "--max-iterations", "2.5"}, "--max-iterations: expected an integer"},
+      {{"solve", task_path, "--threads", "-1"}, "--threads: expected an integer in 0..256"},
       {{"solve", task_path, "--tolerance", "0"}, "--tolerance: expected a positive number"},
       {{"solve", task_path, "--mu-strategy", "fast"}, "--mu-strategy: expected monotone"},
       {{"solve", task_path, "--quiet=yes"}, "takes no value"},

@@ -200,3 +200,15 @@ def test_initial_guess_with_multipliers_is_a_warm_start_as_in_torq_solve(iiwa_ta
             assert warm.status == expected["status"] == "solved"
             assert warm.iterations == expected["iterations"] <= 3 < cold.iterations
             np.testing.assert_allclose(warm.q, np.array(expected["q"]), rtol=0, atol=1e-12)
+
+
+def test_threads_give_the_same_solution_and_a_bad_count_raises(iiwa_task_file):
+    task = torq.Task.from_file(str(iiwa_task_file))
+    one = torq.solve(task, solver="torq", threads=1)
+    two = torq.solve(task, solver="torq", threads=2)
+    assert one.status == two.status == "solved"
+    assert one.iterations == two.iterations
+    np.testing.assert_array_equal(one.q, two.q)  # bit for bit
+    np.testing.assert_array_equal(one.tau, two.tau)
+    with pytest.raises(ValueError, match="threads: expected 0 \\(one per core\\)"):
+        torq.solve(task, threads=-1)

@@ -2,7 +2,7 @@
 // logged objective and infeasibility, the iteration count, the status and the final point,
 // with Ipopt (MUMPS) and with torq's interior-point method. Nothing in a solve may depend on
 // leftover state (caches of a transcription, static buffers, the order of a hash map).
-// Coarse shipped tasks: the iiwa circle (solved to the end by Ipopt, its first 12 iterations
+// The same holds for any number of evaluation threads. Coarse shipped tasks: the iiwa circle (solved to the end by Ipopt, its first 12 iterations
 // by torq's method) and the ANYmal jump's first 5 iterations at 10 Hz.
 #include <gtest/gtest.h>
 
@@ -64,6 +64,19 @@ TEST_P(RepeatedSolve, GivesIdenticalIteratesAndSolution) {
   const SolveResult third = solve_task(task, transcription, guess);
   expect_identical(first, second);
   expect_identical(first, third);
+}
+
+// The evaluations split over threads (Transcription::set_threads) sum every Hessian entry
+// in one thread's order, so the thread count changes nothing either.
+TEST_P(RepeatedSolve, GivesIdenticalIteratesOnAnyNumberOfThreads) {
+  Task task = coarse_task(GetParam().task, GetParam().rate);
+  task.solver_backend = GetParam().solver;
+  task.solver.max_iterations = GetParam().max_iterations;
+  task.threads = 1;
+  const SolveResult one = solve_fresh(task);
+  ASSERT_GE(one.iterations, 5) << one.message;
+  task.threads = 3;
+  expect_identical(one, solve_fresh(task));
 }
 
 INSTANTIATE_TEST_SUITE_P(CoarseTasks, RepeatedSolve,

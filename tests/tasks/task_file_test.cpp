@@ -530,6 +530,7 @@ TEST(TaskFile, SolverOptionsAndTypedPassThrough) {
   mu_oracle: probing
   linear_solver: mumps
   print_level: 3
+  threads: 2
   options:
     acceptable_iter: 7
     bound_push: 1.0e-3
@@ -550,6 +551,7 @@ TEST(TaskFile, SolverOptionsAndTypedPassThrough) {
   EXPECT_EQ(*options.mu_oracle, MuOracle::Probing);
   EXPECT_EQ(options.linear_solver, "mumps");
   EXPECT_EQ(options.print_level, 3);
+  EXPECT_EQ(task.threads, 2);
   EXPECT_EQ(options.integer_options, (std::map<std::string, int>{{"acceptable_iter", 7}}));
   EXPECT_EQ(
       options.numeric_options,
@@ -745,6 +747,8 @@ TEST(BadTaskFile, NonNumbers) {
                5, "targets[0].position[1]", "expected a number, got 'x'");
   expect_error(std::string(kIiwaHeader) + "solver: {max_iterations: 2.5}\n", 4,
                "solver.max_iterations", "expected an integer, got '2.5'");
+  expect_error(std::string(kIiwaHeader) + "solver: {threads: -2}\n", 4, "solver.threads",
+               "expected 0 (one per core) or a count of threads up to 256");
   expect_error(std::string(kIiwaHeader) + "nominal: {configuration: [0, 0, .nan, 0, 0, 0, 0]}\n", 4,
                "nominal.configuration[2]", "expected a finite number");
   expect_error("robot: {model: iiwa14}\nduration: -1\nrate: 50\n", 2, "duration",

@@ -1,7 +1,7 @@
 // Ipopt asks for the constraints, their Jacobian and the Hessian of the Lagrangian at every
 // iteration: after a first evaluation has sized the work space, evaluating at a new point
 // allocates nothing (support/allocation_count.hpp), with either formulation, point and
-// surface contacts, knots in flight and a pose target.
+// surface contacts, knots in flight and a pose target, on one thread or split over three.
 #include <gtest/gtest.h>
 
 #include "support/allocation_count.hpp"
@@ -11,14 +11,16 @@
 namespace torq {
 namespace {
 
-class TranscriptionAllocation : public ::testing::TestWithParam<DynamicsFormulation> {};
+// (formulation, evaluation threads)
+class TranscriptionAllocation
+    : public ::testing::TestWithParam<std::tuple<DynamicsFormulation, int>> {};
 
 TEST_P(TranscriptionAllocation, EvaluatingAtANewPointAllocatesNothing) {
   if (!test::allocations_counted()) GTEST_SKIP() << "malloc is AddressSanitizer's here";
   const Robot anymal = load_robot("anymal_b");
   const VectorX<double> nominal = test::anymal_standing(anymal);
   TrajectoryProblem problem;
-  problem.dynamics = GetParam();
+  problem.dynamics = std::get<0>(GetParam());
   problem.time_step = 0.05;
   problem.num_knots = 5;
   problem.minimize_effort = true;
@@ -35,6 +37,7 @@ TEST_P(TranscriptionAllocation, EvaluatingAtANewPointAllocatesNothing) {
       {"base", 2, Vector3<double>(0, 0, 0.6),
        Matrix3<double>(Eigen::AngleAxisd(0.2, Vector3<double>::UnitZ()))});
   Transcription transcription(anymal.model, problem);
+  transcription.set_threads(std::get<1>(GetParam()));
 
   VectorX<double> x = transcription.initial_guess(nominal);
   x += 0.05 * VectorX<double>::Random(x.size());
@@ -56,12 +59,16 @@ TEST_P(TranscriptionAllocation, EvaluatingAtANewPointAllocatesNothing) {
   EXPECT_EQ(test::allocation_count() - before, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothFormulations, TranscriptionAllocation,
-                         ::testing::Values(DynamicsFormulation::Forward,
-                                           DynamicsFormulation::Inverse),
+INSTANTIATE_TEST_SUITE_P(BothFormulationsOnOneAndThreeThreads, TranscriptionAllocation,
+                         ::testing::Combine(::testing::Values(DynamicsFormulation::Forward,
+                                                              DynamicsFormulation::Inverse),
+                                            ::testing::Values(1, 3)),
                          [](const auto& info) {
-                           return info.param == DynamicsFormulation::Forward ? "forward"
-                                                                             : "inverse";
+                           return std::string(std::get<0>(info.param) ==
+                                                      DynamicsFormulation::Forward
+                                                  ? "forward"
+                                                  : "inverse") +
+                                  "_" + std::to_string(std::get<1>(info.param)) + "_threads";
                          });
 
 }  // namespace

@@ -14,6 +14,9 @@
 
 namespace torq {
 
+/// The most threads a task or `torq solve --threads` may ask for.
+constexpr int kMaxThreads = 256;
+
 /// Which solver solves a task: Ipopt, or torq's own interior-point method.
 enum class SolverBackend { Ipopt, Torq };
 
@@ -37,6 +40,9 @@ struct Task {
   /// Ipopt's options; torq's method takes the settings the two share from here
   /// (tasks/solve_task.hpp).
   IpoptOptions solver;
+  /// Threads that evaluate the transcription's blocks (Transcription::set_threads): 0, the
+  /// default, one per core; the results do not depend on it.
+  int threads = 0;
 
   const Model<double>& model() const { return robot.model; }
   /// Time of knot k (0-based), seconds.

@@ -7,10 +7,12 @@
 //
 // A block whose variables are all fixed by their bounds (e.g. a contact at knot 0 when the
 // initial configuration is given) is checked once and left out of the NLP.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "torq/common/worker_pool.hpp"
 #include "torq/transcription/constraint_block.hpp"
 #include "torq/transcription/cost_block.hpp"
 #include "torq/transcription/knot_layout.hpp"
@@ -67,6 +69,19 @@ class Transcription {
   const std::vector<int>& jacobian_columns() const { return jacobian_columns_; }
   const std::vector<int>& hessian_rows() const { return hessian_rows_; }
   const std::vector<int>& hessian_columns() const { return hessian_columns_; }
+
+  /// Evaluates the constraint blocks (values, Jacobian, Hessian) on `threads` threads, the
+  /// calling one among them; 0 takes the hardware's count, 1 (the default) evaluates on the
+  /// calling thread alone. The knots are split into contiguous ranges of about equal work,
+  /// cut only between knots that no Hessian entry spans, so that every entry is summed by one
+  /// thread in the order one thread would sum it: the results are the same bit for bit
+  /// whatever the count. Each thread has its own dynamics work space.
+  void set_threads(int threads);
+  /// The threads the evaluations run on.
+  int threads() const { return static_cast<int>(parts_.size()); }
+  /// Of those, the threads that have knots to evaluate (fewer when there are fewer knots, or
+  /// fewer knots a Hessian entry does not span, than threads).
+  int threads_with_work() const;
 
   /// Sets the point at which the functions below are evaluated. Each of them computes its
   /// result at most once per point; the Jacobian pass also yields the constraint values, so
@@ -149,6 +164,10 @@ class Transcription {
   void check_constant_block(ConstraintBlock& block) const;
   void build_sparsity();
   void build_knot_layout();
+  /// Splits the constraint blocks into `count` parts by knot (set_threads).
+  void build_parts(int count);
+  /// Runs `evaluate_block(b)` for every constraint block b, each part on its own thread.
+  void for_each_constraint_block(const std::function<void(PlacedConstraint&)>& evaluate_block);
   /// The constraint values at x without moving the current point (the cache when x is it).
   VectorX<double> constraint_values_at(const VectorX<double>& x);
 
@@ -160,6 +179,8 @@ class Transcription {
   VectorX<double> variable_lower_, variable_upper_, constraint_lower_, constraint_upper_;
   std::vector<int> jacobian_rows_, jacobian_columns_, hessian_rows_, hessian_columns_;
   KnotLayout knot_layout_;
+  std::vector<std::vector<int>> parts_;  // indices into constraints_, one list per thread
+  std::unique_ptr<WorkerPool> pool_;     // none when the evaluations run on one thread
 
   // The evaluation point and what has been computed there.
   VectorX<double> x_;

@@ -1,8 +1,10 @@
 #pragma once
 // What the blocks of one transcription share: the model, the contacts in the order of
-// lambda, the variable layout, the time step, and the dynamics work space. The work space
-// is used by one block at a time (evaluation is sequential) and holds nothing between calls.
+// lambda, the variable layout, the time step, and the dynamics work spaces, one per thread
+// of an evaluation: a block takes the calling thread's (`work()`), and one thread evaluates
+// one block at a time.
 #include <algorithm>
+#include <memory>
 #include <vector>
 
 #include "torq/algorithms/contact.hpp"
@@ -11,6 +13,22 @@
 #include "torq/transcription/trajectory_variables.hpp"
 
 namespace torq {
+
+/// The dynamics work space of the thread that evaluates a block (each thread of a parallel
+/// evaluation has its own). It holds nothing between calls.
+struct EvaluationWorkspace {
+  explicit EvaluationWorkspace(const Model<double>& model);
+
+  Data<double> data;
+  SecondOrderDerivatives second_order;
+  Matrix6X<double> frame_jacobian;  // 6 x nv
+  // Work space of add_hessian: the local Hessian matrices (LocalHessian), and the dynamics
+  // Hessian with its columns mapped to the local variables. Taken through work_block.
+  MatrixX<double> local_hessian, mapped_columns;
+  // Work space of evaluate: G-shaped nq x nq matrices (write_configuration_map) and the
+  // derivative of the configuration update. Taken through work_block.
+  MatrixX<double> configuration_map, configuration_derivative;
+};
 
 struct TranscriptionContext {
   TranscriptionContext(const Model<double>& model, std::vector<Contact> contacts, int num_knots,
@@ -23,15 +41,25 @@ struct TranscriptionContext {
   TrajectoryVariables variables;
   double time_step;
 
-  Data<double> data;
-  SecondOrderDerivatives second_order;
-  Matrix6X<double> frame_jacobian;  // 6 x nv
-  // Work space of add_hessian: the local Hessian matrices (LocalHessian), and the dynamics
-  // Hessian with its columns mapped to the local variables. Taken through work_block.
-  MatrixX<double> local_hessian, mapped_columns;
-  // Work space of evaluate: G-shaped nq x nq matrices (write_configuration_map) and the
-  // derivative of the configuration update. Taken through work_block.
-  MatrixX<double> configuration_map, configuration_derivative;
+  /// The calling thread's work space: the one `ScopedWorkspace` chose on this thread, else
+  /// the first.
+  EvaluationWorkspace& work() { return *workspaces[current_workspace]; }
+  /// At least `count` work spaces (never fewer).
+  void ensure_workspaces(int count);
+
+  /// Makes `work()` return work space `index` on this thread while it lives.
+  class ScopedWorkspace {
+   public:
+    explicit ScopedWorkspace(int index) : previous_(current_workspace) {
+      current_workspace = index;
+    }
+    ~ScopedWorkspace() { current_workspace = previous_; }
+    ScopedWorkspace(const ScopedWorkspace&) = delete;
+    ScopedWorkspace& operator=(const ScopedWorkspace&) = delete;
+
+   private:
+    int previous_;
+  };
 
   /// The top-left rows x cols block of `work`, which grows to the largest block asked for
   /// and never shrinks, so blocks of different sizes share one allocation.
@@ -41,6 +69,10 @@ struct TranscriptionContext {
                   std::max<Eigen::Index>(work.cols(), cols));
     return work.topLeftCorner(rows, cols);
   }
+
+ private:
+  std::vector<std::unique_ptr<EvaluationWorkspace>> workspaces;
+  static thread_local int current_workspace;
 };
 
 }  // namespace torq
