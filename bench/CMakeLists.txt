@@ -4,7 +4,10 @@ file(GLOB TORQ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_ben
 list(FILTER TORQ_BENCH_SOURCES EXCLUDE REGEX "/(solve|kkt)_bench\\.cpp$")
 if(benchmark_FOUND AND TORQ_BENCH_SOURCES)
   add_executable(torq_bench ${TORQ_BENCH_SOURCES})
-  target_link_libraries(torq_bench PRIVATE torq benchmark::benchmark benchmark::benchmark_main)
+  # The transcription benchmarks read the shipped task files.
+  target_link_libraries(torq_bench PRIVATE torq_tasks benchmark::benchmark
+                                           benchmark::benchmark_main)
+  target_compile_definitions(torq_bench PRIVATE TORQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 
 # Full solves of the reference tasks (a plain program: one solve takes seconds to minutes).

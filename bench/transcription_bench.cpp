@@ -1,0 +1,109 @@
+// Wall time of one evaluation pass of the shipped reference tasks' transcriptions at the
+// paper's resolutions, on one thread and on two (Transcription::set_threads): the constraint
+// values with their Jacobian (one pass), and the Hessian of the Lagrangian with random
+// multipliers, at a point near the task's initial guess. Each iteration moves the point, so
+// no cached result is returned. The `scale` benchmarks evaluate the iiwa circle at 301 and
+// at 5001 knots, to show the cost per knot staying flat (the `per_knot` counter).
+//
+//   build/bin/torq_bench --benchmark_filter=transcription --benchmark_repetitions=5
+//
+// Names: transcription/TASK/PASS/threads:N, with PASS jacobian or hessian.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <memory>
+#include <regex>
+#include <string>
+
+#include "torq/common/text_file.hpp"
+#include "torq/tasks/task.hpp"
+#include "torq/transcription/transcription.hpp"
+
+#ifndef TORQ_SOURCE_DIR
+#error "TORQ_SOURCE_DIR must name the repository root (bench/CMakeLists.txt defines it)"
+#endif
+
+namespace {
+
+using torq::Task;
+using torq::Transcription;
+using torq::VectorX;
+
+/// A shipped task, at `rate` knots per second if given.
+Task shipped_task(const std::string& name, int rate = 0) {
+  const std::filesystem::path path =
+      std::filesystem::path(TORQ_SOURCE_DIR) / "tasks" / (name + ".yaml");
+  std::string text = torq::read_text_file(path.string(), "task file");
+  if (rate > 0)
+    text = std::regex_replace(text, std::regex("^rate:[^\n]*$", std::regex::multiline),
+                              "rate: " + std::to_string(rate));
+  return torq::parse_task(text, path.string(), path.parent_path().string());
+}
+
+/// A task's transcription with a point and multipliers to evaluate at, built once per
+/// benchmark (a TALOS transcription takes a second to build).
+struct Evaluation {
+  Task task;
+  std::unique_ptr<Transcription> transcription;
+  VectorX<double> x, multipliers;
+
+  explicit Evaluation(Task loaded) : task(std::move(loaded)) {
+    transcription = std::make_unique<Transcription>(task.model(), task.problem);
+    x = transcription->initial_guess(task.nominal_configuration);
+    x += 1e-2 * VectorX<double>::Random(x.size());
+    multipliers = VectorX<double>::Random(transcription->num_constraints());
+  }
+};
+
+enum class Pass { Jacobian, Hessian };
+
+void run_pass(benchmark::State& state, Evaluation& evaluation, Pass pass) {
+  Transcription& transcription = *evaluation.transcription;
+  transcription.set_threads(static_cast<int>(state.range(0)));
+  double nudge = 1e-9;
+  for (auto _ : state) {
+    evaluation.x[0] += nudge;  // a new point: nothing cached
+    nudge = -nudge;
+    transcription.set_point(evaluation.x);
+    if (pass == Pass::Jacobian)
+      benchmark::DoNotOptimize(transcription.jacobian_values().data());
+    else
+      benchmark::DoNotOptimize(transcription.hessian_values(1.0, evaluation.multipliers).data());
+    benchmark::ClobberMemory();
+  }
+  const int knots = evaluation.task.problem.num_knots;
+  state.counters["knots"] = knots;
+  state.counters["per_knot"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * knots,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void register_task(const std::string& label, const std::string& name, int rate) {
+  // Shared by the four benchmarks of the task, built at the first that runs.
+  auto evaluation = std::make_shared<std::unique_ptr<Evaluation>>();
+  for (const auto& [pass, pass_name] :
+       {std::pair{Pass::Jacobian, "jacobian"}, std::pair{Pass::Hessian, "hessian"}})
+    benchmark::RegisterBenchmark(("transcription/" + label + "/" + pass_name).c_str(),
+                                 [=](benchmark::State& state) {
+                                   if (!*evaluation)
+                                     *evaluation =
+                                         std::make_unique<Evaluation>(shipped_task(name, rate));
+                                   run_pass(state, **evaluation, pass);
+                                 })
+        ->ArgName("threads")
+        ->Arg(1)
+        ->Arg(2)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+}
+
+const bool registered = [] {
+  register_task("iiwa_circle", "iiwa_circle", 0);
+  register_task("anymal_jump", "anymal_jump", 0);
+  register_task("talos_jump", "talos_jump", 0);
+  // 2 s at 2500 Hz: 5001 knots.
+  register_task("scale/iiwa_circle_5001_knots", "iiwa_circle", 2500);
+  return true;
+}();
+
+}  // namespace
