@@ -143,6 +143,9 @@ struct KnotKktSolver::Impl {
   KktElimination elimination = KktElimination::Automatic;
   bool pivoted = true;          // the elimination of the last factorization: pivoted, or Riccati
   bool prefer_riccati = false;  // Automatic: try the Riccati elimination first (factorize)
+  // Automatic, with prefer_riccati: take the Riccati recursion's wrong inertia without the
+  // pivoted fronts, until a factorization succeeds (factorize).
+  bool trust_riccati_inertia = false;
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   KktFactorizationStatus pair_links_with_state(int k);
   void substitute_state(int k, const Eigen::Ref<const MatrixXd>& V, Eigen::Ref<MatrixXd> out);
@@ -464,21 +467,42 @@ void KnotKktSolver::Impl::analyse() {
 // iterate they stop on the next too, so trying them first wasted a factorization each time
 // (the paper's iiwa circle with torq's method: 1.24 -> 0.73 s of factorizations, the same
 // iterates). A matrix the pivoted elimination factorizes again (with any inertia) turns the
-// preference back.
+// preference back, unless it confirms the Riccati recursion's wrong inertia: then the
+// recursion's counts stand (no pivoted fronts) for the next matrices until one succeeds,
+// which in an interior-point method are the same matrix with a larger delta_w, whose
+// pivoted fronts only confirmed the count again at ten times the recursion's cost (the
+// paper's ANYmal jump: 90, 93 and 283 ms against 28). Likewise after pivoted fronts that
+// could not pair rows down to the first knot (the iiwa's targets), which say nothing.
 KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   if (elimination != KktElimination::Automatic) return factorize_once(values_in);
   if (prefer_riccati) {
     pivoted = false;
-    if (factorize_once(values_in) == KktFactorizationStatus::Success)
-      return KktFactorizationStatus::Success;
+    const KktFactorizationStatus riccati = factorize_once(values_in);
+    if (riccati == KktFactorizationStatus::Success) {
+      trust_riccati_inertia = false;
+      return riccati;
+    }
+    if (riccati == KktFactorizationStatus::WrongInertia && trust_riccati_inertia) return riccati;
+    const KktInertia riccati_inertia = inertia;
     pivoted = true;
     const KktFactorizationStatus status = factorize_once(values_in);
-    if (status == KktFactorizationStatus::Success || status == KktFactorizationStatus::WrongInertia)
+    // The pivoted elimination confirmed the Riccati recursion's count, or could not tell
+    // (rows it could not pair down to the first knot): the inertia correction's next,
+    // more regularized matrices take the recursion's count until one succeeds. Another
+    // count: the recursion's was its cancellation's, so the pivoted fronts go first.
+    const bool confirmed = status == KktFactorizationStatus::WrongInertia &&
+                           inertia.positive == riccati_inertia.positive &&
+                           inertia.negative == riccati_inertia.negative &&
+                           inertia.zero == riccati_inertia.zero;
+    trust_riccati_inertia = riccati == KktFactorizationStatus::WrongInertia && confirmed;
+    if (!trust_riccati_inertia && (status == KktFactorizationStatus::Success ||
+                                   status == KktFactorizationStatus::WrongInertia))
       prefer_riccati = false;
     return status;
   }
   pivoted = true;
   const KktFactorizationStatus status = factorize_once(values_in);
+  if (status == KktFactorizationStatus::Success) trust_riccati_inertia = false;
   if (status != KktFactorizationStatus::Singular && status != KktFactorizationStatus::Breakdown)
     return status;
   const std::string pivoted_diagnosis = diagnosis;
