@@ -3,12 +3,14 @@
 // values with their Jacobian (one pass), and the Hessian of the Lagrangian with random
 // multipliers, at a point near the task's initial guess. Each iteration moves the point, so
 // no cached result is returned. The `scale` benchmarks evaluate the iiwa circle at 301 and
-// at 5001 knots, to show the cost per knot staying flat (the `per_knot` counter).
+// at 5001 knots, to show the cost per knot staying flat (the `per_knot` counter), and the
+// memory the transcription holds (`heap_MB`, `heap_kB_per_knot`).
 //
 //   build/bin/torq_bench --benchmark_filter=transcription --benchmark_repetitions=5
 //
 // Names: transcription/TASK/PASS/threads:N, with PASS jacobian or hessian.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <filesystem>
 #include <memory>
@@ -46,9 +48,16 @@ struct Evaluation {
   Task task;
   std::unique_ptr<Transcription> transcription;
   VectorX<double> x, multipliers;
+  double heap_bytes = 0;  // what the transcription holds (glibc's heap in use, before/after)
 
   explicit Evaluation(Task loaded) : task(std::move(loaded)) {
+    const auto in_use = [] {
+      const struct mallinfo2 info = mallinfo2();
+      return static_cast<double>(info.uordblks + info.hblkhd);
+    };
+    const double before = in_use();
     transcription = std::make_unique<Transcription>(task.model(), task.problem);
+    heap_bytes = in_use() - before;
     x = transcription->initial_guess(task.nominal_configuration);
     x += 1e-2 * VectorX<double>::Random(x.size());
     multipliers = VectorX<double>::Random(transcription->num_constraints());
@@ -73,6 +82,8 @@ void run_pass(benchmark::State& state, Evaluation& evaluation, Pass pass) {
   }
   const int knots = evaluation.task.problem.num_knots;
   state.counters["knots"] = knots;
+  state.counters["heap_MB"] = evaluation.heap_bytes / 1e6;
+  state.counters["heap_kB_per_knot"] = evaluation.heap_bytes / 1e3 / knots;
   state.counters["per_knot"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * knots,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
