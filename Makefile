@@ -63,22 +63,33 @@ fuzz: deps
 	cmake --build $(FUZZ_DIR) -j$(JOBS) --target torq_fuzz_seeds \
 	  $(foreach reader,urdf srdf task state solution,torq_fuzz_$(reader))
 
-# The main job: the ANYmal jump (FORMULATION.md) solved with forward and with inverse
-# dynamics defects, everything else equal, then the two side by side, and the page of
-# torq view with both (its path is printed).
+# The main job: the three reference tasks (FORMULATION.md) as shipped, the iiwa and the
+# ANYmal with forward and with inverse dynamics defects, TALOS with inverse ones (its
+# forward formulation takes minutes to hours: README), each with the solver that measured
+# fastest on it (README, "Quick start"), then all side by side and one page of torq view
+# per robot (their paths are printed).
 DEMO_DIR ?= $(BUILD_DIR)/demo
 demo: deps
 	$(MAKE) build
-	@status=0; for dynamics in inverse forward; do \
-	  echo "== torq solve tasks/anymal_jump.yaml --dynamics $$dynamics"; \
-	  $(BUILD_DIR)/bin/torq solve tasks/anymal_jump.yaml --dynamics $$dynamics \
-	    --out $(DEMO_DIR)/anymal_jump-$$dynamics || status=1; echo; done; \
-	echo "== the two formulations side by side"; \
-	$(BUILD_DIR)/bin/torq compare $(DEMO_DIR)/anymal_jump-inverse/solution.json \
-	  $(DEMO_DIR)/anymal_jump-forward/solution.json || status=1; \
-	echo; echo "== the report: both formulations in one page (open it in a browser)"; \
-	$(BUILD_DIR)/bin/torq view $(DEMO_DIR)/anymal_jump-inverse/solution.json \
-	  $(DEMO_DIR)/anymal_jump-forward/solution.json --out $(DEMO_DIR)/anymal_jump.html && \
+	@status=0; \
+	solve() { name=$$1; dynamics=$$2; shift 2; \
+	  echo "== torq solve tasks/$$name.yaml --dynamics $$dynamics $$*"; \
+	  $(BUILD_DIR)/bin/torq solve tasks/$$name.yaml --dynamics $$dynamics \
+	    --out $(DEMO_DIR)/$$name-$$dynamics "$$@" || status=1; echo; }; \
+	solve iiwa_circle inverse; solve iiwa_circle forward; \
+	solve anymal_jump inverse --linear-solver torq; solve anymal_jump forward --solver torq; \
+	solve talos_jump inverse; \
+	echo "== the solutions side by side"; \
+	$(BUILD_DIR)/bin/torq compare $(DEMO_DIR)/iiwa_circle-inverse/solution.json \
+	  $(DEMO_DIR)/iiwa_circle-forward/solution.json $(DEMO_DIR)/anymal_jump-inverse/solution.json \
+	  $(DEMO_DIR)/anymal_jump-forward/solution.json $(DEMO_DIR)/talos_jump-inverse/solution.json \
+	  || status=1; \
+	echo; echo "== the reports: one page per robot (open them in a browser)"; \
+	for name in iiwa_circle anymal_jump; do \
+	  $(BUILD_DIR)/bin/torq view $(DEMO_DIR)/$$name-inverse/solution.json \
+	    $(DEMO_DIR)/$$name-forward/solution.json --out $(DEMO_DIR)/$$name.html || status=1; done; \
+	$(BUILD_DIR)/bin/torq view $(DEMO_DIR)/talos_jump-inverse/solution.json \
+	  --out $(DEMO_DIR)/talos_jump.html || status=1; \
 	exit $$status
 
 # Full solves of the reference tasks: 18 configurations (Ipopt with both Hessians, torq's

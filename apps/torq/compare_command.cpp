@@ -78,6 +78,15 @@ std::string largest_violation(const Json& json, const JsonLocation& root) {
   return name;
 }
 
+/// "ipopt, mumps", "torq, torq" (torq's method on its KKT solver); files written before
+/// the linear solver was recorded give the solver alone, and older ones "-".
+std::string solver_of(const Json& json, const JsonLocation& root) {
+  if (!json.contains("solver")) return "-";
+  std::string solver = text_of(json, root, "solver");
+  if (json.contains("linear_solver")) solver += ", " + text_of(json, root, "linear_solver");
+  return solver;
+}
+
 Column read_column(const std::string& path) {
   const Json json = read_json_file(path);
   const JsonLocation root(path);
@@ -88,6 +97,7 @@ Column read_column(const std::string& path) {
   column.cells = {json.contains("task") ? text_of(json, root, "task") : path,
                   text_of(json, root, "dynamics"),
                   text_of(json, root, "hessian"),
+                  solver_of(json, root),
                   text_of(json, root, "status"),
                   fixed(iterations, 0),
                   fixed(time, 3),
@@ -126,6 +136,7 @@ int run_compare_command(std::vector<std::string> arguments) {
   const std::vector<std::string> labels = {"task",
                                            "dynamics",
                                            "hessian",
+                                           "solver",
                                            "status",
                                            "iterations",
                                            "solve time (s)",

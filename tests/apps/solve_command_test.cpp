@@ -256,19 +256,20 @@ TEST_F(SolveCommand, CompareShowsSolutionsSideBySide) {
       run_torq({"compare", out("inverse") + "/solution.json", out("forward") + "/solution.json"});
   ASSERT_EQ(compared.exit_code, 0) << compared;
   const std::vector<std::string> lines = lines_of(compared.out);
-  ASSERT_EQ(lines.size(), 11u) << compared.out;
+  ASSERT_EQ(lines.size(), 12u) << compared.out;
   // One row per quantity, the inverse column first, as given.
   EXPECT_TRUE(lines[1].find("dynamics") == 0 && lines[1].find("inverse") < lines[1].find("forward"))
       << lines[1];
-  EXPECT_TRUE(Contains(lines[3], "solved")) << lines[3];
+  EXPECT_TRUE(lines[3].starts_with("solver") && Contains(lines[3], "ipopt, mumps")) << lines[3];
+  EXPECT_TRUE(Contains(lines[4], "solved")) << lines[4];
   const json i = read_json(out("inverse") + "/solution.json");
-  EXPECT_TRUE(Contains(lines[4], std::to_string(i["iterations"].get<int>()))) << lines[4];
+  EXPECT_TRUE(Contains(lines[5], std::to_string(i["iterations"].get<int>()))) << lines[5];
   EXPECT_TRUE(Contains(compared.out, "max dynamics defect"));
   // Ipopt holds the unscaled violation to its constr_viol_tol (1e-4), not to the tolerance
   // (1e-8): the rows left above the tolerance are named, with their knot.
-  EXPECT_TRUE(lines[8].starts_with("largest violation")) << lines[8];
-  EXPECT_TRUE(Contains(lines[8], "none") || Contains(lines[8], "dynamics defect at knot"))
-      << lines[8];
+  EXPECT_TRUE(lines[9].starts_with("largest violation")) << lines[9];
+  EXPECT_TRUE(Contains(lines[9], "none") || Contains(lines[9], "dynamics defect at knot"))
+      << lines[9];
 
   const test::CliResult not_a_solution = run_torq({"compare", task_path});
   EXPECT_EQ(not_a_solution.exit_code, 1) << not_a_solution;
@@ -659,7 +660,9 @@ TEST_F(SolveCommand, TorqsInteriorPointMethodSolvesWhatIpoptSolves) {
     const json ipopt = read_json(ipopt_out + "/solution.json");
     const json torq = read_json(torq_out + "/solution.json");
     EXPECT_EQ(ipopt["solver"], "ipopt");
+    EXPECT_EQ(ipopt["linear_solver"], "mumps");
     EXPECT_EQ(torq["solver"], "torq");
+    EXPECT_EQ(torq["linear_solver"], "torq");  // its own KKT solver, whatever the task said
     EXPECT_EQ(torq["status"], "solved");
     EXPECT_LT(torq["constraint_violation"].get<double>(), 1e-6);
     // Both find the least effort of the task (solved to 1e-8, the optima agree closely).
