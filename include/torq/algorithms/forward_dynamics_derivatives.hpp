@@ -15,7 +15,7 @@ namespace torq {
 /// q, MRP for a floating base), data.ddq_dv and data.ddq_dtau = M^-1 (tau: generalized
 /// forces, nv). Leaves the factor of M in data.mass_matrix_ltl, for
 /// forward_dynamics_contact_derivative, and M's upper triangle in data.mass_matrix (its
-/// strict lower triangle is not written).
+/// strict lower triangle is not written); data.dtau_dq and data.dtau_dv are not written.
 template <typename S>
 void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
                                   const ConstVectorRef<S>& v, const ConstVectorRef<S>& tau,
@@ -31,13 +31,12 @@ void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
   factorize_mass_matrix(model, data);
   data.ddq = tau - data.tau;
   solve_with_mass_matrix(model, data, data.ddq);
-  // Inverse dynamics at a = FD reuses the kinematics, contact wrenches and M from above.
+  // Inverse dynamics at a = FD reuses the kinematics, contact wrenches and M from above, and
+  // leaves -dID/dq^T and -dID/dv^T in ddq_dq and ddq_dv.
   detail::inverse_dynamics_derivatives(model, data, q, v, data.ddq, contacts, lambda,
                                        detail::DerivativeInputs::KinematicsAndMassMatrix);
   // Solved transposed, dFD/dq^T = -dID/dq^T M^-1 (M is symmetric, and nq = nv), which
   // works on whole columns (solve_transposed_with_mass_matrix); M^-1 is its own transpose.
-  data.ddq_dq = -data.dtau_dq.transpose();
-  data.ddq_dv = -data.dtau_dv.transpose();
   data.ddq_dtau.setIdentity();
   solve_transposed_with_mass_matrix(model, data, RightHandSides::WithinSubtree, data.ddq_dq,
                                     data.ddq_dv, data.ddq_dtau);

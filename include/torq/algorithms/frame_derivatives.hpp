@@ -31,6 +31,22 @@ void tangent_to_configuration_derivative(const Model<S>& model, const ConstVecto
   }
 }
 
+/// tangent_to_configuration_derivative for a derivative stored transposed (its rows are
+/// the coordinates): the base orientation rows are left-multiplied by E(psi)^-T.
+template <typename S>
+void tangent_to_configuration_derivative_transposed(const Model<S>& model,
+                                                    const ConstVectorRef<S>& q,
+                                                    MatrixX<S>& derivative_transposed) {
+  if (!model.floating_base) return;
+  const int iv = model.idx_v[1];
+  const Matrix3<S> E_inv_T =
+      mrp_rate_matrix<S>(q.template segment<3>(model.idx_q[1] + 3)).inverse().transpose();
+  for (Eigen::Index c = 0; c < derivative_transposed.cols(); ++c) {  // no heap temporary
+    const Vector3<S> column = derivative_transposed.template block<3, 1>(iv + 3, c);
+    derivative_transposed.template block<3, 1>(iv + 3, c) = E_inv_T * column;
+  }
+}
+
 /// log of a rotation matrix, numerically safe near the identity (angle < pi).
 template <typename S>
 Vector3<S> rotation_log_vector(const Matrix3<S>& R) {

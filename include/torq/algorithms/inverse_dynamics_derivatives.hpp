@@ -60,13 +60,81 @@ DofKind dof_kind(const Model<S>& model, const Data<S>& data, int dof) {
 
 namespace detail {
 
-/// What detail::inverse_dynamics_derivatives takes from data instead of computing it.
+/// What detail::inverse_dynamics_derivatives takes from data instead of computing it, and
+/// where it leaves dID/dq and dID/dv.
 enum class DerivativeInputs {
   None,
   /// The kinematics at (q, v), the contact wrenches and M (forward_dynamics_derivatives
-  /// computed them): data.mass_matrix is not written.
+  /// computed them): data.mass_matrix is not written, and the results are left as
+  /// -dID/dq^T in data.ddq_dq and -dID/dv^T in data.ddq_dv (data.dtau_dq and data.dtau_dv
+  /// are not written), the right-hand sides of forward_dynamics_derivatives' transposed
+  /// solve with M.
   KinematicsAndMassMatrix,
 };
+
+/// Writes entry (i, j) of dID/dq and dID/dv: as it is, or negated at (j, i).
+template <bool kNegatedTransposed, typename S>
+struct DerivativeStore {
+  MatrixX<S>& dq;
+  MatrixX<S>& dv;
+  void operator()(int i, int j, S dq_ij, S dv_ij) const {
+    if constexpr (kNegatedTransposed) {
+      dq(j, i) = -dq_ij;
+      dv(j, i) = -dv_ij;
+    } else {
+      dq(i, j) = dq_ij;
+      dv(i, j) = dv_ij;
+    }
+  }
+};
+
+/// The entries of dID/dq, dID/dv (and M unless reused) from the per-coordinate vectors of
+/// inverse_dynamics_derivatives, in data.column_work. Coordinate i is on j's body or in its
+/// subtree (its column is transported by a change of q_j) or on a strict ancestor (its
+/// column does not change); other pairs are on different branches and zero, so only the
+/// pairs on one branch are visited, a contiguous range and the ancestors' coordinates.
+template <bool kNegatedTransposed, typename S>
+void assemble_inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, bool with_contacts,
+                                           bool write_mass_matrix,
+                                           const DerivativeStore<kNegatedTransposed, S>& store) {
+  const auto& IcS = data.column_work[0];
+  const auto& BcTS = data.column_work[1];
+  const auto& CcTS = data.column_work[2];
+  const auto& Gq = data.column_work[3];
+  const auto& Gv = data.column_work[4];
+  const auto& U = data.column_work[5];
+  const auto& W = data.column_work[6];
+  const auto& Cv = data.column_work[7];
+  const Matrix6X<S>& Sw = data.joint_jacobian_world;
+  store.dq.setZero();
+  store.dv.setZero();
+  for (int j = 0; j < model.nv; ++j) {
+    const int bj = data.dof_body[j];
+    const bool base_rotation_j = dof_kind(model, data, j) == DofKind::BaseRotation;
+    const int subtree_end = dof_subtree_end(model, data, j);
+    for (int i = model.idx_v[bj]; i < subtree_end; ++i) {
+      // A base rotation does not move the base translation columns.
+      const bool transported =
+          !(base_rotation_j && dof_kind(model, data, i) == DofKind::BaseTranslation);
+      S dq_ij;
+      if (transported)
+        dq_ij = -IcS.col(i).dot(W.col(j)) - BcTS.col(i).dot(U.col(j)) +
+                (with_contacts ? CcTS.col(i).dot(Sw.col(j)) : S(0));
+      else
+        dq_ij = Sw.col(i).dot(Gq.col(j));
+      store(i, j, dq_ij, BcTS.col(i).dot(Sw.col(j)) + IcS.col(i).dot(Cv.col(j)));
+      // M_ij = S_i . I_c S_j over the deeper of the two subtrees.
+      if (write_mass_matrix) data.mass_matrix(i, j) = IcS.col(i).dot(Sw.col(j));
+    }
+    for (int p = model.parents[bj]; p > 0; p = model.parents[p]) {
+      const int first = model.idx_v[p];
+      for (int i = first; i < first + joint_nv(model.joint_types[p]); ++i) {
+        store(i, j, Sw.col(i).dot(Gq.col(j)), Sw.col(i).dot(Gv.col(j)));
+        if (write_mass_matrix) data.mass_matrix(i, j) = Sw.col(i).dot(IcS.col(j));
+      }
+    }
+  }
+}
 
 /// inverse_dynamics_derivatives, reusing what `inputs` says data already holds.
 template <typename S>
@@ -182,39 +250,16 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     Gv.col(j).noalias() = data.oB[b] * Sw.col(j) + data.oI[b] * Cv.col(j);
   }
 
-  // Assemble: coordinate i is in the subtree of j's body (its column is transported by a
-  // change of q_j) or is an ancestor (its column does not change); other pairs are zero.
-  data.dtau_dq.setZero();
-  data.dtau_dv.setZero();
-  for (int j = 0; j < nv; ++j) {
-    const int bj = data.dof_body[j];
-    const DofKind kind_j = detail::dof_kind(model, data, j);
-    for (int i = 0; i < nv; ++i) {
-      const int bi = data.dof_body[i];
-      const bool in_subtree = bi >= bj && bi <= data.subtree_end[bj];
-      const bool ancestor = bj >= bi && bj <= data.subtree_end[bi];
-      if (!in_subtree && !ancestor) continue;
-      // A base rotation does not move the base translation columns.
-      const bool transported =
-          in_subtree && !(kind_j == DofKind::BaseRotation &&
-                          detail::dof_kind(model, data, i) == DofKind::BaseTranslation);
-      if (transported)
-        data.dtau_dq(i, j) = -IcS.col(i).dot(W.col(j)) - BcTS.col(i).dot(U.col(j)) +
-                             (with_contacts ? CcTS.col(i).dot(Sw.col(j)) : S(0));
-      else
-        data.dtau_dq(i, j) = Sw.col(i).dot(Gq.col(j));
-      if (in_subtree)
-        data.dtau_dv(i, j) = BcTS.col(i).dot(Sw.col(j)) + IcS.col(i).dot(Cv.col(j));
-      else
-        data.dtau_dv(i, j) = Sw.col(i).dot(Gv.col(j));
-      // M_ij = S_i . I_c S_j over the deeper of the two subtrees.
-      if (!reuse)
-        data.mass_matrix(i, j) = in_subtree ? IcS.col(i).dot(Sw.col(j)) : Sw.col(i).dot(IcS.col(j));
-    }
+  if (reuse) {
+    assemble_inverse_dynamics_derivatives(model, data, with_contacts, false,
+                                          DerivativeStore<true, S>{data.ddq_dq, data.ddq_dv});
+    tangent_to_configuration_derivative_transposed(model, q, data.ddq_dq);
+  } else {
+    assemble_inverse_dynamics_derivatives(model, data, with_contacts, true,
+                                          DerivativeStore<false, S>{data.dtau_dq, data.dtau_dv});
+    // The base orientation columns: from base-frame rotation increments to MRP.
+    tangent_to_configuration_derivative(model, q, data.dtau_dq);
   }
-
-  // The base orientation columns: from base-frame rotation increments to MRP.
-  tangent_to_configuration_derivative(model, q, data.dtau_dq);
 }
 
 }  // namespace detail

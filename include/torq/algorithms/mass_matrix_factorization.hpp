@@ -8,7 +8,7 @@
 #include <type_traits>
 
 #include "torq/algorithms/check.hpp"
-#include "torq/model/data.hpp"
+#include "torq/algorithms/detail/joint_motion.hpp"
 
 namespace torq {
 
@@ -54,14 +54,6 @@ void solve_with_mass_matrix(const Model<S>& model, const Data<S>& data,
 }
 
 namespace detail {
-
-/// One past the last coordinate of the subtree of coordinate i (coordinates are numbered
-/// depth first, so a subtree is a contiguous range).
-template <typename S>
-int dof_subtree_end(const Model<S>& model, const Data<S>& data, int i) {
-  const int last_body = data.subtree_end[data.dof_body[i]];
-  return model.idx_v[last_body] + joint_nv(model.joint_types[last_body]);
-}
 
 /// Up to kCapacity ancestors j of a coordinate i with their factor entries L(i, j), read off
 /// the parent chain once so that the updates that use them do not wait on it.

@@ -7,6 +7,14 @@
 
 namespace torq::detail {
 
+/// One past the last coordinate of the subtree of coordinate i (coordinates are numbered
+/// depth first, so a subtree is a contiguous range).
+template <typename S>
+int dof_subtree_end(const Model<S>& model, const Data<S>& data, int i) {
+  const int last_body = data.subtree_end[data.dof_body[i]];
+  return model.idx_v[last_body] + joint_nv(model.joint_types[last_body]);
+}
+
 /// Body twist of the floating base from its six velocity coordinates.
 template <typename S, typename Derived>
 Motion<S> floating_base_twist(const Matrix3<S>& R, const Eigen::MatrixBase<Derived>& v6) {
