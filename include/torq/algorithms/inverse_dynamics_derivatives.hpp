@@ -167,11 +167,24 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     data.oa[k] = oMi.act(data.a[k]);
     data.of[k] = oMi.act(data.f[k]);
     data.oI[k] = model.inertias[k].transformed_by(oMi).matrix();
-    const Force<S> momentum = Force<S>::FromVector(data.oI[k] * data.ov[k].vector());
-    // B = -I [v]x + [I v]x*-of-motion - [v]x^T I, and [v]x^T I = (I [v]x)^T as I is
-    // symmetric: one 6x6 product instead of two.
-    const Matrix6<S> I_cross_v = data.oI[k] * detail::motion_cross_matrix(data.ov[k]);
-    data.oB[k] = detail::force_cross_matrix_of_motion(momentum) - I_cross_v - I_cross_v.transpose();
+    const Matrix6<S>& I = data.oI[k];
+    const Vector6<S> momentum = I * data.ov[k].vector();
+    // B = [I v]x*-of-motion - I [v]x - (I [v]x)^T, with I = [m 1, -m [c]x; m [c]x, J]
+    // (J about the world origin) and [v]x = [[w]x, [v_lin]x; 0, [w]x], block by block:
+    // the left column is zero (a translation u has u x v = [u x w; 0], whose terms cancel
+    // by the Jacobi identity), the top right block is -2 [h_lin]x (h = I v the momentum)
+    // and the bottom right one -[h_ang]x - (m[c]x [v_lin]x + [v_lin]x m[c]x) + [w]x J -
+    // J [w]x. Three 3x3 products instead of a 6x6 one, and the subtree sums and the
+    // products with B skip the zero column.
+    const Matrix3<S> w_cross = skew(data.ov[k].angular), v_cross = skew(data.ov[k].linear);
+    const auto mass_com_cross = I.template bottomLeftCorner<3, 3>();
+    const auto J = I.template bottomRightCorner<3, 3>();
+    Matrix6<S>& B = data.oB[k];
+    B.template leftCols<3>().setZero();
+    B.template topRightCorner<3, 3>() = S(-2) * skew(Vector3<S>(momentum.template head<3>()));
+    B.template bottomRightCorner<3, 3>().noalias() =
+        w_cross * J - J * w_cross - mass_com_cross * v_cross - v_cross * mass_com_cross;
+    B.template bottomRightCorner<3, 3>() -= skew(Vector3<S>(momentum.template tail<3>()));
     // The contact terms C are zero without contacts, and then never read.
     if (with_contacts) data.oC[k].setZero();
   }
@@ -195,7 +208,7 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     const int p = model.parents[k];
     if (p > 0) {
       data.oI[p] += data.oI[k];
-      data.oB[p] += data.oB[k];
+      data.oB[p].template rightCols<3>() += data.oB[k].template rightCols<3>();
       if (with_contacts) data.oC[p] += data.oC[k];
     }
   }
@@ -215,7 +228,10 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     const int b = data.dof_body[j];
     const Motion<S> Sj = Motion<S>::FromVector(Sw.col(j));
     IcS.col(j).noalias() = data.oI[b] * Sw.col(j);
-    BcTS.col(j).noalias() = data.oB[b].transpose() * Sw.col(j);
+    // B's left column is zero (above): B^T S has a zero top half, B x uses x's bottom half.
+    const auto B_right = data.oB[b].template rightCols<3>();
+    BcTS.col(j).template head<3>().setZero();
+    BcTS.col(j).template tail<3>().noalias() = B_right.transpose() * Sw.col(j);
     if (with_contacts) CcTS.col(j).noalias() = data.oC[b].transpose() * Sw.col(j);
     Motion<S> vp, ap;
     Motion<S> c;
@@ -245,9 +261,10 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     U.col(j) = u.vector();
     W.col(j) = w.vector();
     Cv.col(j) = c.vector();
-    Gq.col(j) = Sj.cross(data.of[b]).vector() - data.oI[b] * W.col(j) - data.oB[b] * U.col(j);
+    Gq.col(j) = Sj.cross(data.of[b]).vector() - data.oI[b] * W.col(j) -
+                B_right * U.col(j).template tail<3>();
     if (with_contacts) Gq.col(j).noalias() += data.oC[b] * Sw.col(j);
-    Gv.col(j).noalias() = data.oB[b] * Sw.col(j) + data.oI[b] * Cv.col(j);
+    Gv.col(j).noalias() = B_right * Sw.col(j).template tail<3>() + data.oI[b] * Cv.col(j);
   }
 
   if (reuse) {
