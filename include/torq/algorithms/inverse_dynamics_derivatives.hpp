@@ -116,13 +116,15 @@ void assemble_inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data,
       // A base rotation does not move the base translation columns.
       const bool transported =
           !(base_rotation_j && dof_kind(model, data, i) == DofKind::BaseTranslation);
+      // B_c^T S_i has a zero top half (the left column of B is zero).
+      const auto BcTS_i = BcTS.col(i).template tail<3>();
       S dq_ij;
       if (transported)
-        dq_ij = -IcS.col(i).dot(W.col(j)) - BcTS.col(i).dot(U.col(j)) +
+        dq_ij = -IcS.col(i).dot(W.col(j)) - BcTS_i.dot(U.col(j).template tail<3>()) +
                 (with_contacts ? CcTS.col(i).dot(Sw.col(j)) : S(0));
       else
         dq_ij = Sw.col(i).dot(Gq.col(j));
-      store(i, j, dq_ij, BcTS.col(i).dot(Sw.col(j)) + IcS.col(i).dot(Cv.col(j)));
+      store(i, j, dq_ij, BcTS_i.dot(Sw.col(j).template tail<3>()) + IcS.col(i).dot(Cv.col(j)));
       // M_ij = S_i . I_c S_j over the deeper of the two subtrees.
       if (write_mass_matrix) data.mass_matrix(i, j) = IcS.col(i).dot(Sw.col(j));
     }
@@ -233,30 +235,32 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     BcTS.col(j).template head<3>().setZero();
     BcTS.col(j).template tail<3>().noalias() = B_right.transpose() * Sw.col(j);
     if (with_contacts) CcTS.col(j).noalias() = data.oC[b].transpose() * Sw.col(j);
-    Motion<S> vp, ap;
-    Motion<S> c;
+    // u = S_j x v_p, and the acceleration offset c of a unit v_j, which reuses it.
+    Motion<S> vp, ap, u, c;
     switch (detail::dof_kind(model, data, j)) {
       case DofKind::OneDof: {
         const int p = model.parents[b];
         vp = p > 0 ? data.ov[p] : Motion<S>::Zero();
         ap = p > 0 ? data.oa[p] : world_acceleration;
-        c = Sj.cross(vp) * S(-2);
+        u = Sj.cross(vp);
+        c = u * S(-2);
         break;
       }
       case DofKind::BaseTranslation:
         vp = Motion<S>::Zero();
         ap = world_acceleration;
+        u = Motion<S>::Zero();
         c = Motion<S>::Zero();
         break;
       case DofKind::BaseRotation: {
         const int iv = model.idx_v[b];
         vp = Motion<S>(v.template segment<3>(iv), Vector3<S>::Zero());
         ap = world_acceleration + Motion<S>(a.template segment<3>(iv), Vector3<S>::Zero());
-        c = -Sj.cross(vp) - Sj.cross(data.ov[b]);
+        u = Sj.cross(vp);
+        c = -u - Sj.cross(data.ov[b]);
         break;
       }
     }
-    const Motion<S> u = Sj.cross(vp);
     const Motion<S> w = Sj.cross(ap) - u.cross(vp);
     U.col(j) = u.vector();
     W.col(j) = w.vector();
