@@ -60,13 +60,83 @@ DofKind dof_kind(const Model<S>& model, const Data<S>& data, int dof) {
 
 namespace detail {
 
-/// What detail::inverse_dynamics_derivatives takes from data instead of computing it.
+/// What detail::inverse_dynamics_derivatives takes from data instead of computing it, and
+/// where it leaves dID/dq and dID/dv.
 enum class DerivativeInputs {
   None,
   /// The kinematics at (q, v), the contact wrenches and M (forward_dynamics_derivatives
-  /// computed them): data.mass_matrix is not written.
+  /// computed them): data.mass_matrix is not written, and the results are left as
+  /// -dID/dq^T in data.ddq_dq and -dID/dv^T in data.ddq_dv (data.dtau_dq and data.dtau_dv
+  /// are not written), the right-hand sides of forward_dynamics_derivatives' transposed
+  /// solve with M.
   KinematicsAndMassMatrix,
 };
+
+/// Writes entry (i, j) of dID/dq and dID/dv: as it is, or negated at (j, i).
+template <bool kNegatedTransposed, typename S>
+struct DerivativeStore {
+  MatrixX<S>& dq;
+  MatrixX<S>& dv;
+  void operator()(int i, int j, S dq_ij, S dv_ij) const {
+    if constexpr (kNegatedTransposed) {
+      dq(j, i) = -dq_ij;
+      dv(j, i) = -dv_ij;
+    } else {
+      dq(i, j) = dq_ij;
+      dv(i, j) = dv_ij;
+    }
+  }
+};
+
+/// The entries of dID/dq, dID/dv (and M unless reused) from the per-coordinate vectors of
+/// inverse_dynamics_derivatives, in data.column_work. Coordinate i is on j's body or in its
+/// subtree (its column is transported by a change of q_j) or on a strict ancestor (its
+/// column does not change); other pairs are on different branches and zero, so only the
+/// pairs on one branch are visited, a contiguous range and the ancestors' coordinates.
+template <bool kNegatedTransposed, typename S>
+void assemble_inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, bool with_contacts,
+                                           bool write_mass_matrix,
+                                           const DerivativeStore<kNegatedTransposed, S>& store) {
+  const auto& IcS = data.column_work[0];
+  const auto& BcTS = data.column_work[1];
+  const auto& CcTS = data.column_work[2];
+  const auto& Gq = data.column_work[3];
+  const auto& Gv = data.column_work[4];
+  const auto& U = data.column_work[5];
+  const auto& W = data.column_work[6];
+  const auto& Cv = data.column_work[7];
+  const Matrix6X<S>& Sw = data.joint_jacobian_world;
+  store.dq.setZero();
+  store.dv.setZero();
+  for (int j = 0; j < model.nv; ++j) {
+    const int bj = data.dof_body[j];
+    const bool base_rotation_j = dof_kind(model, data, j) == DofKind::BaseRotation;
+    const int subtree_end = dof_subtree_end(model, data, j);
+    for (int i = model.idx_v[bj]; i < subtree_end; ++i) {
+      // A base rotation does not move the base translation columns.
+      const bool transported =
+          !(base_rotation_j && dof_kind(model, data, i) == DofKind::BaseTranslation);
+      // B_c^T S_i has a zero top half (the left column of B is zero).
+      const auto BcTS_i = BcTS.col(i).template tail<3>();
+      S dq_ij;
+      if (transported)
+        dq_ij = -IcS.col(i).dot(W.col(j)) - BcTS_i.dot(U.col(j).template tail<3>()) +
+                (with_contacts ? CcTS.col(i).dot(Sw.col(j)) : S(0));
+      else
+        dq_ij = Sw.col(i).dot(Gq.col(j));
+      store(i, j, dq_ij, BcTS_i.dot(Sw.col(j).template tail<3>()) + IcS.col(i).dot(Cv.col(j)));
+      // M_ij = S_i . I_c S_j over the deeper of the two subtrees.
+      if (write_mass_matrix) data.mass_matrix(i, j) = IcS.col(i).dot(Sw.col(j));
+    }
+    for (int p = model.parents[bj]; p > 0; p = model.parents[p]) {
+      const int first = model.idx_v[p];
+      for (int i = first; i < first + joint_nv(model.joint_types[p]); ++i) {
+        store(i, j, Sw.col(i).dot(Gq.col(j)), Sw.col(i).dot(Gv.col(j)));
+        if (write_mass_matrix) data.mass_matrix(i, j) = Sw.col(i).dot(IcS.col(j));
+      }
+    }
+  }
+}
 
 /// inverse_dynamics_derivatives, reusing what `inputs` says data already holds.
 template <typename S>
@@ -99,11 +169,24 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     data.oa[k] = oMi.act(data.a[k]);
     data.of[k] = oMi.act(data.f[k]);
     data.oI[k] = model.inertias[k].transformed_by(oMi).matrix();
-    const Force<S> momentum = Force<S>::FromVector(data.oI[k] * data.ov[k].vector());
-    // B = -I [v]x + [I v]x*-of-motion - [v]x^T I, and [v]x^T I = (I [v]x)^T as I is
-    // symmetric: one 6x6 product instead of two.
-    const Matrix6<S> I_cross_v = data.oI[k] * detail::motion_cross_matrix(data.ov[k]);
-    data.oB[k] = detail::force_cross_matrix_of_motion(momentum) - I_cross_v - I_cross_v.transpose();
+    const Matrix6<S>& I = data.oI[k];
+    const Vector6<S> momentum = I * data.ov[k].vector();
+    // B = [I v]x*-of-motion - I [v]x - (I [v]x)^T, with I = [m 1, -m [c]x; m [c]x, J]
+    // (J about the world origin) and [v]x = [[w]x, [v_lin]x; 0, [w]x], block by block:
+    // the left column is zero (a translation u has u x v = [u x w; 0], whose terms cancel
+    // by the Jacobi identity), the top right block is -2 [h_lin]x (h = I v the momentum)
+    // and the bottom right one -[h_ang]x - (m[c]x [v_lin]x + [v_lin]x m[c]x) + [w]x J -
+    // J [w]x. Three 3x3 products instead of a 6x6 one, and the subtree sums and the
+    // products with B skip the zero column.
+    const Matrix3<S> w_cross = skew(data.ov[k].angular), v_cross = skew(data.ov[k].linear);
+    const auto mass_com_cross = I.template bottomLeftCorner<3, 3>();
+    const auto J = I.template bottomRightCorner<3, 3>();
+    Matrix6<S>& B = data.oB[k];
+    B.template leftCols<3>().setZero();
+    B.template topRightCorner<3, 3>() = S(-2) * skew(Vector3<S>(momentum.template head<3>()));
+    B.template bottomRightCorner<3, 3>().noalias() =
+        w_cross * J - J * w_cross - mass_com_cross * v_cross - v_cross * mass_com_cross;
+    B.template bottomRightCorner<3, 3>() -= skew(Vector3<S>(momentum.template tail<3>()));
     // The contact terms C are zero without contacts, and then never read.
     if (with_contacts) data.oC[k].setZero();
   }
@@ -127,7 +210,7 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     const int p = model.parents[k];
     if (p > 0) {
       data.oI[p] += data.oI[k];
-      data.oB[p] += data.oB[k];
+      data.oB[p].template rightCols<3>() += data.oB[k].template rightCols<3>();
       if (with_contacts) data.oC[p] += data.oC[k];
     }
   }
@@ -147,74 +230,57 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
     const int b = data.dof_body[j];
     const Motion<S> Sj = Motion<S>::FromVector(Sw.col(j));
     IcS.col(j).noalias() = data.oI[b] * Sw.col(j);
-    BcTS.col(j).noalias() = data.oB[b].transpose() * Sw.col(j);
+    // B's left column is zero (above): B^T S has a zero top half, B x uses x's bottom half.
+    const auto B_right = data.oB[b].template rightCols<3>();
+    BcTS.col(j).template head<3>().setZero();
+    BcTS.col(j).template tail<3>().noalias() = B_right.transpose() * Sw.col(j);
     if (with_contacts) CcTS.col(j).noalias() = data.oC[b].transpose() * Sw.col(j);
-    Motion<S> vp, ap;
-    Motion<S> c;
+    // u = S_j x v_p, and the acceleration offset c of a unit v_j, which reuses it.
+    Motion<S> vp, ap, u, c;
     switch (detail::dof_kind(model, data, j)) {
       case DofKind::OneDof: {
         const int p = model.parents[b];
         vp = p > 0 ? data.ov[p] : Motion<S>::Zero();
         ap = p > 0 ? data.oa[p] : world_acceleration;
-        c = Sj.cross(vp) * S(-2);
+        u = Sj.cross(vp);
+        c = u * S(-2);
         break;
       }
       case DofKind::BaseTranslation:
         vp = Motion<S>::Zero();
         ap = world_acceleration;
+        u = Motion<S>::Zero();
         c = Motion<S>::Zero();
         break;
       case DofKind::BaseRotation: {
         const int iv = model.idx_v[b];
         vp = Motion<S>(v.template segment<3>(iv), Vector3<S>::Zero());
         ap = world_acceleration + Motion<S>(a.template segment<3>(iv), Vector3<S>::Zero());
-        c = -Sj.cross(vp) - Sj.cross(data.ov[b]);
+        u = Sj.cross(vp);
+        c = -u - Sj.cross(data.ov[b]);
         break;
       }
     }
-    const Motion<S> u = Sj.cross(vp);
     const Motion<S> w = Sj.cross(ap) - u.cross(vp);
     U.col(j) = u.vector();
     W.col(j) = w.vector();
     Cv.col(j) = c.vector();
-    Gq.col(j) = Sj.cross(data.of[b]).vector() - data.oI[b] * W.col(j) - data.oB[b] * U.col(j);
+    Gq.col(j) = Sj.cross(data.of[b]).vector() - data.oI[b] * W.col(j) -
+                B_right * U.col(j).template tail<3>();
     if (with_contacts) Gq.col(j).noalias() += data.oC[b] * Sw.col(j);
-    Gv.col(j).noalias() = data.oB[b] * Sw.col(j) + data.oI[b] * Cv.col(j);
+    Gv.col(j).noalias() = B_right * Sw.col(j).template tail<3>() + data.oI[b] * Cv.col(j);
   }
 
-  // Assemble: coordinate i is in the subtree of j's body (its column is transported by a
-  // change of q_j) or is an ancestor (its column does not change); other pairs are zero.
-  data.dtau_dq.setZero();
-  data.dtau_dv.setZero();
-  for (int j = 0; j < nv; ++j) {
-    const int bj = data.dof_body[j];
-    const DofKind kind_j = detail::dof_kind(model, data, j);
-    for (int i = 0; i < nv; ++i) {
-      const int bi = data.dof_body[i];
-      const bool in_subtree = bi >= bj && bi <= data.subtree_end[bj];
-      const bool ancestor = bj >= bi && bj <= data.subtree_end[bi];
-      if (!in_subtree && !ancestor) continue;
-      // A base rotation does not move the base translation columns.
-      const bool transported =
-          in_subtree && !(kind_j == DofKind::BaseRotation &&
-                          detail::dof_kind(model, data, i) == DofKind::BaseTranslation);
-      if (transported)
-        data.dtau_dq(i, j) = -IcS.col(i).dot(W.col(j)) - BcTS.col(i).dot(U.col(j)) +
-                             (with_contacts ? CcTS.col(i).dot(Sw.col(j)) : S(0));
-      else
-        data.dtau_dq(i, j) = Sw.col(i).dot(Gq.col(j));
-      if (in_subtree)
-        data.dtau_dv(i, j) = BcTS.col(i).dot(Sw.col(j)) + IcS.col(i).dot(Cv.col(j));
-      else
-        data.dtau_dv(i, j) = Sw.col(i).dot(Gv.col(j));
-      // M_ij = S_i . I_c S_j over the deeper of the two subtrees.
-      if (!reuse)
-        data.mass_matrix(i, j) = in_subtree ? IcS.col(i).dot(Sw.col(j)) : Sw.col(i).dot(IcS.col(j));
-    }
+  if (reuse) {
+    assemble_inverse_dynamics_derivatives(model, data, with_contacts, false,
+                                          DerivativeStore<true, S>{data.ddq_dq, data.ddq_dv});
+    tangent_to_configuration_derivative_transposed(model, q, data.ddq_dq);
+  } else {
+    assemble_inverse_dynamics_derivatives(model, data, with_contacts, true,
+                                          DerivativeStore<false, S>{data.dtau_dq, data.dtau_dv});
+    // The base orientation columns: from base-frame rotation increments to MRP.
+    tangent_to_configuration_derivative(model, q, data.dtau_dq);
   }
-
-  // The base orientation columns: from base-frame rotation increments to MRP.
-  tangent_to_configuration_derivative(model, q, data.dtau_dq);
 }
 
 }  // namespace detail
