@@ -6,6 +6,17 @@
 #include <Eigen/Core>
 #include <cmath>
 
+// Always inlined: the Hessians run these on every entry of every spatial product, deep in
+// routines so large that GCC's inlining limits stop inlining them there. Out of line, each
+// product returns its 80 bytes through memory and the next one loads them back before the
+// stores have completed: measured on an AMD EPYC (Zen 3), the ANYmal's inverse-dynamics
+// Hessian took 120 us, with half of it in operator* on that load (bench/README).
+#if defined(__GNUC__)
+#define TORQ_DUAL_INLINE __attribute__((always_inline)) inline
+#else
+#define TORQ_DUAL_INLINE inline
+#endif
+
 namespace torq {
 
 template <int N>
@@ -15,87 +26,113 @@ struct Dual {
   Gradient grad = Gradient::Zero();
 
   Dual() = default;
-  Dual(double v) : value(v) {}  // NOLINT: constants convert implicitly, as doubles do
-  Dual(double v, const Gradient& g) : value(v), grad(g) {}
+  TORQ_DUAL_INLINE Dual(double v) : value(v) {}  // NOLINT: constants convert implicitly
+  TORQ_DUAL_INLINE Dual(double v, const Gradient& g) : value(v), grad(g) {}
 
-  Dual& operator+=(const Dual& o) {
+  /// The gradient left uninitialized, for the operators below that write every entry.
+  struct Uninitialized {};
+  TORQ_DUAL_INLINE Dual(double v, Uninitialized) : value(v), grad() {}
+
+  // Plain loops over the N entries rather than Eigen expressions: Eigen's assignment loops
+  // are functions GCC stops inlining in these large routines (see TORQ_DUAL_INLINE), and a
+  // loop of N fused multiply-adds vectorizes as well.
+  TORQ_DUAL_INLINE Dual& operator+=(const Dual& o) {
     value += o.value;
-    grad += o.grad;
+    for (int k = 0; k < N; ++k) grad[k] += o.grad[k];
     return *this;
   }
-  Dual& operator-=(const Dual& o) {
+  TORQ_DUAL_INLINE Dual& operator-=(const Dual& o) {
     value -= o.value;
-    grad -= o.grad;
+    for (int k = 0; k < N; ++k) grad[k] -= o.grad[k];
     return *this;
   }
-  Dual& operator*=(const Dual& o) {
-    grad = grad * o.value + o.grad * value;
+  TORQ_DUAL_INLINE Dual& operator*=(const Dual& o) {
+    for (int k = 0; k < N; ++k) grad[k] = grad[k] * o.value + o.grad[k] * value;
     value *= o.value;
     return *this;
   }
-  Dual& operator/=(const Dual& o) {
+  TORQ_DUAL_INLINE Dual& operator/=(const Dual& o) {
     const double inv = 1.0 / o.value;
-    grad = (grad - o.grad * (value * inv)) * inv;
+    const double ratio = value * inv;
+    for (int k = 0; k < N; ++k) grad[k] = (grad[k] - o.grad[k] * ratio) * inv;
     value *= inv;
     return *this;
+  }
+  /// {value, grad * factor}
+  TORQ_DUAL_INLINE static Dual scaled(double value, const Dual& a, double factor) {
+    Dual r(value, Uninitialized{});
+    for (int k = 0; k < N; ++k) r.grad[k] = a.grad[k] * factor;
+    return r;
   }
 };
 
 template <int N>
-Dual<N> operator-(const Dual<N>& a) {
-  return {-a.value, -a.grad};
+TORQ_DUAL_INLINE Dual<N> operator-(const Dual<N>& a) {
+  return Dual<N>::scaled(-a.value, a, -1.0);
+}
+// Operands by reference and results built in place: a Dual taken by value is copied in
+// 16-byte moves (its alignment), which the loops below then read in 32-byte loads that
+// cannot be forwarded from those stores (a stall of tens of cycles per operation on an AMD
+// EPYC, Zen 3: half of a Hessian's time).
+template <int N>
+TORQ_DUAL_INLINE Dual<N> operator+(const Dual<N>& a, const Dual<N>& b) {
+  Dual<N> r(a.value + b.value, typename Dual<N>::Uninitialized{});
+  for (int k = 0; k < N; ++k) r.grad[k] = a.grad[k] + b.grad[k];
+  return r;
 }
 template <int N>
-Dual<N> operator+(Dual<N> a, const Dual<N>& b) {
-  return a += b;
+TORQ_DUAL_INLINE Dual<N> operator-(const Dual<N>& a, const Dual<N>& b) {
+  Dual<N> r(a.value - b.value, typename Dual<N>::Uninitialized{});
+  for (int k = 0; k < N; ++k) r.grad[k] = a.grad[k] - b.grad[k];
+  return r;
 }
 template <int N>
-Dual<N> operator-(Dual<N> a, const Dual<N>& b) {
-  return a -= b;
+TORQ_DUAL_INLINE Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
+  Dual<N> r(a.value * b.value, typename Dual<N>::Uninitialized{});
+  for (int k = 0; k < N; ++k) r.grad[k] = a.grad[k] * b.value + b.grad[k] * a.value;
+  return r;
 }
 template <int N>
-Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
-  return {a.value * b.value, a.grad * b.value + b.grad * a.value};
+TORQ_DUAL_INLINE Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
+  const double inv = 1.0 / b.value;
+  const double ratio = a.value * inv;
+  Dual<N> r(ratio, typename Dual<N>::Uninitialized{});
+  for (int k = 0; k < N; ++k) r.grad[k] = (a.grad[k] - b.grad[k] * ratio) * inv;
+  return r;
 }
 template <int N>
-Dual<N> operator/(Dual<N> a, const Dual<N>& b) {
-  return a /= b;
+TORQ_DUAL_INLINE Dual<N> operator+(const Dual<N>& a, double b) {
+  return Dual<N>::scaled(a.value + b, a, 1.0);
 }
 template <int N>
-Dual<N> operator+(Dual<N> a, double b) {
-  a.value += b;
-  return a;
+TORQ_DUAL_INLINE Dual<N> operator+(double b, const Dual<N>& a) {
+  return Dual<N>::scaled(a.value + b, a, 1.0);
 }
 template <int N>
-Dual<N> operator+(double b, Dual<N> a) {
-  a.value += b;
-  return a;
+TORQ_DUAL_INLINE Dual<N> operator-(const Dual<N>& a, double b) {
+  return Dual<N>::scaled(a.value - b, a, 1.0);
 }
 template <int N>
-Dual<N> operator-(Dual<N> a, double b) {
-  a.value -= b;
-  return a;
+TORQ_DUAL_INLINE Dual<N> operator-(double b, const Dual<N>& a) {
+  return Dual<N>::scaled(b - a.value, a, -1.0);
 }
 template <int N>
-Dual<N> operator-(double b, const Dual<N>& a) {
-  return {b - a.value, -a.grad};
+TORQ_DUAL_INLINE Dual<N> operator*(const Dual<N>& a, double b) {
+  return Dual<N>::scaled(a.value * b, a, b);
 }
 template <int N>
-Dual<N> operator*(const Dual<N>& a, double b) {
-  return {a.value * b, a.grad * b};
+TORQ_DUAL_INLINE Dual<N> operator*(double b, const Dual<N>& a) {
+  return Dual<N>::scaled(a.value * b, a, b);
 }
 template <int N>
-Dual<N> operator*(double b, const Dual<N>& a) {
-  return {a.value * b, a.grad * b};
+TORQ_DUAL_INLINE Dual<N> operator/(const Dual<N>& a, double b) {
+  const double inv = 1.0 / b;
+  return Dual<N>::scaled(a.value * inv, a, inv);
 }
 template <int N>
-Dual<N> operator/(const Dual<N>& a, double b) {
-  return {a.value / b, a.grad / b};
-}
-template <int N>
-Dual<N> operator/(double b, const Dual<N>& a) {
+TORQ_DUAL_INLINE Dual<N> operator/(double b, const Dual<N>& a) {
   const double inv = 1.0 / a.value;
-  return {b * inv, a.grad * (-b * inv * inv)};
+  return Dual<N>::scaled(b * inv, a, -b * inv * inv);
 }
 
 // Comparisons look at values only: branches follow the value, as in the double code.
@@ -121,24 +158,24 @@ TORQ_DUAL_COMPARISON(!=)
 #undef TORQ_DUAL_COMPARISON
 
 template <int N>
-Dual<N> sin(const Dual<N>& a) {
-  return {std::sin(a.value), a.grad * std::cos(a.value)};
+TORQ_DUAL_INLINE Dual<N> sin(const Dual<N>& a) {
+  return Dual<N>::scaled(std::sin(a.value), a, std::cos(a.value));
 }
 template <int N>
-Dual<N> cos(const Dual<N>& a) {
-  return {std::cos(a.value), a.grad * -std::sin(a.value)};
+TORQ_DUAL_INLINE Dual<N> cos(const Dual<N>& a) {
+  return Dual<N>::scaled(std::cos(a.value), a, -std::sin(a.value));
 }
 template <int N>
-Dual<N> sqrt(const Dual<N>& a) {
+TORQ_DUAL_INLINE Dual<N> sqrt(const Dual<N>& a) {
   const double r = std::sqrt(a.value);
-  return {r, a.grad * (r > 0 ? 0.5 / r : 0.0)};
+  return Dual<N>::scaled(r, a, r > 0 ? 0.5 / r : 0.0);
 }
 template <int N>
-Dual<N> acos(const Dual<N>& a) {
-  return {std::acos(a.value), a.grad * (-1.0 / std::sqrt(1.0 - a.value * a.value))};
+TORQ_DUAL_INLINE Dual<N> acos(const Dual<N>& a) {
+  return Dual<N>::scaled(std::acos(a.value), a, -1.0 / std::sqrt(1.0 - a.value * a.value));
 }
 template <int N>
-Dual<N> abs(const Dual<N>& a) {
+TORQ_DUAL_INLINE Dual<N> abs(const Dual<N>& a) {
   return a.value < 0 ? -a : a;
 }
 template <int N>
