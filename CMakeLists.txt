@@ -84,6 +84,17 @@ target_include_directories(torq PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/inc
 # malloc and free, whose blocks any build can release. The vector instructions stay.
 # include/torq/spatial/types.hpp refuses to compile without these definitions.
 target_compile_definitions(torq PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
+# The dual-number Hessians run the dynamics over Dual<8> scalars: routines so large that
+# GCC's default inlining limits leave Eigen's 3-vector expressions over duals (cross
+# products, 3 x 3 products) out of line, each a round trip of 240 bytes through memory.
+# Raised for this one file (it compiles in about 35 s instead of 25): the ANYmal's ID
+# Hessian 71-85 -> 38-43 us, TALOS's 171-354 -> 136-138 us (README, "Speed").
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(
+    ${CMAKE_SOURCE_DIR}/src/algorithms/second_order_derivatives.cpp
+    PROPERTIES COMPILE_OPTIONS
+               "--param=inline-unit-growth=1000;--param=large-function-growth=1000;--param=max-inline-insns-single=1000;--param=max-inline-insns-auto=200")
+endif()
 # Threads: the transcription evaluates its knots in parallel (common/worker_pool.hpp).
 find_package(Threads REQUIRED)
 target_link_libraries(torq PUBLIC Eigen3::Eigen Threads::Threads PRIVATE urdfdom::urdfdom_model
