@@ -10,7 +10,7 @@
 // routines so large that GCC's inlining limits stop inlining them there. Out of line, each
 // product returns its 80 bytes through memory and the next one loads them back before the
 // stores have completed: measured on an AMD EPYC (Zen 3), the ANYmal's inverse-dynamics
-// Hessian took 120 us, with half of it in operator* on that load (bench/README).
+// Hessian took 120 us, with half of it in operator* on that load (README, "Speed").
 #if defined(__GNUC__)
 #define TORQ_DUAL_INLINE __attribute__((always_inline)) inline
 #else

@@ -471,8 +471,9 @@ void KnotKktSolver::Impl::analyse() {
 // recursion's counts stand (no pivoted fronts) for the next matrices until one succeeds,
 // which in an interior-point method are the same matrix with a larger delta_w, whose
 // pivoted fronts only confirmed the count again at ten times the recursion's cost (the
-// paper's ANYmal jump: 90, 93 and 283 ms against 28). Likewise after pivoted fronts that
-// could not pair rows down to the first knot (the iiwa's targets), which say nothing.
+// paper's ANYmal jump: 90, 93 and 283 ms against 28). Not after pivoted fronts that could
+// not pair rows down to the first knot (the iiwa's targets): there the recursion's counts
+// were wrong, and taking them made the iiwa circle end restoration_failed.
 KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   if (elimination != KktElimination::Automatic) return factorize_once(values_in);
   if (prefer_riccati) {
@@ -486,10 +487,10 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
     const KktInertia riccati_inertia = inertia;
     pivoted = true;
     const KktFactorizationStatus status = factorize_once(values_in);
-    // The pivoted elimination confirmed the Riccati recursion's count, or could not tell
-    // (rows it could not pair down to the first knot): the inertia correction's next,
-    // more regularized matrices take the recursion's count until one succeeds. Another
-    // count: the recursion's was its cancellation's, so the pivoted fronts go first.
+    // The pivoted elimination confirmed the Riccati recursion's count: the inertia
+    // correction's next, more regularized matrices take the recursion's count until one
+    // succeeds. Another count: the recursion's was its cancellation's, so the pivoted
+    // fronts go first.
     const bool confirmed = status == KktFactorizationStatus::WrongInertia &&
                            inertia.positive == riccati_inertia.positive &&
                            inertia.negative == riccati_inertia.negative &&
