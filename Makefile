@@ -76,7 +76,7 @@ demo: deps
 	  echo "== torq solve tasks/$$name.yaml --dynamics $$dynamics $$*"; \
 	  $(BUILD_DIR)/bin/torq solve tasks/$$name.yaml --dynamics $$dynamics \
 	    --out $(DEMO_DIR)/$$name-$$dynamics "$$@" || status=1; echo; }; \
-	solve iiwa_circle inverse; solve iiwa_circle forward; \
+	solve iiwa_circle inverse --solver torq; solve iiwa_circle forward --solver torq; \
 	solve anymal_jump inverse --linear-solver torq; solve anymal_jump forward --solver torq; \
 	solve talos_jump inverse; \
 	echo "== the solutions side by side"; \
