@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <limits>
 #include <random>
 
 namespace torq::detail {
@@ -143,6 +144,18 @@ TEST(FrontLdlt, FullFactorizationSolvesTheSystem) {
               1e-9 * std::max(1.0, reference.cwiseAbs().maxCoeff()))
         << "seed " << seed;
   }
+}
+
+TEST(FrontLdlt, ANaNStopsTheForcedFactorizationInsideTheFront) {
+  // Every comparison with a NaN is false: no pivot passes, and the forced search finds no
+  // largest entry. It stops there (the front is singular) rather than swap position -1.
+  MatrixXd a = random_symmetric(6, 1, true);
+  a(2, 3) = a(3, 2) = std::numeric_limits<double>::quiet_NaN();
+  FrontFactorization f;
+  f.reserve(6);
+  partial_ldlt(a, 6, 0.1, true, f);
+  EXPECT_LT(f.eliminated, 6);
+  for (int i = 0; i < 6; ++i) EXPECT_TRUE(f.order[i] >= 0 && f.order[i] < 6);
 }
 
 TEST(FrontLdlt, APivotSmallAgainstItsColumnIsDelayed) {

@@ -322,6 +322,23 @@ TEST_P(KnotKktElimination, ManyStages) {
     EXPECT_EQ(check(seed, options, GetParam()), KktFactorizationStatus::Success) << "seed " << seed;
 }
 
+// A NaN or an infinity in the matrix (a barrier term of a variable on its bound) makes it
+// singular, with the entry named: no elimination reads past its fronts (the pivoted one did,
+// when no pivot compared with a NaN scale), and a later finite matrix factorizes again.
+TEST_P(KnotKktElimination, NonFiniteEntriesAreSingularAndNamed) {
+  const RandomSystem system = random_system(3, {});
+  KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    std::vector<double> values = system.values;
+    values[values.size() / 2] = bad;
+    EXPECT_EQ(solver.factorize(values.data()), KktFactorizationStatus::Singular);
+    EXPECT_NE(solver.diagnosis().find("is not finite"), std::string::npos) << solver.diagnosis();
+    EXPECT_EQ(solver.factorize(system.values.data()), KktFactorizationStatus::Success)
+        << solver.diagnosis();
+  }
+}
+
 // Pure-state rows that reach the controls only through tiny couplings, against large
 // control curvatures (a bound's barrier term), find no pivot that passes the threshold test
 // front after front: the pivoted elimination reports a breakdown, naming the stage, instead

@@ -138,6 +138,7 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
             }
         if (pair <= negligible) break;  // nothing but rounding errors left: singular
       }
+      if (chosen < 0) break;  // no entry compares with the scale (a NaN): singular
     }
     const int m = n - p;
     if (partner < 0) {

@@ -475,6 +475,15 @@ void KnotKktSolver::Impl::analyse() {
 // not pair rows down to the first knot (the iiwa's targets): there the recursion's counts
 // were wrong, and taking them made the iiwa circle end restoration_failed.
 KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
+  // A NaN or an infinity has no inertia: no elimination is tried on it (the threshold
+  // tests compare false with a NaN, and a front's pivot search then found no position).
+  for (std::size_t e = 0; e < rows.size(); ++e)
+    if (!std::isfinite(values_in[e])) {
+      factorized = false;
+      inertia = {};
+      diagnosis = entry_text(rows[e], columns[e]) + " is not finite";
+      return KktFactorizationStatus::Singular;
+    }
   if (elimination != KktElimination::Automatic) return factorize_once(values_in);
   if (prefer_riccati) {
     pivoted = false;

@@ -108,7 +108,8 @@ class KnotKktSolver {
   int num_primal() const;  // primal variables and slacks: the positive eigenvalues expected
   int num_dual() const;    // multipliers: the negative eigenvalues expected
 
-  /// Factorizes the matrix with `values` in the order of the pattern.
+  /// Factorizes the matrix with `values` in the order of the pattern. A value that is not
+  /// finite makes it Singular, with the entry in the diagnosis.
   KktFactorizationStatus factorize(const double* values);
   /// The inertia of the last factorized matrix (exact unless it was singular).
   KktInertia inertia() const;
