@@ -11,8 +11,11 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
                      "(use solver ipopt)");
   };
   if (options.hessian != HessianApproximation::Exact) reject("hessian: limited-memory");
-  if (options.mu_strategy != MuStrategy::Monotone || options.mu_oracle)
-    reject("the adaptive barrier strategy (mu_strategy, mu_oracle)");
+  // The adaptive strategy with Mehrotra's probing, torq's only oracle (Ipopt's default
+  // oracle is the quality function; unset, torq's method takes probing).
+  if (options.mu_oracle && *options.mu_oracle != MuOracle::Probing)
+    reject(std::string("mu_oracle: ") +
+           (*options.mu_oracle == MuOracle::QualityFunction ? "quality-function" : "loqo"));
   if (options.physical_scaling) reject("scaling: physical");
   if (options.derivative_test != DerivativeTest::None) reject("the derivative test");
   if (options.linear_solver != "mumps" && !is_torq_linear_solver(options.linear_solver))
@@ -28,6 +31,8 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
   result.max_cpu_time_s = options.max_cpu_time_s;
   result.print_level = options.print_level;
   result.on_iteration = options.on_iteration;
+  if (options.mu_strategy == MuStrategy::Adaptive)
+    result.barrier_update = BarrierUpdate::AdaptiveProbing;
   if (is_torq_linear_solver(options.linear_solver))
     result.elimination = torq_elimination(options.linear_solver);
   return result;

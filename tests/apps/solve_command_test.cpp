@@ -670,6 +670,13 @@ TEST_F(SolveCommand, TorqsInteriorPointMethodSolvesWhatIpoptSolves) {
                 1e-6 * ipopt["objective"].get<double>());
     expect_log_matches_csv(torq["log"], test::read_file(torq_out + "/solver_log.csv"));
   }
+  // The adaptive barrier update (Mehrotra's probing) finds the same optimum.
+  const test::CliResult adaptive =
+      solve(task_path, out("adaptive"), {"--solver", "torq", "--mu-strategy", "adaptive"});
+  ASSERT_EQ(adaptive.exit_code, kSolved) << adaptive;
+  EXPECT_NEAR(read_json(out("adaptive") + "/solution.json")["objective"].get<double>(),
+              read_json(out("ipopt-forward") + "/solution.json")["objective"].get<double>(),
+              1e-6 * read_json(out("ipopt-forward") + "/solution.json")["objective"].get<double>());
   // The task file chooses the solver too.
   const test::CliResult from_file =
       solve(task(std::string(kEasyTask) + "solver: {solver: torq}\n", "torq.yaml"), out("file"));
@@ -681,7 +688,7 @@ TEST_F(SolveCommand, IpoptOnlyOptionsWithTorqsSolverAreBadInputAndWriteNothing) 
   const std::string task_path = task(kEasyTask);
   const std::vector<std::vector<std::string>> cases = {
       {"--hessian", "limited-memory"},
-      {"--mu-strategy", "adaptive"},
+      {"--mu-strategy", "adaptive", "--mu-oracle", "quality-function"},
       {"--scaling", "physical"},
       {"--linear-solver", "mumps", "--ipopt-option", "max_iter=3"},
   };

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <string>
+#include <tuple>
 
 #include "solvers/solver_test_problems.hpp"
 #include "torq/model/urdf.hpp"
@@ -38,14 +40,28 @@ TrajectoryProblem slider_problem(DynamicsFormulation dynamics, double distance, 
   return problem;
 }
 
-class InteriorPointSwingUp : public ::testing::TestWithParam<DynamicsFormulation> {};
+/// Each formulation with each barrier update.
+using MethodCase = std::tuple<DynamicsFormulation, BarrierUpdate>;
+
+std::string method_case_name(const ::testing::TestParamInfo<MethodCase>& info) {
+  const auto [dynamics, update] = info.param;
+  return std::string(dynamics_formulation_name(dynamics)) +
+         (update == BarrierUpdate::Monotone ? "Monotone" : "AdaptiveProbing");
+}
+
+const auto kEveryMethodCase = ::testing::Combine(
+    ::testing::Values(DynamicsFormulation::Forward, DynamicsFormulation::Inverse),
+    ::testing::Values(BarrierUpdate::Monotone, BarrierUpdate::AdaptiveProbing));
+
+class InteriorPointSwingUp : public ::testing::TestWithParam<MethodCase> {};
 
 TEST_P(InteriorPointSwingUp, ReachesUprightAtIpoptsSolution) {
   const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
-  Transcription transcription(pendulum, test::swing_up_problem(GetParam()));
+  Transcription transcription(pendulum, test::swing_up_problem(std::get<0>(GetParam())));
   const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
   InteriorPointOptions options;
   options.max_iterations = 300;
+  options.barrier_update = std::get<1>(GetParam());
   const SolveResult result = solve_with_interior_point(transcription, guess, options);
   ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
   EXPECT_LT(result.constraint_violation, 1e-7);
@@ -68,14 +84,15 @@ TEST_P(InteriorPointSwingUp, ReachesUprightAtIpoptsSolution) {
   EXPECT_LT(reference.constraint_violation, 1e-7);
 }
 
-class InteriorPointStrictlyConvex : public ::testing::TestWithParam<DynamicsFormulation> {};
+class InteriorPointStrictlyConvex : public ::testing::TestWithParam<MethodCase> {};
 
 TEST_P(InteriorPointStrictlyConvex, AgreesWithIpoptOnTheOneSolution) {
   const Model<double> slider = slider_model(100);
-  Transcription transcription(slider, slider_problem(GetParam(), 1.0, 1.0));
+  Transcription transcription(slider, slider_problem(std::get<0>(GetParam()), 1.0, 1.0));
   const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
   InteriorPointOptions options;
   options.tolerance = 1e-10;
+  options.barrier_update = std::get<1>(GetParam());
   const SolveResult result = solve_with_interior_point(transcription, guess, options);
   ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
   IpoptOptions ipopt;
@@ -89,24 +106,20 @@ TEST_P(InteriorPointStrictlyConvex, AgreesWithIpoptOnTheOneSolution) {
 TEST_P(InteriorPointStrictlyConvex, EndsInfeasibleWhereNoForceWithinTheLimitMovesTheBlock) {
   // 1 m in 0.1 s from rest to rest takes 400 N at least; the limit is 1 N.
   const Model<double> slider = slider_model(1);
-  Transcription transcription(slider, slider_problem(GetParam(), 1.0, 0.1));
+  Transcription transcription(slider, slider_problem(std::get<0>(GetParam()), 1.0, 0.1));
   InteriorPointOptions options;
   options.max_iterations = 500;
+  options.barrier_update = std::get<1>(GetParam());
   const SolveResult result = solve_with_interior_point(
       transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options);
   EXPECT_EQ(result.status, SolveStatus::Infeasible) << result.message;
   EXPECT_LT(result.iterations, options.max_iterations);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothFormulations, InteriorPointStrictlyConvex,
-                         ::testing::Values(DynamicsFormulation::Forward,
-                                           DynamicsFormulation::Inverse),
-                         test::formulation_name);
+INSTANTIATE_TEST_SUITE_P(EveryMethod, InteriorPointStrictlyConvex, kEveryMethodCase,
+                         method_case_name);
 
-INSTANTIATE_TEST_SUITE_P(BothFormulations, InteriorPointSwingUp,
-                         ::testing::Values(DynamicsFormulation::Forward,
-                                           DynamicsFormulation::Inverse),
-                         test::formulation_name);
+INSTANTIATE_TEST_SUITE_P(EveryMethod, InteriorPointSwingUp, kEveryMethodCase, method_case_name);
 
 /// The swing-up with the effort cost, whose solution a warm start begins from.
 TrajectoryProblem swing_up_with_effort(double final_angle) {

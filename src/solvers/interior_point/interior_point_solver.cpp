@@ -32,7 +32,24 @@ constexpr double kBarrierTolerance = 10;           // barrier_tol_factor
 constexpr double kBarrierFactor = 0.2,
                  kBarrierPower = 1.5;  // mu_linear_decrease_factor, _superlinear_power
 constexpr double kSmallestFractionToBoundary = 0.99;  // tau_min
-constexpr double kMultiplierReset = 1e10;             // kappa_sigma
+// The adaptive update (Ipopt's mu_strategy adaptive, mu_oracle probing).
+constexpr double kSmallestAdaptiveBarrier = 1e-11;                            // mu_min
+constexpr double kLargestAdaptiveBarrier = 1e5, kLargestBarrierFactor = 1e3;  // mu_max, _fact
+constexpr double kLargestCentering = 100;                                     // sigma_max
+constexpr double kFixedModeFactor = 0.8;  // adaptive_mu_monotone_init_factor
+// The free mode continues while the optimality error falls below this fraction of one of
+// the last few iterations' (adaptive_mu_kkterror_red_fact, _red_iters).
+constexpr double kProgressFactor = 0.9999;
+constexpr int kProgressIterations = 4;
+// The fixed mode starts from mu at least this fraction of the optimality error. The free
+// mode can leave the complementarity far below the error (a coarse iiwa task with effort:
+// mu 1e-11 at a dual infeasibility of 0.2); 0.8 times the average complementarity alone
+// then kept the iterates pinned to their bounds until a barrier term was infinite
+// (restoration_failed), where this floor re-centres them (solved, 31 iterations). A floor
+// in the free mode instead (a tenth or a hundredth of the error, or of the dual
+// infeasibility) cost the paper's problems up to twice the iterations.
+constexpr double kFixedModeErrorFactor = 0.1;
+constexpr double kMultiplierReset = 1e10;  // kappa_sigma
 // The filter line search.
 constexpr double kThetaDecrease = 1e-5, kPhiDecrease = 1e-8;  // gamma_theta, gamma_phi
 constexpr double kSwitchingFactor = 1, kSwitchingTheta = 1.1,
@@ -158,6 +175,14 @@ class InteriorPointMethod {
   /// The dual residual of the barrier problem (mu = 0: of the NLP) at the current iterate,
   /// over x then s.
   VectorX<double> dual_residual(double mu) const;
+  /// The barrier problem's dual residual, also for mu = 0 (the affine-scaling step's).
+  VectorX<double> barrier_dual_residual(double mu) const;
+  /// The average of distance * multiplier over every bound (0 without bounds).
+  double average_complementarity() const;
+  /// Mehrotra's probing: the barrier parameter sigma * mu_average, sigma = (mu_affine /
+  /// mu_average)^3, from the affine-scaling direction `affine` (the Newton step with mu = 0)
+  /// and the complementarity a full step to the boundary along it would leave.
+  double probing_barrier(const VectorX<double>& affine) const;
   /// Sigma: the barrier terms' diagonal of the Newton system over x then s (bound
   /// multiplier over distance to the bound, summed over both bounds).
   VectorX<double> barrier_diagonal() const;
@@ -265,6 +290,70 @@ double InteriorPointMethod::barrier_terms(const VectorX<double>& x,
 }
 
 VectorX<double> InteriorPointMethod::dual_residual(double mu) const {
+  VectorX<double> dual = barrier_dual_residual(mu);
+  // The NLP's: the bound multipliers in place of the barrier terms mu / distance.
+  if (mu == 0) {
+    dual.head(n_) += current_.z_upper - current_.z_lower;
+    dual.tail(m_d_) += current_.v_upper - current_.v_lower;
+  }
+  return dual;
+}
+
+double InteriorPointMethod::average_complementarity() const {
+  const Iterate& it = current_;
+  double sum = 0;
+  for (int i : x_bounded_.lower) sum += (it.x[i] - nlp_.variable_lower()[i]) * it.z_lower[i];
+  for (int i : x_bounded_.upper) sum += (nlp_.variable_upper()[i] - it.x[i]) * it.z_upper[i];
+  for (int i : s_bounded_.lower) sum += (it.s[i] - nlp_.inequality_lower()[i]) * it.v_lower[i];
+  for (int i : s_bounded_.upper) sum += (nlp_.inequality_upper()[i] - it.s[i]) * it.v_upper[i];
+  const std::size_t count = x_bounded_.lower.size() + x_bounded_.upper.size() +
+                            s_bounded_.lower.size() + s_bounded_.upper.size();
+  return count > 0 ? sum / static_cast<double>(count) : 0;
+}
+
+double InteriorPointMethod::probing_barrier(const VectorX<double>& affine) const {
+  const Iterate& it = current_;
+  const VectorX<double> dx = affine.head(n_), ds = affine.segment(n_, m_d_);
+  Iterate step;
+  bound_multiplier_steps(0, dx, ds, step);
+  // The longest steps to the boundary (tau = 1), primal and dual apart.
+  const double alpha = primal_step_limit(dx, ds, 1);
+  const double alpha_dual =
+      std::min({largest_multiplier_step(it.z_lower, step.z_lower, x_bounded_.lower, 1),
+                largest_multiplier_step(it.z_upper, step.z_upper, x_bounded_.upper, 1),
+                largest_multiplier_step(it.v_lower, step.v_lower, s_bounded_.lower, 1),
+                largest_multiplier_step(it.v_upper, step.v_upper, s_bounded_.upper, 1)});
+  double sum = 0;
+  std::size_t count = 0;
+  auto add = [&](const std::vector<int>& indices, auto distance, const VectorX<double>& direction,
+                 double sign, const VectorX<double>& z, const VectorX<double>& dz) {
+    for (int i : indices) {
+      sum += (distance(i) + sign * alpha * direction[i]) * (z[i] + alpha_dual * dz[i]);
+      ++count;
+    }
+  };
+  const VectorX<double>&x_lower = nlp_.variable_lower(), &x_upper = nlp_.variable_upper();
+  const VectorX<double>&s_lower = nlp_.inequality_lower(), &s_upper = nlp_.inequality_upper();
+  add(
+      x_bounded_.lower, [&](int i) { return it.x[i] - x_lower[i]; }, dx, 1, it.z_lower,
+      step.z_lower);
+  add(
+      x_bounded_.upper, [&](int i) { return x_upper[i] - it.x[i]; }, dx, -1, it.z_upper,
+      step.z_upper);
+  add(
+      s_bounded_.lower, [&](int i) { return it.s[i] - s_lower[i]; }, ds, 1, it.v_lower,
+      step.v_lower);
+  add(
+      s_bounded_.upper, [&](int i) { return s_upper[i] - it.s[i]; }, ds, -1, it.v_upper,
+      step.v_upper);
+  const double average = average_complementarity();
+  if (count == 0 || !(average > 0)) return 0;
+  const double affine_average = std::max(0.0, sum / static_cast<double>(count));
+  const double sigma = std::min(kLargestCentering, std::pow(affine_average / average, 3));
+  return sigma * average;
+}
+
+VectorX<double> InteriorPointMethod::barrier_dual_residual(double mu) const {
   const Iterate& it = current_;
   // The barrier problem's: the barrier objective's gradient plus J^T y over x and -y over s.
   VectorX<double> dual = barrier_gradient(mu);  // with mu = 0: the objective's alone
@@ -272,11 +361,6 @@ VectorX<double> InteriorPointMethod::dual_residual(double mu) const {
     dual[nlp_.jacobian_columns()[e]] +=
         jacobian_[static_cast<Eigen::Index>(e)] * it.y[nlp_.jacobian_rows()[e]];
   dual.tail(m_d_) -= it.y.tail(m_d_);
-  // The NLP's: the bound multipliers in place of the barrier terms mu / distance.
-  if (mu == 0) {
-    dual.head(n_) += it.z_upper - it.z_lower;
-    dual.tail(m_d_) += it.v_upper - it.v_lower;
-  }
   return dual;
 }
 
@@ -843,6 +927,14 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
   tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
   const double smallest_barrier = options_.tolerance / (kBarrierTolerance + 1);
   int acceptable_count = 0;
+  // The adaptive update: its free mode (mu from the probing heuristic) while the optimality
+  // error keeps falling (the last iterations' errors in `references`), else the fixed
+  // mode: the monotone rule from a mu below the average complementarity.
+  const bool adaptive = options_.barrier_update == BarrierUpdate::AdaptiveProbing;
+  bool free_mode = adaptive;
+  std::vector<double> references;
+  const double largest_barrier =
+      std::min(kLargestAdaptiveBarrier, kLargestBarrierFactor * average_complementarity());
   for (int iteration = 0;; ++iteration) {
     const VectorX<double> dual = dual_residual(0);
     const double error = optimality_error(0, dual);
@@ -872,10 +964,36 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
     if (cpu_seconds() > options_.max_cpu_time_s)
       return finish(SolveStatus::TimeLimit, "maximum CPU time exceeded", iteration);
 
+    if (adaptive) {
+      const bool progress =
+          references.size() < static_cast<std::size_t>(kProgressIterations) ||
+          std::any_of(references.begin(), references.end(),
+                      [&](double reference) { return error <= kProgressFactor * reference; });
+      if (free_mode && !progress) {
+        // Into the fixed mode: the monotone rule from here, from a mu matched to the
+        // complementarity and the error.
+        free_mode = false;
+        mu = std::max({smallest_barrier, kFixedModeFactor * average_complementarity(),
+                       kFixedModeErrorFactor * error});
+        tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
+        filter_.clear();
+      } else if (!free_mode && optimality_error(mu, dual_residual(mu)) <= kBarrierTolerance * mu &&
+                 progress) {
+        // The fixed mode's barrier problem is solved and the error fell: free again.
+        free_mode = true;
+        references.clear();
+      }
+      if (free_mode) {
+        references.push_back(error);
+        if (references.size() > static_cast<std::size_t>(kProgressIterations))
+          references.erase(references.begin());
+      }
+    }
     // The monotone barrier update (Fiacco-McCormick): a smaller mu once the barrier
     // problem is solved to within a multiple of mu.
     VectorX<double> dual_mu = dual_residual(mu);
-    while (mu > smallest_barrier && optimality_error(mu, dual_mu) <= kBarrierTolerance * mu) {
+    while (!free_mode && mu > smallest_barrier &&
+           optimality_error(mu, dual_mu) <= kBarrierTolerance * mu) {
       mu = std::max(smallest_barrier, std::min(kBarrierFactor * mu, std::pow(mu, kBarrierPower)));
       tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
       filter_.clear();
@@ -890,6 +1008,24 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
     for (int attempt = 0; attempt < kInaccurateSolveRetries && !accurate; ++attempt) {
       factorized = factorize_newton_system(mu, attempt > 0);
       if (!factorized) break;
+      if (free_mode) {
+        // The matrix does not depend on mu: the affine-scaling step (mu = 0) and the step
+        // with the mu it suggests share the factorization.
+        VectorX<double> affine = newton_rhs(barrier_dual_residual(0), evaluation_.residual);
+        if (!solve_newton_system(affine)) continue;
+        // Unlike Ipopt's, the free mode never raises mu: from the paper's problems' starting
+        // points (bound multipliers 1, torques 80 N m from their limits) the heuristic asks
+        // for mu of 25 and more, and the solves took more iterations (ANYmal forward 15
+        // against 9 with mu capped so, iiwa 8 and 13 against 7 and 6).
+        const double probed =
+            std::min(mu, std::clamp(probing_barrier(affine),
+                                    std::min(kSmallestAdaptiveBarrier, smallest_barrier),
+                                    std::max(largest_barrier, smallest_barrier)));
+        if (probed != mu) filter_.clear();  // the filter holds the last barrier problem's
+        mu = probed;
+        tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
+        dual_mu = dual_residual(mu);
+      }
       direction = newton_rhs(dual_mu, evaluation_.residual);
       accurate = solve_newton_system(direction);
     }

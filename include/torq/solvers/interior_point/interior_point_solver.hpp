@@ -14,6 +14,17 @@
 
 namespace torq {
 
+/// How the barrier parameter mu is updated.
+/// - Monotone: Fiacco-McCormick, as Ipopt's default: mu stays until the barrier problem is
+///   solved to ten times mu, then falls by 0.2 or to the power 1.5.
+/// - AdaptiveProbing: a new mu at every iteration from Mehrotra's probing heuristic (the
+///   affine-scaling step's complementarity, sigma = (mu_affine / mu_average)^3), with
+///   Nocedal, Waechter and Waltz's safeguard (SIAM J. Optim. 2009), as Ipopt's
+///   `mu_strategy adaptive` with `mu_oracle probing` and its KKT-error globalization: where
+///   the optimality error stops falling, the monotone rule takes over until the barrier
+///   problem it set is solved. Knitro calls the heuristic `bar_murule probing`.
+enum class BarrierUpdate { Monotone, AdaptiveProbing };
+
 struct InteriorPointOptions {
   /// The scaled KKT error at which the solve ends `solved`, as Ipopt's `tol`.
   double tolerance = 1e-8;
@@ -35,6 +46,7 @@ struct InteriorPointOptions {
   double max_cpu_time_s = 1e6;
   /// The initial barrier parameter (Ipopt's mu_init).
   double initial_barrier = 0.1;
+  BarrierUpdate barrier_update = BarrierUpdate::Monotone;
   KktElimination elimination = KktElimination::Automatic;
   /// A warm start from a solution of this problem or a nearby one: its multipliers (as a
   /// SolveResult gives them, all three set). The method then starts from the guess with
