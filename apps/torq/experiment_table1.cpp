@@ -99,11 +99,15 @@ void run_table1_experiment(const ExperimentContext& context) {
             for (int trial = 1; trial <= context.trials; ++trial)
               add_run({task, dynamics, "ipopt", linear_solver, hessian}, strategy,
                       {"--linear-solver", linear_solver, "--hessian", hessian}, trial);
-      // torq's own method has one barrier strategy (monotone, Ipopt's rule) and the exact
-      // Hessian; its Newton steps come from its knot-structured KKT solver.
-      for (int trial = 1; trial <= context.trials; ++trial)
-        add_run({task, dynamics, "torq", "torq", "exact"}, {"monotone", {}},
-                {"--solver", "torq", "--linear-solver", "torq"}, trial);
+      // torq's own method, with the exact Hessian and the barrier strategies of the plan it
+      // has (monotone, and adaptive with probing, its default); its Newton steps come from
+      // its knot-structured KKT solver.
+      for (const Strategy& strategy : plan.strategies) {
+        if (strategy.name != "monotone" && strategy.name != "adaptive probing") continue;
+        for (int trial = 1; trial <= context.trials; ++trial)
+          add_run({task, dynamics, "torq", "torq", "exact"}, strategy,
+                  {"--solver", "torq", "--linear-solver", "torq"}, trial);
+      }
     }
   const std::vector<SolveOutcome> outcomes = run_solves(context, runs);
 
@@ -154,7 +158,7 @@ void run_table1_experiment(const ExperimentContext& context) {
     std::vector<double> per_iteration;
     for (const Strategy& strategy : plan.strategies) {
       const auto found = by_strategy.find(strategy.name);
-      if (found == by_strategy.end()) {  // torq's method has the monotone strategy only
+      if (found == by_strategy.end()) {  // torq's method has no quality function or loqo
         row.push_back("—");
         continue;
       }

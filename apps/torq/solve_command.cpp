@@ -35,9 +35,10 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
 `solver:` section.
 
   --solver ipopt|torq          Ipopt (default), or torq's interior-point method on its
-                               knot-structured KKT solver (exact Hessian, monotone barrier;
-                               it takes --tolerance, --max-iterations, --max-time,
-                               --max-cpu-time, --print-level, and --linear-solver
+                               knot-structured KKT solver (exact Hessian; it takes
+                               --tolerance, --max-iterations, --max-time, --max-cpu-time,
+                               --print-level, --mu-strategy, --mu-oracle probing, and
+                               --linear-solver
                                torq-pivoted or torq-riccati; the Ipopt-only options are
                                errors)
   --dynamics forward|inverse   dynamics defects from forward dynamics (velocity defects) or
@@ -52,7 +53,10 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
   --max-cpu-time SECONDS       CPU-time limit (Ipopt's max_cpu_time; default 1e6), the
                                CPU time of every thread
   --mu-strategy monotone|adaptive
-  --mu-oracle quality-function|probing|loqo   (with --mu-strategy adaptive)
+                               the barrier update; default: monotone for Ipopt, adaptive
+                               (Mehrotra's probing) for torq's method
+  --mu-oracle quality-function|probing|loqo   (with --mu-strategy adaptive; torq's
+                               method has probing only)
   --scaling physical|gradient  scale the NLP by physical magnitudes (torques by their
                                limits, forces by the weight, then rows by their largest
                                derivative) or by Ipopt's gradient-based rule alone

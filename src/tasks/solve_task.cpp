@@ -31,8 +31,9 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
   result.max_cpu_time_s = options.max_cpu_time_s;
   result.print_level = options.print_level;
   result.on_iteration = options.on_iteration;
-  if (options.mu_strategy == MuStrategy::Adaptive)
-    result.barrier_update = BarrierUpdate::AdaptiveProbing;
+  result.barrier_update = options.mu_strategy.value_or(MuStrategy::Adaptive) == MuStrategy::Adaptive
+                              ? BarrierUpdate::AdaptiveProbing
+                              : BarrierUpdate::Monotone;
   if (is_torq_linear_solver(options.linear_solver))
     result.elimination = torq_elimination(options.linear_solver);
   return result;

@@ -85,7 +85,9 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
       "hessian_approximation",
       std::string(options.hessian == HessianApproximation::Exact ? "exact" : "limited-memory"));
   setter.set("mu_strategy",
-             std::string(options.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive"));
+             std::string(options.mu_strategy.value_or(MuStrategy::Monotone) == MuStrategy::Monotone
+                             ? "monotone"
+                             : "adaptive"));
   if (options.mu_oracle) setter.set("mu_oracle", std::string(mu_oracle_name(*options.mu_oracle)));
   if (is_torq_linear_solver(options.linear_solver)) {
     // torq's solver takes MA27's place (knot_linear_solver.hpp); MA27's companion scaling

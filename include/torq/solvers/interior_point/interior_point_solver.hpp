@@ -46,7 +46,8 @@ struct InteriorPointOptions {
   double max_cpu_time_s = 1e6;
   /// The initial barrier parameter (Ipopt's mu_init).
   double initial_barrier = 0.1;
-  BarrierUpdate barrier_update = BarrierUpdate::Monotone;
+  /// The default measured fewer iterations on every reference task (README).
+  BarrierUpdate barrier_update = BarrierUpdate::AdaptiveProbing;
   KktElimination elimination = KktElimination::Automatic;
   /// A warm start from a solution of this problem or a nearby one: its multipliers (as a
   /// SolveResult gives them, all three set). The method then starts from the guess with

@@ -37,7 +37,9 @@ struct IpoptOptions {
   /// torq checks it at the end of every iteration and ends the solve with time_limit.
   double max_wall_time_s = 1e6;
   HessianApproximation hessian = HessianApproximation::Exact;
-  MuStrategy mu_strategy = MuStrategy::Monotone;
+  /// Unset: each solver's default, Ipopt's monotone and torq's method's adaptive update (which
+  /// measured fewer iterations on every reference task, README).
+  std::optional<MuStrategy> mu_strategy;
   std::optional<MuOracle> mu_oracle;  // for the adaptive strategy; unset: Ipopt's default
   std::string linear_solver = "mumps";
   int print_level = 0;  // Ipopt's console output, 0..12
