@@ -38,9 +38,8 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
                                knot-structured KKT solver (exact Hessian; it takes
                                --tolerance, --max-iterations, --max-time, --max-cpu-time,
                                --print-level, --mu-strategy, --mu-oracle probing, and
-                               --linear-solver
-                               torq-pivoted or torq-riccati; the Ipopt-only options are
-                               errors)
+                               --linear-solver torq-pivoted or torq-riccati; the
+                               Ipopt-only options are errors)
   --dynamics forward|inverse   dynamics defects from forward dynamics (velocity defects) or
                                inverse dynamics (torque defects); default: the task's, else
                                inverse
