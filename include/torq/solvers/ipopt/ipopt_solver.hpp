@@ -9,13 +9,12 @@
 #include <string_view>
 #include <vector>
 
+#include "torq/solvers/hessian_approximation.hpp"
 #include "torq/solvers/kkt/knot_kkt_solver.hpp"
 #include "torq/solvers/solve_result.hpp"
 #include "torq/transcription/transcription.hpp"
 
 namespace torq {
-
-enum class HessianApproximation { Exact, LimitedMemory };
 
 /// A KKT matrix as Ipopt hands it to torq's linear solver: its layout, pattern (0-based, as
 /// Ipopt gives it: either triangle, duplicates summed) and values.
