@@ -1,6 +1,10 @@
 #include "newton_system.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+
+#include "torq/common/error.hpp"
 
 namespace torq::detail {
 
@@ -27,19 +31,31 @@ KktLayout newton_layout(const InteriorPointNlp& nlp) {
 
 }  // namespace
 
-NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination elimination)
+namespace {
+
+// The K0 solves inside a limited-memory solve, and the refinement of the whole solve: as
+// the exact Hessian's solve refines.
+constexpr double kSolveTolerance = 1e-10;
+constexpr int kMostRefinements = 10;
+// Eigenvalues of T below this, relative to its largest, count as zero: K is singular.
+constexpr double kZeroEigenvalue = 1e-13;
+
+}  // namespace
+
+NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination elimination,
+                           int limited_memory_history)
     : num_variables_(nlp.num_variables()),
       num_inequalities_(nlp.num_inequalities()),
       num_rows_(nlp.num_rows()),
       dimension_(num_variables_ + num_inequalities_ + num_rows_),
-      num_hessian_(static_cast<int>(nlp.hessian_rows().size())),
+      num_hessian_(limited_memory_history > 0 ? 0 : static_cast<int>(nlp.hessian_rows().size())),
       num_jacobian_(static_cast<int>(nlp.jacobian_rows().size())) {
   // The pattern, in the order factorize() fills the values: Hessian, primal diagonal,
-  // Jacobian, the slacks' -I, the row diagonal.
-  std::vector<int> rows, columns;
+  // Jacobian, the slacks' -I, the row diagonal. A limited-memory Hessian has no entries in
+  // it: its diagonal sigma I goes into the primal diagonal.
   auto add = [&](int row, int column) {
-    rows.push_back(row);
-    columns.push_back(column);
+    rows_.push_back(row);
+    columns_.push_back(column);
   };
   for (int e = 0; e < num_hessian_; ++e) add(nlp.hessian_rows()[e], nlp.hessian_columns()[e]);
   for (int i = 0; i < num_variables_ + num_inequalities_; ++i) add(i, i);
@@ -49,14 +65,23 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
   for (int i = 0; i < num_inequalities_; ++i)
     add(first_row + nlp.num_equalities() + i, num_variables_ + i);
   for (int r = 0; r < num_rows_; ++r) add(first_row + r, first_row + r);
-  values_.resize(static_cast<Eigen::Index>(rows.size()));
-  solver_ = std::make_unique<KnotKktSolver>(newton_layout(nlp), rows, columns, elimination);
+  values_.resize(static_cast<Eigen::Index>(rows_.size()));
+  solver_ = std::make_unique<KnotKktSolver>(newton_layout(nlp), rows_, columns_, elimination);
+  if (limited_memory_history > 0) {
+    const int columns = 2 * limited_memory_history;
+    low_rank_solves_.resize(dimension_, columns);
+    small_.resize(columns, columns);
+    small_eigen_ = Eigen::SelfAdjointEigenSolver<MatrixX<double>>(columns);
+    small_rhs_.resize(columns);
+    small_solution_.resize(columns);
+    original_rhs_.resize(dimension_);
+    residual_.resize(dimension_);
+  }
 }
 
-KktFactorizationStatus NewtonSystem::factorize(const VectorX<double>& hessian,
-                                               const VectorX<double>& jacobian,
-                                               const VectorX<double>& primal_diagonal,
-                                               const VectorX<double>& row_diagonal) {
+void NewtonSystem::fill(const VectorX<double>& hessian, const VectorX<double>& jacobian,
+                        const VectorX<double>& primal_diagonal,
+                        const VectorX<double>& row_diagonal) {
   Eigen::Index at = 0;
   values_.segment(at, num_hessian_) = hessian;
   at += num_hessian_;
@@ -67,6 +92,9 @@ KktFactorizationStatus NewtonSystem::factorize(const VectorX<double>& hessian,
   values_.segment(at, num_inequalities_).setConstant(-1);
   at += num_inequalities_;
   values_.segment(at, num_rows_) = row_diagonal;
+}
+
+KktFactorizationStatus NewtonSystem::factorize_values() {
   const auto start = std::chrono::steady_clock::now();
   const KktFactorizationStatus status = solver_->factorize(values_.data());
   factorization_seconds_ +=
@@ -75,6 +103,112 @@ KktFactorizationStatus NewtonSystem::factorize(const VectorX<double>& hessian,
   return status;
 }
 
-double NewtonSystem::solve(VectorX<double>& rhs) { return solver_->solve(rhs.data(), 1e-10, 10); }
+KktFactorizationStatus NewtonSystem::factorize(const VectorX<double>& hessian,
+                                               const VectorX<double>& jacobian,
+                                               const VectorX<double>& primal_diagonal,
+                                               const VectorX<double>& row_diagonal) {
+  low_rank_ = nullptr;
+  fill(hessian, jacobian, primal_diagonal, row_diagonal);
+  return factorize_values();
+}
+
+KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
+                                               const VectorX<double>& jacobian,
+                                               const VectorX<double>& primal_diagonal,
+                                               const VectorX<double>& row_diagonal) {
+  if (num_hessian_ != 0 || 2 * hessian.history() > small_.cols() ||
+      hessian.dimension() != num_variables_)
+    throw InternalError("NewtonSystem: a limited-memory Hessian it was not made for");
+  low_rank_ = nullptr;
+  fill(VectorX<double>(), jacobian, primal_diagonal, row_diagonal);
+  values_.segment(0, num_variables_).array() += hessian.sigma();
+  const KktFactorizationStatus status = factorize_values();
+  if (status != KktFactorizationStatus::Success || hessian.size() == 0) return status;
+
+  // Z = K0^-1 P U, column by column, and T = -N + U^T Z_x (symmetric but for round-off).
+  const int k2 = 2 * hessian.size();
+  const auto columns = hessian.columns();
+  for (int j = 0; j < k2; ++j) {
+    auto z = low_rank_solves_.col(j);
+    z.setZero();
+    z.head(num_variables_) = columns.col(j);
+    solver_->solve(z.data(), kSolveTolerance, kMostRefinements);
+  }
+  small_.setIdentity();
+  for (int i = 0; i < k2; ++i)
+    for (int j = 0; j <= i; ++j) {
+      const double value = -hessian.middle()(i, j) +
+                           0.5 * (columns.col(i).dot(low_rank_solves_.col(j).head(num_variables_)) +
+                                  columns.col(j).dot(low_rank_solves_.col(i).head(num_variables_)));
+      small_(i, j) = small_(j, i) = value;
+    }
+  small_eigen_.compute(small_);
+
+  // inertia(K) = inertia(K0) + inertia(-T) - inertia(N); the padding's identity block adds
+  // positive eigenvalues to T, that is negative ones to -T.
+  const VectorX<double>& eigenvalues = small_eigen_.eigenvalues();
+  const double zero = kZeroEigenvalue * eigenvalues.cwiseAbs().maxCoeff();
+  KktInertia minus_t;
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+    if (eigenvalues[i] > zero)
+      ++minus_t.negative;
+    else if (eigenvalues[i] < -zero)
+      ++minus_t.positive;
+    else
+      ++minus_t.zero;
+  }
+  minus_t.negative -= static_cast<int>(eigenvalues.size()) - k2;
+  const KktInertia k0 = solver_->inertia(), middle = hessian.middle_inertia();
+  inertia_.positive = k0.positive + minus_t.positive - middle.positive;
+  inertia_.negative = k0.negative + minus_t.negative - middle.negative;
+  inertia_.zero = k0.zero + minus_t.zero - middle.zero;
+  low_rank_ = &hessian;
+  if (minus_t.zero > 0 || middle.zero > 0) return KktFactorizationStatus::Singular;
+  return inertia_.positive == solver_->num_primal() && inertia_.negative == solver_->num_dual()
+             ? KktFactorizationStatus::Success
+             : KktFactorizationStatus::WrongInertia;
+}
+
+void NewtonSystem::apply_inverse(double* v) {
+  solver_->solve(v, kSolveTolerance, kMostRefinements);
+  const int k2 = 2 * low_rank_->size();
+  const Eigen::Map<VectorX<double>> x(v, dimension_);
+  const auto columns = low_rank_->columns();
+  small_rhs_.setZero();
+  for (int j = 0; j < k2; ++j) small_rhs_[j] = columns.col(j).dot(x.head(num_variables_));
+  // T^-1 through its eigen-decomposition (the padding maps zero to zero).
+  const MatrixX<double>& vectors = small_eigen_.eigenvectors();
+  small_solution_.noalias() = vectors.transpose() * small_rhs_;
+  small_solution_.array() /= small_eigen_.eigenvalues().array();
+  small_rhs_.noalias() = vectors * small_solution_;
+  Eigen::Map<VectorX<double>> result(v, dimension_);
+  for (int j = 0; j < k2; ++j) result -= small_rhs_[j] * low_rank_solves_.col(j);
+}
+
+void NewtonSystem::multiply(const VectorX<double>& x, VectorX<double>& out) const {
+  out.setZero(dimension_);
+  for (std::size_t e = 0; e < rows_.size(); ++e) {
+    const int i = rows_[e], j = columns_[e];
+    out[i] += values_[static_cast<Eigen::Index>(e)] * x[j];
+    if (i != j) out[j] += values_[static_cast<Eigen::Index>(e)] * x[i];
+  }
+  if (low_rank_) low_rank_->add_low_rank_product(x.data(), out.data());
+}
+
+double NewtonSystem::solve(VectorX<double>& rhs) {
+  if (!low_rank_) return solver_->solve(rhs.data(), kSolveTolerance, kMostRefinements);
+  original_rhs_ = rhs;
+  const double scale = std::max(original_rhs_.lpNorm<Eigen::Infinity>(), 1e-300);
+  apply_inverse(rhs.data());
+  for (int step = 0;; ++step) {
+    multiply(rhs, residual_);
+    residual_ = original_rhs_ - residual_;
+    const double relative = residual_.lpNorm<Eigen::Infinity>() / scale;
+    if (relative <= kSolveTolerance || step >= kMostRefinements || !std::isfinite(relative))
+      return relative;
+    apply_inverse(residual_.data());
+    rhs += residual_;
+  }
+}
 
 }  // namespace torq::detail
