@@ -68,6 +68,25 @@ TEST_P(InteriorPointSwingUp, ReachesUprightAtIpoptsSolution) {
   EXPECT_LT(reference.constraint_violation, 1e-7);
 }
 
+TEST_P(InteriorPointSwingUp, ReachesUprightWithALimitedMemoryHessian) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription transcription(pendulum, test::swing_up_problem(GetParam()));
+  const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
+  InteriorPointOptions options;
+  options.hessian = HessianApproximation::LimitedMemory;
+  options.max_iterations = 1000;
+  const SolveResult result = solve_with_interior_point(transcription, guess, options);
+  ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
+  std::cout << "[ l-bfgs   ] swing-up " << result.iterations << " iterations\n";
+  EXPECT_LT(result.constraint_violation, 1e-7);
+  const Trajectory trajectory = transcription.variables().unpack(result.x);
+  EXPECT_NEAR(trajectory.q.back()[0], M_PI, 1e-12);
+  double largest_torque = 0;
+  for (const VectorX<double>& tau : trajectory.tau)
+    largest_torque = std::max(largest_torque, tau.cwiseAbs().maxCoeff());
+  EXPECT_LE(largest_torque, test::kSwingUpTorqueLimit + 1e-7);
+}
+
 class InteriorPointStrictlyConvex : public ::testing::TestWithParam<DynamicsFormulation> {};
 
 TEST_P(InteriorPointStrictlyConvex, AgreesWithIpoptOnTheOneSolution) {
@@ -84,6 +103,35 @@ TEST_P(InteriorPointStrictlyConvex, AgreesWithIpoptOnTheOneSolution) {
   ASSERT_TRUE(reference.solved());
   EXPECT_LT((result.x - reference.x).lpNorm<Eigen::Infinity>(), 1e-8);
   EXPECT_NEAR(result.objective, reference.objective, 1e-8 * std::abs(reference.objective));
+}
+
+TEST_P(InteriorPointStrictlyConvex, LimitedMemoryHessianFindsTheExactHessiansSolution) {
+  const Model<double> slider = slider_model(100);
+  Transcription transcription(slider, slider_problem(GetParam(), 1.0, 1.0));
+  const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
+  InteriorPointOptions options;
+  options.tolerance = 1e-10;
+  const SolveResult exact = solve_with_interior_point(transcription, guess, options);
+  ASSERT_TRUE(exact.solved()) << solve_status_name(exact.status) << ": " << exact.message;
+  options.hessian = HessianApproximation::LimitedMemory;
+  options.max_iterations = 1000;
+  const SolveResult limited = solve_with_interior_point(transcription, guess, options);
+  ASSERT_TRUE(limited.solved()) << solve_status_name(limited.status) << ": " << limited.message;
+  std::cout << "[ l-bfgs   ] slider " << limited.iterations << " iterations, exact Hessian "
+            << exact.iterations << "\n";
+  EXPECT_LT((limited.x - exact.x).lpNorm<Eigen::Infinity>(), 1e-6);
+  EXPECT_NEAR(limited.objective, exact.objective, 1e-6 * std::abs(exact.objective));
+}
+
+TEST(InteriorPointLimitedMemory, AHistoryOfNoPairsIsRefused) {
+  const Model<double> slider = slider_model(100);
+  Transcription transcription(slider, slider_problem(DynamicsFormulation::Inverse, 1.0, 1.0));
+  InteriorPointOptions options;
+  options.hessian = HessianApproximation::LimitedMemory;
+  options.limited_memory_history = 0;
+  EXPECT_THROW(solve_with_interior_point(
+                   transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options),
+               std::invalid_argument);
 }
 
 TEST_P(InteriorPointStrictlyConvex, EndsInfeasibleWhereNoForceWithinTheLimitMovesTheBlock) {

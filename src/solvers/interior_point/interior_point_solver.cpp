@@ -10,6 +10,7 @@
 
 #include "filter.hpp"
 #include "interior_point_nlp.hpp"
+#include "limited_memory_bfgs.hpp"
 #include "newton_system.hpp"
 #include "torq/algorithms/check.hpp"
 
@@ -19,6 +20,7 @@ namespace {
 
 using detail::Filter;
 using detail::InteriorPointNlp;
+using detail::LimitedMemoryBfgs;
 using detail::NewtonSystem;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -123,7 +125,10 @@ class InteriorPointMethod {
                       const InteriorPointOptions& options)
       : options_(options),
         nlp_(transcription, guess),
-        system_(nlp_, options.elimination),
+        system_(nlp_, options.elimination,
+                options.hessian == HessianApproximation::LimitedMemory
+                    ? options.limited_memory_history
+                    : 0),
         n_(nlp_.num_variables()),
         m_(nlp_.num_rows()),
         m_c_(nlp_.num_equalities()),
@@ -131,7 +136,10 @@ class InteriorPointMethod {
         x_bounded_(nlp_.variable_lower(), nlp_.variable_upper()),
         s_bounded_(nlp_.inequality_lower(), nlp_.inequality_upper()),
         start_(std::chrono::steady_clock::now()),
-        cpu_start_(std::clock()) {}
+        cpu_start_(std::clock()) {
+    if (options.hessian == HessianApproximation::LimitedMemory)
+      bfgs_.emplace(n_, options.limited_memory_history);
+  }
 
   SolveResult solve(const VectorX<double>& guess);
 
@@ -196,6 +204,10 @@ class InteriorPointMethod {
   Restoration restore(double mu);
   /// Keeps each bound multiplier within a factor kMultiplierReset of mu / distance.
   void reset_bound_multipliers(double mu);
+  /// With a limited-memory Hessian: keeps the point and derivatives before a step, and after
+  /// it adds the pair of the step and the change of the Lagrangian's gradient.
+  void remember_point_before_step();
+  void update_limited_memory_hessian();
 
   /// Unscaled measures of the current iterate.
   double unscaled_violation() const;
@@ -209,6 +221,10 @@ class InteriorPointMethod {
   const InteriorPointOptions& options_;
   InteriorPointNlp nlp_;
   NewtonSystem system_;
+  // The limited-memory Hessian (unset: the exact one), and the point and derivatives before
+  // the last step, of which its pairs are made.
+  std::optional<LimitedMemoryBfgs> bfgs_;
+  VectorX<double> previous_x_, previous_gradient_, previous_jacobian_, pair_step_, pair_change_;
   const int n_, m_, m_c_, m_d_;
   const Bounded x_bounded_, s_bounded_;
   std::chrono::steady_clock::time_point start_;
@@ -324,18 +340,21 @@ VectorX<double> InteriorPointMethod::newton_rhs(const VectorX<double>& dual_mu,
 
 bool InteriorPointMethod::factorize_newton_system(double mu, bool inaccurate) {
   const Iterate& it = current_;
-  const VectorX<double>& hessian = nlp_.hessian_values(1, it.y);
+  // A limited-memory Hessian is never evaluated: that is its point (Ipopt's likewise).
+  const VectorX<double> no_hessian;
+  const VectorX<double>& hessian = bfgs_ ? no_hessian : nlp_.hessian_values(1, it.y);
   const VectorX<double> sigma = barrier_diagonal();
 
   auto attempt = [&](double delta_w, double delta_c) {
     const VectorX<double> primal = sigma.array() + delta_w;
     const VectorX<double> rows = VectorX<double>::Constant(m_, -delta_c);
-    const KktFactorizationStatus status = system_.factorize(hessian, jacobian_, primal, rows);
+    const KktFactorizationStatus status = bfgs_
+                                              ? system_.factorize(*bfgs_, jacobian_, primal, rows)
+                                              : system_.factorize(hessian, jacobian_, primal, rows);
     if (options_.print_level >= 2)
       std::printf("  factorize dw %.2e dc %.2e: %d %s (+%d -%d 0:%d)\n", delta_w, delta_c,
                   static_cast<int>(status), system_.solver().diagnosis().c_str(),
-                  system_.solver().inertia().positive, system_.solver().inertia().negative,
-                  system_.solver().inertia().zero);
+                  system_.inertia().positive, system_.inertia().negative, system_.inertia().zero);
     return status;
   };
   // Ipopt's inertia correction (Waechter and Biegler 2006, Algorithm IC). After an
@@ -536,7 +555,7 @@ void InteriorPointMethod::estimate_multipliers() {
   // The least-squares multipliers: [I J^T; J 0] [w; y] = -[grad f - z; 0].
   Iterate& it = current_;
   it.y = VectorX<double>::Zero(m_);
-  const VectorX<double> no_hessian = VectorX<double>::Zero(nlp_.hessian_rows().size());
+  const VectorX<double> no_hessian = VectorX<double>::Zero(system_.num_hessian_values());
   if (m_ == 0 || system_.factorize(no_hessian, jacobian_, VectorX<double>::Ones(n_ + m_d_),
                                    VectorX<double>::Zero(m_)) != KktFactorizationStatus::Success)
     return;
@@ -673,7 +692,7 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
   VectorX<double> proximity(n_ + m_d_);
   for (int i = 0; i < n_ + m_d_; ++i)
     proximity[i] = std::sqrt(mu) * std::pow(std::min(1.0, 1 / std::abs(reference[i])), 2);
-  const VectorX<double> no_hessian = VectorX<double>::Zero(nlp_.hessian_rows().size());
+  const VectorX<double> no_hessian = VectorX<double>::Zero(system_.num_hessian_values());
   VectorX<double> point(n_ + m_d_), objective_gradient = VectorX<double>::Zero(n_ + m_d_);
   for (int step = 0; step < kMaxRestorationSteps; ++step) {
     // Two steps, of which the one that reduces the violation more is taken: the Newton
@@ -735,6 +754,10 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
       // so that the Hessian of the Lagrangian does not carry the infeasible point's
       // multipliers, and bound multipliers above 1000 from 1.
       current_.y.setZero();
+      // The restoration's steps use no Hessian and are no pairs, and the Lagrangian whose
+      // curvature the pairs held had the old multipliers: a limited-memory Hessian starts
+      // again from sigma = 1.
+      if (bfgs_) bfgs_->clear();
       for (VectorX<double>* multipliers :
            {&current_.z_lower, &current_.z_upper, &current_.v_lower, &current_.v_upper})
         if (multipliers->size() > 0 &&
@@ -745,6 +768,29 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
     }
   }
   return Restoration::Failed;
+}
+
+void InteriorPointMethod::remember_point_before_step() {
+  if (!bfgs_) return;
+  previous_x_ = current_.x;
+  previous_gradient_ = gradient_;
+  previous_jacobian_ = jacobian_;
+}
+
+void InteriorPointMethod::update_limited_memory_hessian() {
+  if (!bfgs_) return;
+  // The pair: the step in x and the change of the gradient of the Lagrangian f + y^T g over
+  // it, at the new multipliers for both points (the curvature along the step of the
+  // Lagrangian the next Newton system models). The bound multipliers' terms are constant in x and
+  // cancel; the slacks enter the Lagrangian linearly, so the Hessian has no slack block.
+  pair_step_ = current_.x - previous_x_;
+  pair_change_ = gradient_ - previous_gradient_;
+  for (std::size_t e = 0; e < nlp_.jacobian_rows().size(); ++e) {
+    const auto entry = static_cast<Eigen::Index>(e);
+    pair_change_[nlp_.jacobian_columns()[e]] +=
+        (jacobian_[entry] - previous_jacobian_[entry]) * current_.y[nlp_.jacobian_rows()[e]];
+  }
+  bfgs_->update(pair_step_, pair_change_);
 }
 
 void InteriorPointMethod::reset_bound_multipliers(double mu) {
@@ -886,6 +932,7 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
     // inaccurate, or the line search finds no acceptable step, the restoration phase (as
     // Ipopt's emergency mode).
     VectorX<double> direction;
+    remember_point_before_step();
     bool accurate = false, factorized = true;
     for (int attempt = 0; attempt < kInaccurateSolveRetries && !accurate; ++attempt) {
       factorized = factorize_newton_system(mu, attempt > 0);
@@ -920,6 +967,7 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
       return finish(SolveStatus::EvaluationError,
                     "the derivatives failed at an accepted point: " + evaluation_error_,
                     iteration + 1);
+    update_limited_memory_hessian();
   }
 }
 
@@ -929,6 +977,9 @@ SolveResult solve_with_interior_point(Transcription& transcription,
                                       const VectorX<double>& initial_guess,
                                       const InteriorPointOptions& options) {
   check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
+  if (options.hessian == HessianApproximation::LimitedMemory && options.limited_memory_history < 1)
+    throw std::invalid_argument("limited_memory_history: expected at least 1 pair, got " +
+                                std::to_string(options.limited_memory_history));
   InteriorPointMethod method(transcription, initial_guess, options);
   return method.solve(initial_guess);
 }

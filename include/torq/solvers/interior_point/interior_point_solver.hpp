@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 
+#include "torq/solvers/hessian_approximation.hpp"
 #include "torq/solvers/kkt/knot_kkt_solver.hpp"
 #include "torq/solvers/solve_result.hpp"
 #include "torq/transcription/transcription.hpp"
@@ -36,6 +37,11 @@ struct InteriorPointOptions {
   /// The initial barrier parameter (Ipopt's mu_init).
   double initial_barrier = 0.1;
   KktElimination elimination = KktElimination::Automatic;
+  /// The exact Hessian of the Lagrangian, or a limited-memory BFGS approximation of it from
+  /// the last `limited_memory_history` steps (Ipopt's hessian_approximation and
+  /// limited_memory_max_history); with the approximation the Hessian is never evaluated.
+  HessianApproximation hessian = HessianApproximation::Exact;
+  int limited_memory_history = 6;
   /// A warm start from a solution of this problem or a nearby one: its multipliers (as a
   /// SolveResult gives them, all three set). The method then starts from the guess with
   /// these multipliers, the barrier parameter warm_start_barrier() of the guess's
