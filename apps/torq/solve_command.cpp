@@ -35,8 +35,8 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
 `solver:` section.
 
   --solver ipopt|torq          Ipopt (default), or torq's interior-point method on its
-                               knot-structured KKT solver (exact Hessian, monotone barrier;
-                               it takes --tolerance, --max-iterations, --max-time,
+                               knot-structured KKT solver (monotone barrier; it takes
+                               --hessian, --tolerance, --max-iterations, --max-time,
                                --max-cpu-time, --print-level, and --linear-solver
                                torq-pivoted or torq-riccati; the Ipopt-only options are
                                errors)
@@ -44,7 +44,8 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
                                inverse dynamics (torque defects); default: the task's, else
                                inverse
   --hessian exact|limited-memory
-                               exact Hessian of the Lagrangian (default) or Ipopt's L-BFGS
+                               exact Hessian of the Lagrangian (default) or an L-BFGS
+                               approximation of it (6 pairs), Ipopt's or torq's method's
   --tolerance TOL              Ipopt's tol (default 1e-8)
   --max-iterations N           Ipopt's max_iter (default 3000)
   --max-time SECONDS           wall-clock limit: the solve ends time_limit at the first

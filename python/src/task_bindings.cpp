@@ -275,7 +275,7 @@ void bind_task(py::module_& module) {
       "from them too, as `torq solve --initial-guess FILE` does.\n\n"
       "Keywords override the task's solver section, as torq solve's options do: dynamics "
       "(\"inverse\" | \"forward\"), hessian (\"exact\" | \"limited-memory\"), solver "
-      "(\"ipopt\" | \"torq\": torq's interior-point method, which takes tolerance, "
+      "(\"ipopt\" | \"torq\": torq's interior-point method, which takes hessian, tolerance, "
       "max_iterations, max_time, print_level and a torq linear solver), tolerance, max_iterations, "
       "max_time (s of wall time; max_cpu_time in ipopt_options), mu_strategy (\"monotone\" | "
       "\"adaptive\"), mu_oracle (\"quality-function\" | \"probing\" | \"loqo\"), scaling "

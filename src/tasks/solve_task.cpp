@@ -10,7 +10,6 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
                      " is an Ipopt option; torq's interior-point method does not have it "
                      "(use solver ipopt)");
   };
-  if (options.hessian != HessianApproximation::Exact) reject("hessian: limited-memory");
   if (options.mu_strategy != MuStrategy::Monotone || options.mu_oracle)
     reject("the adaptive barrier strategy (mu_strategy, mu_oracle)");
   if (options.physical_scaling) reject("scaling: physical");
@@ -27,6 +26,7 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
   result.max_wall_time_s = options.max_wall_time_s;
   result.max_cpu_time_s = options.max_cpu_time_s;
   result.print_level = options.print_level;
+  result.hessian = options.hessian;
   result.on_iteration = options.on_iteration;
   if (is_torq_linear_solver(options.linear_solver))
     result.elimination = torq_elimination(options.linear_solver);

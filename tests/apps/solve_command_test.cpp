@@ -677,10 +677,32 @@ TEST_F(SolveCommand, TorqsInteriorPointMethodSolvesWhatIpoptSolves) {
   EXPECT_EQ(read_json(out("file") + "/solution.json")["solver"], "torq");
 }
 
+// Until issue 11's point 6 this was an Ipopt-only option; torq's method now has its own
+// L-BFGS, from the command line and from the task file.
+TEST_F(SolveCommand, TorqsInteriorPointMethodSolvesWithALimitedMemoryHessian) {
+  const test::CliResult result =
+      solve(task(kEasyTask), out(), {"--solver", "torq", "--hessian", "limited-memory"});
+  ASSERT_EQ(result.exit_code, kSolved) << result;
+  EXPECT_TRUE(Contains(result.out, "limited-memory Hessian"));
+  EXPECT_TRUE(Contains(result.out, "solver torq"));
+  const json solution = read_json(out() + "/solution.json");
+  EXPECT_EQ(solution["solver"], "torq");
+  EXPECT_EQ(solution["hessian"], "limited-memory");
+  EXPECT_EQ(solution["status"], "solved");
+  EXPECT_LT(solution["constraint_violation"].get<double>(), 1e-6);
+  const test::CliResult from_file =
+      solve(task(std::string(kEasyTask) + "solver: {solver: torq, hessian: limited-memory}\n",
+                 "torq.yaml"),
+            out("file"));
+  ASSERT_EQ(from_file.exit_code, kSolved) << from_file;
+  const json from_file_solution = read_json(out("file") + "/solution.json");
+  EXPECT_EQ(from_file_solution["solver"], "torq");
+  EXPECT_EQ(from_file_solution["hessian"], "limited-memory");
+}
+
 TEST_F(SolveCommand, IpoptOnlyOptionsWithTorqsSolverAreBadInputAndWriteNothing) {
   const std::string task_path = task(kEasyTask);
   const std::vector<std::vector<std::string>> cases = {
-      {"--hessian", "limited-memory"},
       {"--mu-strategy", "adaptive"},
       {"--scaling", "physical"},
       {"--linear-solver", "mumps", "--ipopt-option", "max_iter=3"},

@@ -11,9 +11,9 @@ namespace torq {
 
 /// The interior-point method's options from the settings it shares with Ipopt's: the
 /// tolerance, the iteration limit, the time limit (wall time for torq's method), the print
-/// level, the progress callback, and the KKT elimination of a torq linear solver name.
-/// Throws InputError naming an option that only Ipopt has (a limited-memory Hessian, the
-/// adaptive barrier strategy, physical scaling, a linear solver other than torq's,
+/// level, the progress callback, the Hessian (exact or limited-memory), and the KKT
+/// elimination of a torq linear solver name. Throws InputError naming an option that only
+/// Ipopt has (the adaptive barrier strategy, physical scaling, a linear solver other than torq's,
 /// pass-through Ipopt options).
 InteriorPointOptions interior_point_options(const IpoptOptions& options);
 
