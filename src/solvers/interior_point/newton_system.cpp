@@ -33,8 +33,11 @@ KktLayout newton_layout(const InteriorPointNlp& nlp) {
 
 namespace {
 
-// The K0 solves inside a limited-memory solve, and the refinement of the whole solve: as
-// the exact Hessian's solve refines.
+// The refinement of a solve: as the exact Hessian's solve refines. With a low-rank part the
+// refinement is against the whole matrix, and the K0 solves inside it are not refined on
+// their own: the outer residual corrects their error too, and refining both (up to 10 x 10
+// solves where the residual stays above the tolerance) made the iiwa circle's iterations at
+// 30 Hz (inverse) four times as expensive, 12.7 against 3.3 ms.
 constexpr double kSolveTolerance = 1e-10;
 constexpr int kMostRefinements = 10;
 // Eigenvalues of T below this, relative to its largest, count as zero: K is singular.
@@ -132,7 +135,7 @@ KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
     auto z = low_rank_solves_.col(j);
     z.setZero();
     z.head(num_variables_) = columns.col(j);
-    solver_->solve(z.data(), kSolveTolerance, kMostRefinements);
+    solver_->solve(z.data(), kSolveTolerance, 0);
   }
   small_.setIdentity();
   for (int i = 0; i < k2; ++i)
@@ -170,7 +173,7 @@ KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
 }
 
 void NewtonSystem::apply_inverse(double* v) {
-  solver_->solve(v, kSolveTolerance, kMostRefinements);
+  solver_->solve(v, kSolveTolerance, 0);
   const int k2 = 2 * low_rank_->size();
   const Eigen::Map<VectorX<double>> x(v, dimension_);
   const auto columns = low_rank_->columns();
