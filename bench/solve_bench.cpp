@@ -1,7 +1,7 @@
 // Full solves of the three reference tasks (FORMULATION.md, paper sec. V-A) at the paper's
 // resolutions, as shipped in tasks/: each task with both dynamics formulations, with Ipopt
-// (both Hessian options) and with torq's interior-point method (exact Hessian), with the
-// evaluations on one thread (as the paper's) and, for the exact Hessians, on every core
+// and with torq's interior-point method (both Hessian options each), with the evaluations
+// on one thread (as the paper's) and, for the exact Hessians, on every core
 // (Transcription::set_threads), the variants interleaved within each repetition, timed, and
 // printed as one table beside the paper's best times
 // (Table I: Knitro, the best of three linear solvers and three barrier rules, on a 4 GHz
@@ -56,10 +56,9 @@ struct Settings {
   double max_time_s = 600;
 };
 
-/// A solver, Hessian option and thread count measured on every task: Ipopt with both
-/// Hessians, torq's interior-point method with the exact one (it has no quasi-Newton
-/// option), on one thread and (exact Hessians, whose evaluation is the larger share) on
-/// every core.
+/// A solver, Hessian option and thread count measured on every task: both solvers with
+/// both Hessians on one thread, and (exact Hessians, whose evaluation is the larger share)
+/// on every core.
 struct Variant {
   SolverBackend solver;
   HessianApproximation hessian;
@@ -71,15 +70,15 @@ constexpr Variant kVariants[] = {
     {SolverBackend::Ipopt, HessianApproximation::LimitedMemory, 1},
     {SolverBackend::Torq, HessianApproximation::Exact, 1},
     {SolverBackend::Torq, HessianApproximation::Exact, 0},
+    {SolverBackend::Torq, HessianApproximation::LimitedMemory, 1},
 };
 
 void print_usage(std::ostream& out) {
   out << "usage: torq_solve_bench [--repetitions N] [--task NAME]... [--solver NAME]...\n"
       << "                        [--max-time SECONDS]\n"
       << "Solves the reference tasks of tasks/ at the paper's resolutions, with both dynamics\n"
-      << "formulations, with Ipopt (both Hessian options) and torq's interior-point method\n"
-      << "(exact Hessian), on one thread and on every core, interleaved, and prints a\n"
-      << "table of times.\n"
+      << "formulations, with Ipopt and torq's interior-point method (both Hessian options),\n"
+      << "on one thread and on every core, interleaved, and prints a table of times.\n"
       << "  --repetitions N     solves per case (default 3)\n"
       << "  --task NAME         only this task (iiwa_circle, anymal_jump, talos_jump);\n"
       << "                      repeatable\n"
@@ -241,8 +240,8 @@ void print_table(const std::vector<CaseResult>& results, const Settings& setting
               "paper (s)");
   for (const CaseResult& r : results) {
     const std::string iterations = std::to_string(r.iterations) + (r.same_iterations ? "" : "*");
-    std::printf("%-12s %-8s %-6s %-15s %7d %-27s %6s %10.3f %10.3f %10.4f %9.2f\n",
-                r.task.c_str(), r.dynamics.c_str(), r.solver.c_str(), r.hessian.c_str(), r.threads,
+    std::printf("%-12s %-8s %-6s %-15s %7d %-27s %6s %10.3f %10.3f %10.4f %9.2f\n", r.task.c_str(),
+                r.dynamics.c_str(), r.solver.c_str(), r.hessian.c_str(), r.threads,
                 r.status.c_str(), iterations.c_str(), r.min_s, r.median_s,
                 r.iterations > 0 ? r.min_s / r.iterations : 0.0, r.paper_s);
   }
