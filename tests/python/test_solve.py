@@ -212,3 +212,16 @@ def test_threads_give_the_same_solution_and_a_bad_count_raises(iiwa_task_file):
     np.testing.assert_array_equal(one.tau, two.tau)
     with pytest.raises(ValueError, match="threads: expected 0 \\(one per core\\)"):
         torq.solve(task, threads=-1)
+
+
+def test_torqs_method_with_a_limited_memory_hessian_equals_torq_solve(iiwa_task_file, tmp_path):
+    out = tmp_path / "cli"
+    run_cli("solve", iiwa_task_file, "--solver", "torq", "--hessian", "limited-memory",
+            "--threads", "1", "--quiet", "--out", out)
+    expected = json.loads((out / "solution.json").read_text())
+    solution = torq.solve(torq.Task.from_file(str(iiwa_task_file)), solver="torq",
+                          hessian="limited-memory", threads=1)
+    assert solution.status == expected["status"] == "solved"
+    assert solution.hessian == expected["hessian"] == "limited-memory"
+    assert solution.iterations == expected["iterations"]
+    np.testing.assert_allclose(solution.q, np.array(expected["q"]), rtol=0, atol=1e-12)
