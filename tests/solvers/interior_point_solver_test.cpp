@@ -123,15 +123,21 @@ TEST_P(InteriorPointStrictlyConvex, LimitedMemoryHessianFindsTheExactHessiansSol
   EXPECT_NEAR(limited.objective, exact.objective, 1e-6 * std::abs(exact.objective));
 }
 
-TEST(InteriorPointLimitedMemory, AHistoryOfNoPairsIsRefused) {
+TEST(InteriorPointLimitedMemory, AHistoryOfNoPairsOrTooManyIsRefused) {
   const Model<double> slider = slider_model(100);
   Transcription transcription(slider, slider_problem(DynamicsFormulation::Inverse, 1.0, 1.0));
   InteriorPointOptions options;
   options.hessian = HessianApproximation::LimitedMemory;
-  options.limited_memory_history = 0;
-  EXPECT_THROW(solve_with_interior_point(
-                   transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options),
-               std::invalid_argument);
+  for (const int history : {0, 33}) {
+    options.limited_memory_history = history;
+    EXPECT_THROW(solve_with_interior_point(
+                     transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options),
+                 std::invalid_argument);
+  }
+  options.limited_memory_history = 32;
+  EXPECT_TRUE(solve_with_interior_point(
+                  transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options)
+                  .solved());
 }
 
 TEST_P(InteriorPointStrictlyConvex, EndsInfeasibleWhereNoForceWithinTheLimitMovesTheBlock) {

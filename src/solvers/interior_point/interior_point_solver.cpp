@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <ctime>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "filter.hpp"
@@ -138,7 +139,7 @@ class InteriorPointMethod {
         start_(std::chrono::steady_clock::now()),
         cpu_start_(std::clock()) {
     if (options.hessian == HessianApproximation::LimitedMemory)
-      bfgs_.emplace(n_, options.limited_memory_history);
+      bfgs_ = std::make_unique<LimitedMemoryBfgs>(n_, options.limited_memory_history);
   }
 
   SolveResult solve(const VectorX<double>& guess);
@@ -223,7 +224,7 @@ class InteriorPointMethod {
   NewtonSystem system_;
   // The limited-memory Hessian (unset: the exact one), and the point and derivatives before
   // the last step, of which its pairs are made.
-  std::optional<LimitedMemoryBfgs> bfgs_;
+  std::unique_ptr<LimitedMemoryBfgs> bfgs_;
   VectorX<double> previous_x_, previous_gradient_, previous_jacobian_, pair_step_, pair_change_;
   const int n_, m_, m_c_, m_d_;
   const Bounded x_bounded_, s_bounded_;
@@ -977,8 +978,11 @@ SolveResult solve_with_interior_point(Transcription& transcription,
                                       const VectorX<double>& initial_guess,
                                       const InteriorPointOptions& options) {
   check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
-  if (options.hessian == HessianApproximation::LimitedMemory && options.limited_memory_history < 1)
-    throw std::invalid_argument("limited_memory_history: expected at least 1 pair, got " +
+  if (options.hessian == HessianApproximation::LimitedMemory &&
+      (options.limited_memory_history < 1 ||
+       options.limited_memory_history > detail::kMostLimitedMemoryPairs))
+    throw std::invalid_argument("limited_memory_history: expected 1 to " +
+                                std::to_string(detail::kMostLimitedMemoryPairs) + " pairs, got " +
                                 std::to_string(options.limited_memory_history));
   InteriorPointMethod method(transcription, initial_guess, options);
   return method.solve(initial_guess);

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "torq/common/error.hpp"
 
 namespace torq::detail {
 
@@ -15,10 +18,16 @@ constexpr int kMostSkipsInARow = 2;
 // one, so N's entries are of the magnitude of sigma and of the curvatures).
 constexpr double kZeroEigenvalue = 1e-12;
 
+int checked_history(int history) {
+  if (history < 1 || history > kMostLimitedMemoryPairs)
+    throw InternalError("LimitedMemoryBfgs: a history of " + std::to_string(history) + " pairs");
+  return history;
+}
+
 }  // namespace
 
 LimitedMemoryBfgs::LimitedMemoryBfgs(int dimension, int history)
-    : steps_(dimension, history),
+    : steps_(dimension, checked_history(history)),
       changes_(dimension, history),
       columns_(dimension, 2 * history),
       middle_(2 * history, 2 * history),
@@ -97,7 +106,7 @@ void LimitedMemoryBfgs::rebuild() {
 KktInertia LimitedMemoryBfgs::middle_inertia() const {
   KktInertia inertia;
   if (size_ == 0) return inertia;
-  const VectorX<double>& eigenvalues = middle_eigen_.eigenvalues();
+  const auto& eigenvalues = middle_eigen_.eigenvalues();
   const double zero = kZeroEigenvalue * eigenvalues.cwiseAbs().maxCoeff();
   for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
     if (eigenvalues[i] > zero)
@@ -119,7 +128,7 @@ void LimitedMemoryBfgs::add_low_rank_product(const double* v, double* out) const
   small_.setZero();
   for (int j = 0; j < k2; ++j) small_[j] = columns_.col(j).dot(input);
   // N^-1 through its eigen-decomposition (the padding's block maps zero to zero).
-  const MatrixX<double>& vectors = middle_eigen_.eigenvectors();
+  const auto& vectors = middle_eigen_.eigenvectors();
   small_product_.noalias() = vectors.transpose() * small_;
   small_product_.array() /= middle_eigen_.eigenvalues().array();
   small_.noalias() = vectors * small_product_;

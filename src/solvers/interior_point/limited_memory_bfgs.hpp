@@ -21,9 +21,19 @@
 
 namespace torq::detail {
 
+/// The most pairs a limited-memory Hessian holds. The small matrices (2k x 2k) have this
+/// bound in their type, so that Eigen keeps them and its decompositions' work space in
+/// place (a dynamic size would allocate a work vector in every eigen-decomposition).
+constexpr int kMostLimitedMemoryPairs = 32;
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                  2 * kMostLimitedMemoryPairs, 2 * kMostLimitedMemoryPairs>;
+using SmallVector =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2 * kMostLimitedMemoryPairs, 1>;
+
 class LimitedMemoryBfgs {
  public:
-  /// All storage is allocated here; updates and products allocate nothing.
+  /// All storage is allocated here; updates and products allocate nothing. `history`: 1 to
+  /// kMostLimitedMemoryPairs.
   LimitedMemoryBfgs(int dimension, int history);
 
   int dimension() const { return static_cast<int>(steps_.rows()); }
@@ -59,12 +69,13 @@ class LimitedMemoryBfgs {
   int size_ = 0, skipped_ = 0;
   double sigma_ = 1;
   MatrixX<double> steps_, changes_;  // S and Y, oldest pair first
-  MatrixX<double> columns_, middle_;
+  MatrixX<double> columns_;
+  SmallMatrix middle_;
   // N padded to 2 history x 2 history with an identity block, so that its decomposition
   // has one size whatever k is and never reallocates.
-  MatrixX<double> padded_;
-  Eigen::SelfAdjointEigenSolver<MatrixX<double>> middle_eigen_;
-  mutable VectorX<double> small_, small_product_;
+  SmallMatrix padded_;
+  Eigen::SelfAdjointEigenSolver<SmallMatrix> middle_eigen_;
+  mutable SmallVector small_, small_product_;
 };
 
 }  // namespace torq::detail

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include "torq/common/error.hpp"
 
@@ -71,14 +72,18 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
   values_.resize(static_cast<Eigen::Index>(rows_.size()));
   solver_ = std::make_unique<KnotKktSolver>(newton_layout(nlp), rows_, columns_, elimination);
   if (limited_memory_history > 0) {
+    if (limited_memory_history > kMostLimitedMemoryPairs)
+      throw InternalError("NewtonSystem: a history of " + std::to_string(limited_memory_history) +
+                          " pairs");
     const int columns = 2 * limited_memory_history;
-    low_rank_solves_.resize(dimension_, columns);
-    small_.resize(columns, columns);
-    small_eigen_ = Eigen::SelfAdjointEigenSolver<MatrixX<double>>(columns);
-    small_rhs_.resize(columns);
-    small_solution_.resize(columns);
-    original_rhs_.resize(dimension_);
-    residual_.resize(dimension_);
+    work_ = std::make_unique<LowRankWork>();
+    work_->solves.resize(dimension_, columns);
+    work_->small.resize(columns, columns);
+    work_->small_eigen = Eigen::SelfAdjointEigenSolver<SmallMatrix>(columns);
+    work_->small_rhs.resize(columns);
+    work_->small_solution.resize(columns);
+    work_->original_rhs.resize(dimension_);
+    work_->residual.resize(dimension_);
   }
 }
 
@@ -119,7 +124,7 @@ KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
                                                const VectorX<double>& jacobian,
                                                const VectorX<double>& primal_diagonal,
                                                const VectorX<double>& row_diagonal) {
-  if (num_hessian_ != 0 || 2 * hessian.history() > small_.cols() ||
+  if (!work_ || 2 * hessian.history() > work_->small.cols() ||
       hessian.dimension() != num_variables_)
     throw InternalError("NewtonSystem: a limited-memory Hessian it was not made for");
   low_rank_ = nullptr;
@@ -132,24 +137,24 @@ KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
   const int k2 = 2 * hessian.size();
   const auto columns = hessian.columns();
   for (int j = 0; j < k2; ++j) {
-    auto z = low_rank_solves_.col(j);
+    auto z = work_->solves.col(j);
     z.setZero();
     z.head(num_variables_) = columns.col(j);
     solver_->solve(z.data(), kSolveTolerance, 0);
   }
-  small_.setIdentity();
+  work_->small.setIdentity();
   for (int i = 0; i < k2; ++i)
     for (int j = 0; j <= i; ++j) {
       const double value = -hessian.middle()(i, j) +
-                           0.5 * (columns.col(i).dot(low_rank_solves_.col(j).head(num_variables_)) +
-                                  columns.col(j).dot(low_rank_solves_.col(i).head(num_variables_)));
-      small_(i, j) = small_(j, i) = value;
+                           0.5 * (columns.col(i).dot(work_->solves.col(j).head(num_variables_)) +
+                                  columns.col(j).dot(work_->solves.col(i).head(num_variables_)));
+      work_->small(i, j) = work_->small(j, i) = value;
     }
-  small_eigen_.compute(small_);
+  work_->small_eigen.compute(work_->small);
 
   // inertia(K) = inertia(K0) + inertia(-T) - inertia(N); the padding's identity block adds
   // positive eigenvalues to T, that is negative ones to -T.
-  const VectorX<double>& eigenvalues = small_eigen_.eigenvalues();
+  const auto& eigenvalues = work_->small_eigen.eigenvalues();
   const double zero = kZeroEigenvalue * eigenvalues.cwiseAbs().maxCoeff();
   KktInertia minus_t;
   for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
@@ -177,15 +182,15 @@ void NewtonSystem::apply_inverse(double* v) {
   const int k2 = 2 * low_rank_->size();
   const Eigen::Map<VectorX<double>> x(v, dimension_);
   const auto columns = low_rank_->columns();
-  small_rhs_.setZero();
-  for (int j = 0; j < k2; ++j) small_rhs_[j] = columns.col(j).dot(x.head(num_variables_));
+  work_->small_rhs.setZero();
+  for (int j = 0; j < k2; ++j) work_->small_rhs[j] = columns.col(j).dot(x.head(num_variables_));
   // T^-1 through its eigen-decomposition (the padding maps zero to zero).
-  const MatrixX<double>& vectors = small_eigen_.eigenvectors();
-  small_solution_.noalias() = vectors.transpose() * small_rhs_;
-  small_solution_.array() /= small_eigen_.eigenvalues().array();
-  small_rhs_.noalias() = vectors * small_solution_;
+  const auto& vectors = work_->small_eigen.eigenvectors();
+  work_->small_solution.noalias() = vectors.transpose() * work_->small_rhs;
+  work_->small_solution.array() /= work_->small_eigen.eigenvalues().array();
+  work_->small_rhs.noalias() = vectors * work_->small_solution;
   Eigen::Map<VectorX<double>> result(v, dimension_);
-  for (int j = 0; j < k2; ++j) result -= small_rhs_[j] * low_rank_solves_.col(j);
+  for (int j = 0; j < k2; ++j) result -= work_->small_rhs[j] * work_->solves.col(j);
 }
 
 void NewtonSystem::multiply(const VectorX<double>& x, VectorX<double>& out) const {
@@ -200,17 +205,17 @@ void NewtonSystem::multiply(const VectorX<double>& x, VectorX<double>& out) cons
 
 double NewtonSystem::solve(VectorX<double>& rhs) {
   if (!low_rank_) return solver_->solve(rhs.data(), kSolveTolerance, kMostRefinements);
-  original_rhs_ = rhs;
-  const double scale = std::max(original_rhs_.lpNorm<Eigen::Infinity>(), 1e-300);
+  work_->original_rhs = rhs;
+  const double scale = std::max(work_->original_rhs.lpNorm<Eigen::Infinity>(), 1e-300);
   apply_inverse(rhs.data());
   for (int step = 0;; ++step) {
-    multiply(rhs, residual_);
-    residual_ = original_rhs_ - residual_;
-    const double relative = residual_.lpNorm<Eigen::Infinity>() / scale;
+    multiply(rhs, work_->residual);
+    work_->residual = work_->original_rhs - work_->residual;
+    const double relative = work_->residual.lpNorm<Eigen::Infinity>() / scale;
     if (relative <= kSolveTolerance || step >= kMostRefinements || !std::isfinite(relative))
       return relative;
-    apply_inverse(residual_.data());
-    rhs += residual_;
+    apply_inverse(work_->residual.data());
+    rhs += work_->residual;
   }
 }
 

@@ -90,9 +90,14 @@ class NewtonSystem {
   void apply_inverse(double* v);
   const LimitedMemoryBfgs* low_rank_ = nullptr;
   KktInertia inertia_;
-  MatrixX<double> low_rank_solves_, small_;
-  Eigen::SelfAdjointEigenSolver<MatrixX<double>> small_eigen_;
-  VectorX<double> small_rhs_, small_solution_, original_rhs_, residual_;
+  struct LowRankWork {
+    MatrixX<double> solves;  // Z
+    SmallMatrix small;       // T
+    Eigen::SelfAdjointEigenSolver<SmallMatrix> small_eigen;
+    SmallVector small_rhs, small_solution;
+    VectorX<double> original_rhs, residual;
+  };
+  std::unique_ptr<LowRankWork> work_;  // on the heap: the small matrices are fixed-capacity
   int factorizations_ = 0;
   double factorization_seconds_ = 0;
 };

@@ -39,7 +39,8 @@ struct InteriorPointOptions {
   KktElimination elimination = KktElimination::Automatic;
   /// The exact Hessian of the Lagrangian, or a limited-memory BFGS approximation of it from
   /// the last `limited_memory_history` steps (Ipopt's hessian_approximation and
-  /// limited_memory_max_history); with the approximation the Hessian is never evaluated.
+  /// limited_memory_max_history; here at most 32); with the approximation the Hessian is
+  /// never evaluated.
   HessianApproximation hessian = HessianApproximation::Exact;
   int limited_memory_history = 6;
   /// A warm start from a solution of this problem or a nearby one: its multipliers (as a
