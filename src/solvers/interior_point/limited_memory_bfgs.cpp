@@ -31,7 +31,6 @@ LimitedMemoryBfgs::LimitedMemoryBfgs(int dimension, int history)
       changes_(dimension, history),
       columns_(dimension, 2 * history),
       middle_(2 * history, 2 * history),
-      padded_(2 * history, 2 * history),
       middle_eigen_(2 * history),
       small_(2 * history),
       small_product_(2 * history) {}
@@ -98,9 +97,7 @@ void LimitedMemoryBfgs::rebuild() {
       middle_(k + j, i) = i > j ? sy : 0;        // L^T
       middle_(k + i, k + j) = i == j ? -sy : 0;  // -D
     }
-  padded_.setIdentity();
-  padded_.topLeftCorner(2 * k, 2 * k) = middle_.topLeftCorner(2 * k, 2 * k);
-  middle_eigen_.compute(padded_);
+  middle_eigen_.compute(middle_.topLeftCorner(2 * k, 2 * k));
 }
 
 KktInertia LimitedMemoryBfgs::middle_inertia() const {
@@ -116,7 +113,6 @@ KktInertia LimitedMemoryBfgs::middle_inertia() const {
     else
       ++inertia.zero;
   }
-  inertia.positive -= 2 * (history() - size_);  // the identity padding's
   return inertia;
 }
 
@@ -125,9 +121,9 @@ void LimitedMemoryBfgs::add_low_rank_product(const double* v, double* out) const
   const int k2 = 2 * size_;
   const Eigen::Map<const VectorX<double>> input(v, dimension());
   Eigen::Map<VectorX<double>> output(out, dimension());
-  small_.setZero();
+  small_.resize(k2);  // within the type's capacity: no allocation
   for (int j = 0; j < k2; ++j) small_[j] = columns_.col(j).dot(input);
-  // N^-1 through its eigen-decomposition (the padding's block maps zero to zero).
+  // N^-1 through its eigen-decomposition.
   const auto& vectors = middle_eigen_.eigenvectors();
   small_product_.noalias() = vectors.transpose() * small_;
   small_product_.array() /= middle_eigen_.eigenvalues().array();

@@ -23,7 +23,8 @@ namespace torq::detail {
 
 /// The most pairs a limited-memory Hessian holds. The small matrices (2k x 2k) have this
 /// bound in their type, so that Eigen keeps them and its decompositions' work space in
-/// place (a dynamic size would allocate a work vector in every eigen-decomposition).
+/// place whatever k is (a dynamic size would allocate a work vector in every
+/// eigen-decomposition, and on every change of k).
 constexpr int kMostLimitedMemoryPairs = 32;
 using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
                                   2 * kMostLimitedMemoryPairs, 2 * kMostLimitedMemoryPairs>;
@@ -71,10 +72,7 @@ class LimitedMemoryBfgs {
   MatrixX<double> steps_, changes_;  // S and Y, oldest pair first
   MatrixX<double> columns_;
   SmallMatrix middle_;
-  // N padded to 2 history x 2 history with an identity block, so that its decomposition
-  // has one size whatever k is and never reallocates.
-  SmallMatrix padded_;
-  Eigen::SelfAdjointEigenSolver<SmallMatrix> middle_eigen_;
+  Eigen::SelfAdjointEigenSolver<SmallMatrix> middle_eigen_;  // of N
   mutable SmallVector small_, small_product_;
 };
 

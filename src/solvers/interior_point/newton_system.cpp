@@ -124,7 +124,7 @@ KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
                                                const VectorX<double>& jacobian,
                                                const VectorX<double>& primal_diagonal,
                                                const VectorX<double>& row_diagonal) {
-  if (!work_ || 2 * hessian.history() > work_->small.cols() ||
+  if (!work_ || 2 * hessian.history() > work_->solves.cols() ||
       hessian.dimension() != num_variables_)
     throw InternalError("NewtonSystem: a limited-memory Hessian it was not made for");
   low_rank_ = nullptr;
@@ -142,7 +142,7 @@ KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
     z.head(num_variables_) = columns.col(j);
     solver_->solve(z.data(), kSolveTolerance, 0);
   }
-  work_->small.setIdentity();
+  work_->small.resize(k2, k2);  // within the type's capacity: no allocation
   for (int i = 0; i < k2; ++i)
     for (int j = 0; j <= i; ++j) {
       const double value = -hessian.middle()(i, j) +
@@ -152,8 +152,7 @@ KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
     }
   work_->small_eigen.compute(work_->small);
 
-  // inertia(K) = inertia(K0) + inertia(-T) - inertia(N); the padding's identity block adds
-  // positive eigenvalues to T, that is negative ones to -T.
+  // inertia(K) = inertia(K0) + inertia(-T) - inertia(N).
   const auto& eigenvalues = work_->small_eigen.eigenvalues();
   const double zero = kZeroEigenvalue * eigenvalues.cwiseAbs().maxCoeff();
   KktInertia minus_t;
@@ -165,7 +164,6 @@ KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
     else
       ++minus_t.zero;
   }
-  minus_t.negative -= static_cast<int>(eigenvalues.size()) - k2;
   const KktInertia k0 = solver_->inertia(), middle = hessian.middle_inertia();
   inertia_.positive = k0.positive + minus_t.positive - middle.positive;
   inertia_.negative = k0.negative + minus_t.negative - middle.negative;
@@ -182,9 +180,9 @@ void NewtonSystem::apply_inverse(double* v) {
   const int k2 = 2 * low_rank_->size();
   const Eigen::Map<VectorX<double>> x(v, dimension_);
   const auto columns = low_rank_->columns();
-  work_->small_rhs.setZero();
+  work_->small_rhs.resize(k2);
   for (int j = 0; j < k2; ++j) work_->small_rhs[j] = columns.col(j).dot(x.head(num_variables_));
-  // T^-1 through its eigen-decomposition (the padding maps zero to zero).
+  // T^-1 through its eigen-decomposition.
   const auto& vectors = work_->small_eigen.eigenvectors();
   work_->small_solution.noalias() = vectors.transpose() * work_->small_rhs;
   work_->small_solution.array() /= work_->small_eigen.eigenvalues().array();

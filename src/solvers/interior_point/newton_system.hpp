@@ -81,8 +81,8 @@ class NewtonSystem {
   std::vector<int> rows_, columns_;
   VectorX<double> values_;
   // The low-rank part of the last factorization (null: none), and its work space, all
-  // allocated by the constructor: Z, T and its decomposition (padded with an identity block
-  // to one size), the right-hand side and residual of the refinement.
+  // allocated by the constructor: Z, T and its decomposition, the right-hand side and
+  // residual of the refinement.
   void fill(const VectorX<double>& hessian, const VectorX<double>& jacobian,
             const VectorX<double>& primal_diagonal, const VectorX<double>& row_diagonal);
   KktFactorizationStatus factorize_values();
