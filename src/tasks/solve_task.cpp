@@ -10,7 +10,6 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
                      " is an Ipopt option; torq's interior-point method does not have it "
                      "(use solver ipopt)");
   };
-  if (options.hessian != HessianApproximation::Exact) reject("hessian: limited-memory");
   // The adaptive strategy with Mehrotra's probing, torq's only oracle (Ipopt's default
   // oracle is the quality function; unset, torq's method takes probing).
   if (options.mu_oracle && *options.mu_oracle != MuOracle::Probing)
@@ -30,6 +29,7 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
   result.max_wall_time_s = options.max_wall_time_s;
   result.max_cpu_time_s = options.max_cpu_time_s;
   result.print_level = options.print_level;
+  result.hessian = options.hessian;
   result.on_iteration = options.on_iteration;
   result.barrier_update = options.mu_strategy.value_or(MuStrategy::Adaptive) == MuStrategy::Adaptive
                               ? BarrierUpdate::AdaptiveProbing
