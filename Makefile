@@ -103,7 +103,7 @@ bench: deps
 
 # The paper's experiments at its settings (torq experiment all: 10 trials per timed run,
 # 100-20 Hz, every barrier strategy, linear solver and Hessian of Table I): about a day on
-# this 2-core machine, most of it Table I's 1560 solves (README, "Reproducing the paper's
+# this 2-core machine, most of it Table I's 1680 solves (README, "Reproducing the paper's
 # experiments"). Interrupted, the same command resumes; EXPERIMENT_JOBS > 1 is faster but
 # the runs then share the cores, which the times show.
 EXPERIMENTS_DIR ?= $(BUILD_DIR)/experiments

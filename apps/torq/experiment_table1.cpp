@@ -99,15 +99,16 @@ void run_table1_experiment(const ExperimentContext& context) {
             for (int trial = 1; trial <= context.trials; ++trial)
               add_run({task, dynamics, "ipopt", linear_solver, hessian}, strategy,
                       {"--linear-solver", linear_solver, "--hessian", hessian}, trial);
-      // torq's own method, with the exact Hessian and the barrier strategies of the plan it
-      // has (monotone, and adaptive with probing, its default); its Newton steps come from
-      // its knot-structured KKT solver.
-      for (const Strategy& strategy : plan.strategies) {
-        if (strategy.name != "monotone" && strategy.name != "adaptive probing") continue;
-        for (int trial = 1; trial <= context.trials; ++trial)
-          add_run({task, dynamics, "torq", "torq", "exact"}, strategy,
-                  {"--solver", "torq", "--linear-solver", "torq"}, trial);
-      }
+      // torq's own method, with the plan's Hessians and the barrier strategies of the plan
+      // it has (monotone, and adaptive with probing, its default); its Newton steps come
+      // from its knot-structured KKT solver.
+      for (const std::string& hessian : plan.hessians)
+        for (const Strategy& strategy : plan.strategies) {
+          if (strategy.name != "monotone" && strategy.name != "adaptive probing") continue;
+          for (int trial = 1; trial <= context.trials; ++trial)
+            add_run({task, dynamics, "torq", "torq", hessian}, strategy,
+                    {"--solver", "torq", "--linear-solver", "torq", "--hessian", hessian}, trial);
+        }
     }
   const std::vector<SolveOutcome> outcomes = run_solves(context, runs);
 
