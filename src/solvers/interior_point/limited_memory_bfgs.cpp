@@ -100,11 +100,11 @@ void LimitedMemoryBfgs::rebuild() {
   middle_eigen_.compute(middle_.topLeftCorner(2 * k, 2 * k));
 }
 
-KktInertia LimitedMemoryBfgs::middle_inertia() const {
+KktInertia eigenvalue_inertia(const Eigen::Ref<const Eigen::VectorXd>& eigenvalues,
+                              double relative_zero) {
   KktInertia inertia;
-  if (size_ == 0) return inertia;
-  const auto& eigenvalues = middle_eigen_.eigenvalues();
-  const double zero = kZeroEigenvalue * eigenvalues.cwiseAbs().maxCoeff();
+  if (eigenvalues.size() == 0) return inertia;
+  const double zero = relative_zero * eigenvalues.cwiseAbs().maxCoeff();
   for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
     if (eigenvalues[i] > zero)
       ++inertia.positive;
@@ -114,6 +114,11 @@ KktInertia LimitedMemoryBfgs::middle_inertia() const {
       ++inertia.zero;
   }
   return inertia;
+}
+
+KktInertia LimitedMemoryBfgs::middle_inertia() const {
+  if (size_ == 0) return {};
+  return eigenvalue_inertia(middle_eigen_.eigenvalues(), kZeroEigenvalue);
 }
 
 void LimitedMemoryBfgs::add_low_rank_product(const double* v, double* out) const {

@@ -21,6 +21,11 @@
 
 namespace torq::detail {
 
+/// The inertia of a symmetric matrix from its eigenvalues: an eigenvalue within
+/// `relative_zero` times the largest magnitude counts as zero.
+KktInertia eigenvalue_inertia(const Eigen::Ref<const Eigen::VectorXd>& eigenvalues,
+                              double relative_zero);
+
 /// The most pairs a limited-memory Hessian holds. The small matrices (2k x 2k) have this
 /// bound in their type, so that Eigen keeps them and its decompositions' work space in
 /// place whatever k is (a dynamic size would allocate a work vector in every

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "torq/common/error.hpp"
 
@@ -153,17 +154,8 @@ KktFactorizationStatus NewtonSystem::factorize(const LimitedMemoryBfgs& hessian,
   work_->small_eigen.compute(work_->small);
 
   // inertia(K) = inertia(K0) + inertia(-T) - inertia(N).
-  const auto& eigenvalues = work_->small_eigen.eigenvalues();
-  const double zero = kZeroEigenvalue * eigenvalues.cwiseAbs().maxCoeff();
-  KktInertia minus_t;
-  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
-    if (eigenvalues[i] > zero)
-      ++minus_t.negative;
-    else if (eigenvalues[i] < -zero)
-      ++minus_t.positive;
-    else
-      ++minus_t.zero;
-  }
+  KktInertia minus_t = eigenvalue_inertia(work_->small_eigen.eigenvalues(), kZeroEigenvalue);
+  std::swap(minus_t.positive, minus_t.negative);  // T's eigenvalues, counted for -T
   const KktInertia k0 = solver_->inertia(), middle = hessian.middle_inertia();
   inertia_.positive = k0.positive + minus_t.positive - middle.positive;
   inertia_.negative = k0.negative + minus_t.negative - middle.negative;
