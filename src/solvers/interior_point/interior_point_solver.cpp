@@ -44,7 +44,9 @@ constexpr double kFixedModeFactor = 0.8;  // adaptive_mu_monotone_init_factor
 // the last few iterations' (adaptive_mu_kkterror_red_fact, _red_iters).
 constexpr double kProgressFactor = 0.9999;
 constexpr int kProgressIterations = 4;
-// The fixed mode starts from mu at least this fraction of the optimality error. The free
+// The fixed mode starts from mu at least this fraction of the optimality error, and at most
+// the solve's initial mu (the error of the shipped ANYmal jump's iterates, 1e4, made it
+// 1e3, which held the dual infeasibility at 900 for 30 iterations). The free
 // mode can leave the complementarity far below the error (a coarse iiwa task with effort:
 // mu 1e-11 at a dual infeasibility of 0.2); 0.8 times the average complementarity alone
 // then kept the iterates pinned to their bounds until a barrier term was infinite
@@ -971,6 +973,7 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
                   "the problem functions failed at the initial point: " + evaluation_error_, 0);
   double mu =
       options_.warm_start ? warm_start_barrier(unscaled_violation()) : options_.initial_barrier;
+  const double initial_barrier = mu;
   tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
   const double smallest_barrier = options_.tolerance / (kBarrierTolerance + 1);
   int acceptable_count = 0;
@@ -1020,8 +1023,9 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
         // Into the fixed mode: the monotone rule from here, from a mu matched to the
         // complementarity and the error.
         free_mode = false;
-        mu = std::max({smallest_barrier, kFixedModeFactor * average_complementarity(),
-                       kFixedModeErrorFactor * error});
+        mu = std::clamp(
+            std::max(kFixedModeFactor * average_complementarity(), kFixedModeErrorFactor * error),
+            smallest_barrier, std::max(smallest_barrier, initial_barrier));
         tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
         filter_.clear();
       } else if (!free_mode && optimality_error(mu, dual_residual(mu)) <= kBarrierTolerance * mu &&
