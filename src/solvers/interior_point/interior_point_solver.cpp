@@ -45,14 +45,16 @@ constexpr double kFixedModeFactor = 0.8;  // adaptive_mu_monotone_init_factor
 constexpr double kProgressFactor = 0.9999;
 constexpr int kProgressIterations = 4;
 // The fixed mode starts from mu at least this fraction of the optimality error, and at most
-// the solve's initial mu (the error of the shipped ANYmal jump's iterates, 1e4, made it
-// 1e3, which held the dual infeasibility at 900 for 30 iterations). The free
-// mode can leave the complementarity far below the error (a coarse iiwa task with effort:
-// mu 1e-11 at a dual infeasibility of 0.2); 0.8 times the average complementarity alone
-// then kept the iterates pinned to their bounds until a barrier term was infinite
-// (restoration_failed), where this floor re-centres them (solved, 31 iterations). A floor
-// in the free mode instead (a tenth or a hundredth of the error, or of the dual
-// infeasibility) cost the paper's problems up to twice the iterations.
+// the solve's initial mu.
+// - The floor: the free mode can leave the complementarity far below the error (a coarse
+//   iiwa task with effort: mu 1e-11 at a dual infeasibility of 0.2). From 0.8 times the
+//   average complementarity alone, the fixed mode kept the iterates against their bounds
+//   until a barrier term was infinite (restoration_failed); the floor re-centres them
+//   (solved, 31 iterations). The same floor in the free mode (a tenth or a hundredth of
+//   the error, or of the dual infeasibility) cost the paper's problems up to twice the
+//   iterations.
+// - The cap: the shipped ANYmal jump's error of 1e4 made the floor 1e3, which held the dual
+//   infeasibility at 900 for 30 iterations.
 constexpr double kFixedModeErrorFactor = 0.1;
 constexpr double kMultiplierReset = 1e10;  // kappa_sigma
 // The filter line search.
@@ -979,7 +981,7 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
   int acceptable_count = 0;
   // The adaptive update: its free mode (mu from the probing heuristic) while the optimality
   // error keeps falling (the last iterations' errors in `references`), else the fixed
-  // mode: the monotone rule from a mu below the average complementarity.
+  // mode: the monotone rule, from a mu set by the complementarity and the error.
   const bool adaptive = options_.barrier_update == BarrierUpdate::AdaptiveProbing;
   bool free_mode = adaptive;
   std::vector<double> references;
