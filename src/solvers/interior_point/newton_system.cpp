@@ -58,9 +58,10 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
   // The pattern, in the order factorize() fills the values: Hessian, primal diagonal,
   // Jacobian, the slacks' -I, the row diagonal. A limited-memory Hessian has no entries in
   // it: its diagonal sigma I goes into the primal diagonal.
+  std::vector<int> rows, columns;
   auto add = [&](int row, int column) {
-    rows_.push_back(row);
-    columns_.push_back(column);
+    rows.push_back(row);
+    columns.push_back(column);
   };
   for (int e = 0; e < num_hessian_; ++e) add(nlp.hessian_rows()[e], nlp.hessian_columns()[e]);
   for (int i = 0; i < num_variables_ + num_inequalities_; ++i) add(i, i);
@@ -70,19 +71,19 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
   for (int i = 0; i < num_inequalities_; ++i)
     add(first_row + nlp.num_equalities() + i, num_variables_ + i);
   for (int r = 0; r < num_rows_; ++r) add(first_row + r, first_row + r);
-  values_.resize(static_cast<Eigen::Index>(rows_.size()));
-  solver_ = std::make_unique<KnotKktSolver>(newton_layout(nlp), rows_, columns_, elimination);
+  values_.resize(static_cast<Eigen::Index>(rows.size()));
+  solver_ = std::make_unique<KnotKktSolver>(newton_layout(nlp), rows, columns, elimination);
   if (limited_memory_history > 0) {
     if (limited_memory_history > kMostLimitedMemoryPairs)
       throw InternalError("NewtonSystem: a history of " + std::to_string(limited_memory_history) +
                           " pairs");
-    const int columns = 2 * limited_memory_history;
+    const int low_rank = 2 * limited_memory_history;
     work_ = std::make_unique<LowRankWork>();
-    work_->solves.resize(dimension_, columns);
-    work_->small.resize(columns, columns);
-    work_->small_eigen = Eigen::SelfAdjointEigenSolver<SmallMatrix>(columns);
-    work_->small_rhs.resize(columns);
-    work_->small_solution.resize(columns);
+    work_->solves.resize(dimension_, low_rank);
+    work_->small.resize(low_rank, low_rank);
+    work_->small_eigen = Eigen::SelfAdjointEigenSolver<SmallMatrix>(low_rank);
+    work_->small_rhs.resize(low_rank);
+    work_->small_solution.resize(low_rank);
     work_->original_rhs.resize(dimension_);
     work_->residual.resize(dimension_);
   }
@@ -184,12 +185,8 @@ void NewtonSystem::apply_inverse(double* v) {
 }
 
 void NewtonSystem::multiply(const VectorX<double>& x, VectorX<double>& out) const {
-  out.setZero(dimension_);
-  for (std::size_t e = 0; e < rows_.size(); ++e) {
-    const int i = rows_[e], j = columns_[e];
-    out[i] += values_[static_cast<Eigen::Index>(e)] * x[j];
-    if (i != j) out[j] += values_[static_cast<Eigen::Index>(e)] * x[i];
-  }
+  out.resize(dimension_);
+  solver_->multiply(x.data(), out.data());
   if (low_rank_) low_rank_->add_low_rank_product(x.data(), out.data());
 }
 

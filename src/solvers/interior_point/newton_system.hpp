@@ -78,7 +78,6 @@ class NewtonSystem {
   int num_variables_ = 0, num_inequalities_ = 0, num_rows_ = 0, dimension_ = 0;
   int num_hessian_ = 0, num_jacobian_ = 0;
   std::unique_ptr<KnotKktSolver> solver_;
-  std::vector<int> rows_, columns_;
   VectorX<double> values_;
   // The low-rank part of the last factorization (null: none), and its work space, all
   // allocated by the constructor: Z, T and its decomposition, the right-hand side and

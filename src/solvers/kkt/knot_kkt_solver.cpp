@@ -138,6 +138,9 @@ struct KnotKktSolver::Impl {
   Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
        const std::vector<int>& columns_in, KktElimination elimination);
   void analyse();
+  /// out += sign K x over the pattern, with the last values (sign 1 or -1, so that a
+  /// residual b - K x is formed entry by entry).
+  void accumulate_product(const double* x, double* out, double sign) const;
   KktFactorizationStatus factorize(const double* values_in);
   KktFactorizationStatus factorize_once(const double* values_in);
   KktElimination elimination = KktElimination::Automatic;
@@ -1367,6 +1370,20 @@ KktFactorizationStatus KnotKktSolver::factorize(const double* values) {
 KktInertia KnotKktSolver::inertia() const { return impl_->inertia; }
 const std::string& KnotKktSolver::diagnosis() const { return impl_->diagnosis; }
 
+void KnotKktSolver::Impl::accumulate_product(const double* x, double* out, double sign) const {
+  for (std::size_t e = 0; e < rows.size(); ++e) {
+    const int i = rows[e], j = columns[e];
+    const double value = sign * values[e];
+    out[i] += value * x[j];
+    if (i != j) out[j] += value * x[i];
+  }
+}
+
+void KnotKktSolver::multiply(const double* x, double* out) const {
+  std::fill(out, out + impl_->dimension, 0.0);
+  impl_->accumulate_product(x, out, 1);
+}
+
 double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements) {
   Impl& d = *impl_;
   if (!d.factorized) throw std::logic_error("KnotKktSolver::solve before a factorization");
@@ -1379,11 +1396,7 @@ double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements) 
   double relative = 0;
   for (int step = 0;; ++step) {
     d.residual = b;
-    for (std::size_t e = 0; e < d.rows.size(); ++e) {
-      const int i = d.rows[e], j = d.columns[e];
-      d.residual[i] -= d.values[e] * x[j];
-      if (i != j) d.residual[j] -= d.values[e] * x[i];
-    }
+    d.accumulate_product(rhs, d.residual.data(), -1);
     relative = d.residual.cwiseAbs().maxCoeff() / scale;
     if (relative <= tolerance || step >= max_refinements) break;
     d.pivoted ? d.solve_pivoted(d.residual.data()) : d.solve_once(d.residual.data());

@@ -120,6 +120,9 @@ class KnotKktSolver {
   /// the residual of the full matrix until it is below `tolerance` relative to the
   /// right-hand side (or `max_refinements` steps). Returns the final relative residual.
   double solve(double* rhs, double tolerance = 1e-12, int max_refinements = 3);
+  /// out = K x with the values of the last factorize() call (the product that iterative
+  /// refinement takes the residual of), both of dimension().
+  void multiply(const double* x, double* out) const;
 
  private:
   struct Impl;
