@@ -190,6 +190,9 @@ class InteriorPointMethod {
   VectorX<double> dual_residual(double mu) const;
   /// The barrier problem's dual residual, also for mu = 0 (the affine-scaling step's).
   VectorX<double> barrier_dual_residual(double mu) const;
+  /// Calls visit(distance * multiplier) for every bound of x and s.
+  template <typename Visit>
+  void for_each_complementarity_product(Visit visit) const;
   /// The average of distance * multiplier over every bound (0 without bounds).
   double average_complementarity() const;
   /// Mehrotra's probing: the barrier parameter sigma * mu_average, sigma = (mu_affine /
@@ -320,15 +323,22 @@ VectorX<double> InteriorPointMethod::dual_residual(double mu) const {
   return dual;
 }
 
-double InteriorPointMethod::average_complementarity() const {
+template <typename Visit>
+void InteriorPointMethod::for_each_complementarity_product(Visit visit) const {
   const Iterate& it = current_;
+  for (int i : x_bounded_.lower) visit((it.x[i] - nlp_.variable_lower()[i]) * it.z_lower[i]);
+  for (int i : x_bounded_.upper) visit((nlp_.variable_upper()[i] - it.x[i]) * it.z_upper[i]);
+  for (int i : s_bounded_.lower) visit((it.s[i] - nlp_.inequality_lower()[i]) * it.v_lower[i]);
+  for (int i : s_bounded_.upper) visit((nlp_.inequality_upper()[i] - it.s[i]) * it.v_upper[i]);
+}
+
+double InteriorPointMethod::average_complementarity() const {
   double sum = 0;
-  for (int i : x_bounded_.lower) sum += (it.x[i] - nlp_.variable_lower()[i]) * it.z_lower[i];
-  for (int i : x_bounded_.upper) sum += (nlp_.variable_upper()[i] - it.x[i]) * it.z_upper[i];
-  for (int i : s_bounded_.lower) sum += (it.s[i] - nlp_.inequality_lower()[i]) * it.v_lower[i];
-  for (int i : s_bounded_.upper) sum += (nlp_.inequality_upper()[i] - it.s[i]) * it.v_upper[i];
-  const std::size_t count = x_bounded_.lower.size() + x_bounded_.upper.size() +
-                            s_bounded_.lower.size() + s_bounded_.upper.size();
+  std::size_t count = 0;
+  for_each_complementarity_product([&](double product) {
+    sum += product;
+    ++count;
+  });
   return count > 0 ? sum / static_cast<double>(count) : 0;
 }
 
@@ -386,20 +396,9 @@ VectorX<double> InteriorPointMethod::barrier_dual_residual(double mu) const {
 }
 
 double InteriorPointMethod::complementarity(double mu) const {
-  const Iterate& it = current_;
   double largest = 0;
-  for (int i : x_bounded_.lower)
-    largest =
-        std::max(largest, std::abs((it.x[i] - nlp_.variable_lower()[i]) * it.z_lower[i] - mu));
-  for (int i : x_bounded_.upper)
-    largest =
-        std::max(largest, std::abs((nlp_.variable_upper()[i] - it.x[i]) * it.z_upper[i] - mu));
-  for (int i : s_bounded_.lower)
-    largest =
-        std::max(largest, std::abs((it.s[i] - nlp_.inequality_lower()[i]) * it.v_lower[i] - mu));
-  for (int i : s_bounded_.upper)
-    largest =
-        std::max(largest, std::abs((nlp_.inequality_upper()[i] - it.s[i]) * it.v_upper[i] - mu));
+  for_each_complementarity_product(
+      [&](double product) { largest = std::max(largest, std::abs(product - mu)); });
   return largest;
 }
 
