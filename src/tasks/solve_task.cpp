@@ -1,6 +1,7 @@
 #include "torq/tasks/solve_task.hpp"
 
 #include "torq/common/error.hpp"
+#include "torq/tasks/option_words.hpp"
 
 namespace torq {
 
@@ -13,8 +14,7 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
   // The adaptive strategy with Mehrotra's probing, torq's only oracle (Ipopt's default
   // oracle is the quality function; unset, torq's method takes probing).
   if (options.mu_oracle && *options.mu_oracle != MuOracle::Probing)
-    reject(std::string("mu_oracle: ") +
-           (*options.mu_oracle == MuOracle::QualityFunction ? "quality-function" : "loqo"));
+    reject(std::string("mu_oracle: ") + option_word_text(kMuOracleWords, *options.mu_oracle));
   if (options.physical_scaling) reject("scaling: physical");
   if (options.derivative_test != DerivativeTest::None) reject("the derivative test");
   if (options.linear_solver != "mumps" && !is_torq_linear_solver(options.linear_solver))

@@ -12,9 +12,9 @@ namespace torq {
 /// The interior-point method's options from the settings it shares with Ipopt's: the
 /// tolerance, the iteration limit, the time limit (wall time for torq's method), the print
 /// level, the progress callback, the Hessian (exact or limited-memory), and the KKT
-/// elimination of a torq linear solver name. Throws InputError naming an option that only
-/// Ipopt has (the adaptive barrier strategy, physical scaling, a linear solver other than torq's,
-/// pass-through Ipopt options).
+/// elimination of a torq linear solver name, and the barrier update (unset: the adaptive one).
+/// Throws InputError naming an option that only Ipopt has (the quality-function and loqo
+/// oracles, physical scaling, a linear solver other than torq's, pass-through Ipopt options).
 InteriorPointOptions interior_point_options(const IpoptOptions& options);
 
 /// Throws the InputError that solve_task would throw for the task's solver options,
