@@ -51,14 +51,7 @@ bool LimitedMemoryBfgs::update(const VectorX<double>& step,
     return false;
   }
   skipped_ = 0;
-  if (size_ == history()) {
-    // Drop the oldest pair; the columns stay in chronological order, which L depends on.
-    for (int j = 0; j + 1 < size_; ++j) {
-      steps_.col(j) = steps_.col(j + 1);
-      changes_.col(j) = changes_.col(j + 1);
-    }
-    --size_;
-  }
+  if (size_ == history()) drop_oldest();
   // A pair scaled by c gives the same update (B s s^T B / s^T B s and y y^T / y^T s do not
   // change): the pairs are kept with |s| = 1, so that N's entries are of one magnitude
   // whether a step was long (far from the solution) or tiny (near it).
@@ -73,14 +66,19 @@ bool LimitedMemoryBfgs::update(const VectorX<double>& step,
   while (size_ > 1) {
     const KktInertia inertia = middle_inertia();
     if (inertia.positive == size_ && inertia.negative == size_ && inertia.zero == 0) break;
-    for (int j = 0; j + 1 < size_; ++j) {
-      steps_.col(j) = steps_.col(j + 1);
-      changes_.col(j) = changes_.col(j + 1);
-    }
-    --size_;
+    drop_oldest();
     rebuild();
   }
   return true;
+}
+
+void LimitedMemoryBfgs::drop_oldest() {
+  // The columns stay in chronological order, which L depends on.
+  for (int j = 0; j + 1 < size_; ++j) {
+    steps_.col(j) = steps_.col(j + 1);
+    changes_.col(j) = changes_.col(j + 1);
+  }
+  --size_;
 }
 
 void LimitedMemoryBfgs::rebuild() {

@@ -70,6 +70,8 @@ class LimitedMemoryBfgs {
   MatrixX<double> dense() const;
 
  private:
+  /// Forgets the oldest pair (without rebuilding U and N).
+  void drop_oldest();
   void rebuild();
 
   int size_ = 0, skipped_ = 0;
