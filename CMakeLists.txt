@@ -23,8 +23,10 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 # GCC 12 reports false maybe-uninitialized and array-bounds warnings inside Eigen's AVX-512
-# kernels (whole-register loads it has proven unreachable for 3- and 6-vectors).
-add_compile_options(-Wall -Wextra -Wpedantic -Wno-maybe-uninitialized -Wno-array-bounds)
+# kernels (whole-register loads it has proven unreachable for 3- and 6-vectors); clang, which
+# builds the fuzz targets, has no maybe-uninitialized warning to silence.
+add_compile_options(-Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>
+                    -Wno-array-bounds)
 if(TORQ_WERROR)
   add_compile_options(-Werror)
 endif()

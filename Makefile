@@ -57,8 +57,10 @@ sanitize: deps
 
 # libFuzzer targets of the readers, built with clang (README, "Fuzzing"), in build-fuzz/bin.
 FUZZ_DIR ?= build-fuzz
+# Debian's clang and its sanitizer and libFuzzer runtime, which only this target needs.
+FUZZ_PACKAGES := clang libclang-rt-14-dev
 fuzz: deps
-	@command -v clang++ >/dev/null || { echo "make fuzz needs clang: apt-get install clang libclang-rt-14-dev"; exit 1; }
+	@$(MAKE) --no-print-directory deps APT_PACKAGES="$(FUZZ_PACKAGES)"
 	cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DTORQ_FUZZ=ON
 	cmake --build $(FUZZ_DIR) -j$(JOBS) --target torq_fuzz_seeds \
 	  $(foreach reader,urdf srdf task state solution,torq_fuzz_$(reader))

@@ -37,7 +37,8 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
   --solver ipopt|torq          Ipopt (default), or torq's interior-point method on its
                                knot-structured KKT solver (it takes --hessian,
                                --tolerance, --max-iterations, --max-time, --max-cpu-time,
-                               --print-level, --mu-strategy, --mu-oracle probing, and
+                               --print-level, --mu-strategy, --mu-oracle probing,
+                               --corrector, and
                                --linear-solver torq-pivoted or torq-riccati; the
                                Ipopt-only options are errors)
   --dynamics forward|inverse   dynamics defects from forward dynamics (velocity defects) or
@@ -57,6 +58,9 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
                                (Mehrotra's probing) for torq's method
   --mu-oracle quality-function|probing|loqo   (with --mu-strategy adaptive; torq's
                                method has probing only)
+  --corrector none|affine      affine: Mehrotra's corrector on the adaptive update's steps
+                               (Ipopt's corrector_type); default: none for Ipopt, affine
+                               for torq's method
   --scaling physical|gradient  scale the NLP by physical magnitudes (torques by their
                                limits, forces by the weight, then rows by their largest
                                derivative) or by Ipopt's gradient-based rule alone
@@ -97,6 +101,7 @@ struct SolveSettings {
   std::optional<int> max_iterations, print_level, threads;
   std::optional<MuStrategy> mu_strategy;
   std::optional<MuOracle> mu_oracle;
+  std::optional<Corrector> corrector;
   std::optional<bool> physical_scaling;
   std::optional<std::string> linear_solver, initial_guess;
   std::vector<std::pair<std::string, std::string>> ipopt_options;
@@ -167,6 +172,8 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
       settings.mu_strategy = word_of(args, option, kMuStrategyWords);
     } else if (name == "--mu-oracle") {
       settings.mu_oracle = word_of(args, option, kMuOracleWords);
+    } else if (name == "--corrector") {
+      settings.corrector = word_of(args, option, kCorrectorWords);
     } else if (name == "--scaling") {
       settings.physical_scaling = word_of(args, option, kScalingWords);
     } else if (name == "--linear-solver") {
@@ -208,6 +215,7 @@ void apply(const SolveSettings& settings, Task& task) {
   if (settings.print_level) options.print_level = *settings.print_level;
   if (settings.mu_strategy) options.mu_strategy = *settings.mu_strategy;
   if (settings.mu_oracle) options.mu_oracle = *settings.mu_oracle;
+  if (settings.corrector) options.corrector = *settings.corrector;
   if (settings.physical_scaling) options.physical_scaling = *settings.physical_scaling;
   if (settings.linear_solver) options.linear_solver = *settings.linear_solver;
   for (const auto& [name, value] : settings.ipopt_options)

@@ -59,7 +59,7 @@ Value word_of(const char* keyword, const std::string& text,
 /// solve()'s keywords, each overriding the task's `solver:` section when given (the same
 /// options as `torq solve`'s).
 struct SolveKeywords {
-  std::optional<std::string> dynamics, hessian, solver, mu_strategy, mu_oracle, scaling,
+  std::optional<std::string> dynamics, hessian, solver, mu_strategy, mu_oracle, corrector, scaling,
       linear_solver;
   std::optional<double> tolerance, max_time;
   std::optional<int> max_iterations, print_level;
@@ -77,6 +77,8 @@ void apply(const SolveKeywords& keywords, Task& task) {
     options.mu_strategy = word_of("mu_strategy", *keywords.mu_strategy, kMuStrategyWords);
   if (keywords.mu_oracle)
     options.mu_oracle = word_of("mu_oracle", *keywords.mu_oracle, kMuOracleWords);
+  if (keywords.corrector)
+    options.corrector = word_of("corrector", *keywords.corrector, kCorrectorWords);
   if (keywords.scaling)
     options.physical_scaling = word_of("scaling", *keywords.scaling, kScalingWords);
   if (keywords.linear_solver) options.linear_solver = *keywords.linear_solver;
@@ -248,12 +250,22 @@ void bind_task(py::module_& module) {
          const py::object& callback, std::optional<double> tolerance,
          std::optional<int> max_iterations, std::optional<double> max_time,
          std::optional<std::string> mu_strategy, std::optional<std::string> mu_oracle,
-         std::optional<std::string> scaling, std::optional<std::string> linear_solver,
-         std::optional<int> print_level, std::map<std::string, IpoptOptionValue> ipopt_options,
-         std::optional<int> threads) {
-        SolveKeywords keywords{dynamics,  hessian,        solver,        mu_strategy,
-                               mu_oracle, scaling,        linear_solver, tolerance,
-                               max_time,  max_iterations, print_level,   std::move(ipopt_options),
+         std::optional<std::string> corrector, std::optional<std::string> scaling,
+         std::optional<std::string> linear_solver, std::optional<int> print_level,
+         std::map<std::string, IpoptOptionValue> ipopt_options, std::optional<int> threads) {
+        SolveKeywords keywords{dynamics,
+                               hessian,
+                               solver,
+                               mu_strategy,
+                               mu_oracle,
+                               corrector,
+                               scaling,
+                               linear_solver,
+                               tolerance,
+                               max_time,
+                               max_iterations,
+                               print_level,
+                               std::move(ipopt_options),
                                threads};
         return solve_for_python(task, keywords, initial_guess, callback);
       },
@@ -262,8 +274,9 @@ void bind_task(py::module_& module) {
       py::arg("initial_guess") = py::none(), py::arg("callback") = py::none(),
       py::arg("tolerance") = py::none(), py::arg("max_iterations") = py::none(),
       py::arg("max_time") = py::none(), py::arg("mu_strategy") = py::none(),
-      py::arg("mu_oracle") = py::none(), py::arg("scaling") = py::none(),
-      py::arg("linear_solver") = py::none(), py::arg("print_level") = py::none(),
+      py::arg("mu_oracle") = py::none(), py::arg("corrector") = py::none(),
+      py::arg("scaling") = py::none(), py::arg("linear_solver") = py::none(),
+      py::arg("print_level") = py::none(),
       py::arg("ipopt_options") = std::map<std::string, IpoptOptionValue>{},
       py::arg("threads") = py::none(),
       "Transcribes the task and solves it with Ipopt or torq's own interior-point method, as "
@@ -276,10 +289,13 @@ void bind_task(py::module_& module) {
       "Keywords override the task's solver section, as torq solve's options do: dynamics "
       "(\"inverse\" | \"forward\"), hessian (\"exact\" | \"limited-memory\"), solver "
       "(\"ipopt\" | \"torq\": torq's interior-point method, which takes hessian, tolerance, "
-      "max_iterations, max_time, print_level, mu_strategy, mu_oracle \"probing\" and a torq "
-      "linear solver), tolerance, max_iterations, "
+      "max_iterations, max_time, print_level, mu_strategy, mu_oracle \"probing\", corrector "
+      "and a torq linear solver), tolerance, max_iterations, "
       "max_time (s of wall time; max_cpu_time in ipopt_options), mu_strategy (\"monotone\" | "
-      "\"adaptive\"; default: monotone for Ipopt, adaptive for torq's method), mu_oracle (\"quality-function\" | \"probing\" | \"loqo\"), scaling "
+      "\"adaptive\"; default: monotone for Ipopt, adaptive for torq's method), mu_oracle "
+      "(\"quality-function\" | \"probing\" | \"loqo\"), corrector "
+      "(\"none\" | \"affine\": Mehrotra's corrector, Ipopt's corrector_type; default: none for "
+      "Ipopt, affine for torq's method), scaling "
       "(\"physical\" | \"gradient\"), linear_solver (\"mumps\", \"torq\", ...), print_level "
       "(0..12), ipopt_options (any other Ipopt option: name -> int, float or str), threads "
       "(threads that evaluate the constraints and derivatives, split over the knots; 0: one "

@@ -34,6 +34,7 @@ InteriorPointOptions interior_point_options(const IpoptOptions& options) {
   result.barrier_update = options.mu_strategy.value_or(MuStrategy::Adaptive) == MuStrategy::Adaptive
                               ? BarrierUpdate::AdaptiveProbing
                               : BarrierUpdate::Monotone;
+  result.corrector = options.corrector.value_or(Corrector::Affine);
   if (is_torq_linear_solver(options.linear_solver))
     result.elimination = torq_elimination(options.linear_solver);
   return result;

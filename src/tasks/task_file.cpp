@@ -611,8 +611,8 @@ class TaskReader {
 
   void read_solver(const YamlField& solver) {
     solver.expect_map({"solver", "dynamics", "hessian", "tolerance", "max_iterations", "max_time",
-                       "max_cpu_time", "mu_strategy", "mu_oracle", "linear_solver", "print_level",
-                       "scaling", "threads", "options"});
+                       "max_cpu_time", "mu_strategy", "mu_oracle", "corrector", "linear_solver",
+                       "print_level", "scaling", "threads", "options"});
     IpoptOptions& options = task_.solver;
     if (solver["solver"].defined())
       task_.solver_backend = read_word(solver["solver"], kSolverWords);
@@ -636,6 +636,8 @@ class TaskReader {
       options.mu_strategy = read_word(solver["mu_strategy"], kMuStrategyWords);
     if (solver["mu_oracle"].defined())
       options.mu_oracle = read_word(solver["mu_oracle"], kMuOracleWords);
+    if (solver["corrector"].defined())
+      options.corrector = read_word(solver["corrector"], kCorrectorWords);
     if (solver["linear_solver"].defined()) options.linear_solver = solver["linear_solver"].text();
     if (solver["scaling"].defined())
       options.physical_scaling = read_word(solver["scaling"], kScalingWords);

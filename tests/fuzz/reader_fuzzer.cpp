@@ -18,6 +18,12 @@ const torq::fuzz::Reader& reader() {
 
 }  // namespace
 
+// LeakSanitizer's suppressions, built in so that a plain run of the target applies them:
+// Debian's urdfdom leaks the links and joints of some URDFs it rejects (shared_ptr cycles
+// between a link and its parent joint), which the first minute of fuzzing the URDF reader
+// finds. The same list as make sanitize's tests/fuzz/leak_suppressions.txt.
+extern "C" const char* __lsan_default_suppressions() { return "leak:liburdfdom_model\n"; }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const torq::fuzz::ReaderOutcome outcome = torq::fuzz::check_reader(reader(), text);

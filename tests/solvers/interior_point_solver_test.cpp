@@ -40,18 +40,29 @@ TrajectoryProblem slider_problem(DynamicsFormulation dynamics, double distance, 
   return problem;
 }
 
+/// The barrier updates, the adaptive one with and without Mehrotra's corrector.
+enum class Barrier { Monotone, AdaptiveProbing, MehrotraCorrector };
+
+void set_barrier(Barrier barrier, InteriorPointOptions& options) {
+  options.barrier_update =
+      barrier == Barrier::Monotone ? BarrierUpdate::Monotone : BarrierUpdate::AdaptiveProbing;
+  options.corrector = barrier == Barrier::MehrotraCorrector ? Corrector::Affine : Corrector::None;
+}
+
 /// Each formulation with each barrier update.
-using MethodCase = std::tuple<DynamicsFormulation, BarrierUpdate>;
+using MethodCase = std::tuple<DynamicsFormulation, Barrier>;
 
 std::string method_case_name(const ::testing::TestParamInfo<MethodCase>& info) {
-  const auto [dynamics, update] = info.param;
+  const auto [dynamics, barrier] = info.param;
   return std::string(dynamics_formulation_name(dynamics)) +
-         (update == BarrierUpdate::Monotone ? "Monotone" : "AdaptiveProbing");
+         (barrier == Barrier::Monotone          ? "Monotone"
+          : barrier == Barrier::AdaptiveProbing ? "AdaptiveProbing"
+                                                : "MehrotraCorrector");
 }
 
 const auto kEveryMethodCase = ::testing::Combine(
     ::testing::Values(DynamicsFormulation::Forward, DynamicsFormulation::Inverse),
-    ::testing::Values(BarrierUpdate::Monotone, BarrierUpdate::AdaptiveProbing));
+    ::testing::Values(Barrier::Monotone, Barrier::AdaptiveProbing, Barrier::MehrotraCorrector));
 
 class InteriorPointSwingUp : public ::testing::TestWithParam<MethodCase> {};
 
@@ -61,7 +72,7 @@ TEST_P(InteriorPointSwingUp, ReachesUprightAtIpoptsSolution) {
   const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
   InteriorPointOptions options;
   options.max_iterations = 300;
-  options.barrier_update = std::get<1>(GetParam());
+  set_barrier(std::get<1>(GetParam()), options);
   const SolveResult result = solve_with_interior_point(transcription, guess, options);
   ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
   EXPECT_LT(result.constraint_violation, 1e-7);
@@ -91,7 +102,7 @@ TEST_P(InteriorPointSwingUp, ReachesUprightWithALimitedMemoryHessian) {
   InteriorPointOptions options;
   options.hessian = HessianApproximation::LimitedMemory;
   options.max_iterations = 1000;
-  options.barrier_update = std::get<1>(GetParam());
+  set_barrier(std::get<1>(GetParam()), options);
   const SolveResult result = solve_with_interior_point(transcription, guess, options);
   ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
   std::cout << "[ l-bfgs   ] swing-up " << result.iterations << " iterations\n";
@@ -112,7 +123,7 @@ TEST_P(InteriorPointStrictlyConvex, AgreesWithIpoptOnTheOneSolution) {
   const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
   InteriorPointOptions options;
   options.tolerance = 1e-10;
-  options.barrier_update = std::get<1>(GetParam());
+  set_barrier(std::get<1>(GetParam()), options);
   const SolveResult result = solve_with_interior_point(transcription, guess, options);
   ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
   IpoptOptions ipopt;
@@ -129,7 +140,7 @@ TEST_P(InteriorPointStrictlyConvex, LimitedMemoryHessianFindsTheExactHessiansSol
   const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
   InteriorPointOptions options;
   options.tolerance = 1e-10;
-  options.barrier_update = std::get<1>(GetParam());
+  set_barrier(std::get<1>(GetParam()), options);
   const SolveResult exact = solve_with_interior_point(transcription, guess, options);
   ASSERT_TRUE(exact.solved()) << solve_status_name(exact.status) << ": " << exact.message;
   options.hessian = HessianApproximation::LimitedMemory;
@@ -165,7 +176,7 @@ TEST_P(InteriorPointStrictlyConvex, EndsInfeasibleWhereNoForceWithinTheLimitMove
   Transcription transcription(slider, slider_problem(std::get<0>(GetParam()), 1.0, 0.1));
   InteriorPointOptions options;
   options.max_iterations = 500;
-  options.barrier_update = std::get<1>(GetParam());
+  set_barrier(std::get<1>(GetParam()), options);
   const SolveResult result = solve_with_interior_point(
       transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options);
   EXPECT_EQ(result.status, SolveStatus::Infeasible) << result.message;
@@ -176,6 +187,35 @@ INSTANTIATE_TEST_SUITE_P(EveryMethod, InteriorPointStrictlyConvex, kEveryMethodC
                          method_case_name);
 
 INSTANTIATE_TEST_SUITE_P(EveryMethod, InteriorPointSwingUp, kEveryMethodCase, method_case_name);
+
+TEST(InteriorPointCorrector, ChangesTheAdaptiveUpdatesStepsAndNotTheMonotoneOnes) {
+  const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
+  Transcription transcription(pendulum, test::swing_up_problem(DynamicsFormulation::Inverse));
+  const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
+  // The swing-up has no cost: the iterates' violations tell the paths apart.
+  auto violations = [&](BarrierUpdate update, Corrector corrector) {
+    InteriorPointOptions options;
+    options.max_iterations = 300;
+    options.barrier_update = update;
+    options.corrector = corrector;
+    const SolveResult result = solve_with_interior_point(transcription, guess, options);
+    EXPECT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
+    std::vector<double> violation;
+    for (const IterationRecord& record : result.log) violation.push_back(record.infeasibility);
+    return violation;
+  };
+  // The corrector needs the affine-scaling step, which only the adaptive update's free mode
+  // computes; the monotone update's iterates are the same bits with it or without it.
+  EXPECT_EQ(violations(BarrierUpdate::Monotone, Corrector::Affine),
+            violations(BarrierUpdate::Monotone, Corrector::None));
+  const std::vector<double> plain = violations(BarrierUpdate::AdaptiveProbing, Corrector::None);
+  const std::vector<double> corrected =
+      violations(BarrierUpdate::AdaptiveProbing, Corrector::Affine);
+  ASSERT_GE(plain.size(), 2u);
+  ASSERT_GE(corrected.size(), 2u);
+  EXPECT_EQ(plain[0], corrected[0]);  // the same starting point
+  EXPECT_NE(plain[1], corrected[1]);  // the first step is the corrector's
+}
 
 /// The swing-up with the effort cost, whose solution a warm start begins from.
 TrajectoryProblem swing_up_with_effort(double final_angle) {

@@ -31,6 +31,8 @@ inline constexpr std::array<OptionWord<MuOracle>, 3> kMuOracleWords{
     {{"quality-function", MuOracle::QualityFunction},
      {"probing", MuOracle::Probing},
      {"loqo", MuOracle::Loqo}}};
+inline constexpr std::array<OptionWord<Corrector>, 2> kCorrectorWords{
+    {{"none", Corrector::None}, {"affine", Corrector::Affine}}};
 /// Whether the NLP is scaled by physical magnitudes (IpoptOptions::physical_scaling).
 inline constexpr std::array<OptionWord<bool>, 2> kScalingWords{
     {{"gradient", false}, {"physical", true}}};
@@ -46,8 +48,7 @@ std::optional<Value> parse_option_word(const std::array<OptionWord<Value>, N>& w
 
 /// The word that names `value` (every value of the enums above has one).
 template <typename Value, std::size_t N>
-constexpr const char* option_word_text(const std::array<OptionWord<Value>, N>& words,
-                                       Value value) {
+constexpr const char* option_word_text(const std::array<OptionWord<Value>, N>& words, Value value) {
   for (const OptionWord<Value>& word : words)
     if (word.value == value) return word.text;
   return "";

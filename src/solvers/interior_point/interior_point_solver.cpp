@@ -86,6 +86,14 @@ struct Iterate {
   VectorX<double> x, s, y, z_lower, z_upper, v_lower, v_upper;
 };
 
+/// Per-bound additions to mu in the complementarity a Newton step aims at, (distance + d)
+/// (z + dz) = mu + shift, over the bounds of x and s as the iterate's multipliers are
+/// (Mehrotra's corrector); empty: none.
+struct ComplementarityShift {
+  VectorX<double> z_lower, z_upper, v_lower, v_upper;
+  bool empty() const { return z_lower.size() == 0; }
+};
+
 /// Which entries of a vector have a finite lower or upper bound.
 struct Bounded {
   std::vector<int> lower, upper;
@@ -199,6 +207,12 @@ class InteriorPointMethod {
   /// mu_average)^3, from the affine-scaling direction `affine` (the Newton step with mu = 0)
   /// and the complementarity a full step to the boundary along it would leave.
   double probing_barrier(const VectorX<double>& affine) const;
+  /// Mehrotra's corrector: minus the product of each bound's distance and multiplier
+  /// changes along the affine-scaling direction `affine`.
+  ComplementarityShift mehrotra_shift(const VectorX<double>& affine) const;
+  /// What `shift` adds to the barrier problem's dual residual, over x then s (the shift over
+  /// the distance, with the sign of the barrier gradient's term of the bound).
+  VectorX<double> shift_gradient(const ComplementarityShift& shift) const;
   /// Sigma: the barrier terms' diagonal of the Newton system over x then s (bound
   /// multiplier over distance to the bound, summed over both bounds).
   VectorX<double> barrier_diagonal() const;
@@ -218,17 +232,28 @@ class InteriorPointMethod {
   /// solved inaccurately, so regularize more.
   bool factorize_newton_system(double mu, bool inaccurate);
   bool solve_newton_system(VectorX<double>& rhs);
-  /// The bound multipliers' steps of the primal step (dx, ds).
-  void bound_multiplier_steps(double mu, const VectorX<double>& dx, const VectorX<double>& ds,
+  /// The bound multipliers' steps of the primal step (dx, ds), aiming at mu plus `shift`.
+  void bound_multiplier_steps(double mu, const ComplementarityShift& shift,
+                              const VectorX<double>& dx, const VectorX<double>& ds,
                               Iterate& step) const;
   double primal_step_limit(const VectorX<double>& dx, const VectorX<double>& ds, double tau) const;
-  /// The filter line search with second-order corrections; true if a step was taken.
-  bool line_search(double mu, const VectorX<double>& dual_mu, const VectorX<double>& direction);
+  /// The same for the bound multipliers' steps in `step`.
+  double dual_step_limit(const Iterate& step, double tau) const;
+  /// The product of the primal and dual steps to the fraction-to-the-boundary of `direction`
+  /// aiming at mu + `shift`.
+  double step_lengths(double mu, const ComplementarityShift& shift,
+                      const VectorX<double>& direction) const;
+  /// The filter line search with second-order corrections along `direction`, the Newton
+  /// step of the dual residual `dual_mu` and the complementarity mu + `shift`; true if a
+  /// step was taken.
+  bool line_search(double mu, const VectorX<double>& dual_mu, const ComplementarityShift& shift,
+                   const VectorX<double>& direction);
   /// Whether a trial point is acceptable to the filter and the current iterate; sets
   /// `f_type` if the step is one of the objective (switching condition holds).
   bool acceptable(double theta_trial, double phi_trial, double alpha, double slope, double theta,
                   double phi, bool& f_type) const;
-  void take_step(double mu, const VectorX<double>& direction, double alpha);
+  void take_step(double mu, const ComplementarityShift& shift, const VectorX<double>& direction,
+                 double alpha);
   /// The feasibility restoration, when the line search finds no step: minimum-norm
   /// Gauss-Newton steps on the constraint violation (the Newton system without the
   /// Hessian, in the metric of the barrier terms plus a proximity term), kept inside the
@@ -346,14 +371,10 @@ double InteriorPointMethod::probing_barrier(const VectorX<double>& affine) const
   const Iterate& it = current_;
   const VectorX<double> dx = affine.head(n_), ds = affine.segment(n_, m_d_);
   Iterate step;
-  bound_multiplier_steps(0, dx, ds, step);
+  bound_multiplier_steps(0, {}, dx, ds, step);
   // The longest steps to the boundary (tau = 1), primal and dual apart.
   const double alpha = primal_step_limit(dx, ds, 1);
-  const double alpha_dual =
-      std::min({largest_multiplier_step(it.z_lower, step.z_lower, x_bounded_.lower, 1),
-                largest_multiplier_step(it.z_upper, step.z_upper, x_bounded_.upper, 1),
-                largest_multiplier_step(it.v_lower, step.v_lower, s_bounded_.lower, 1),
-                largest_multiplier_step(it.v_upper, step.v_upper, s_bounded_.upper, 1)});
+  const double alpha_dual = dual_step_limit(step, 1);
   double sum = 0;
   std::size_t count = 0;
   auto add = [&](const std::vector<int>& indices, auto distance, const VectorX<double>& direction,
@@ -382,6 +403,38 @@ double InteriorPointMethod::probing_barrier(const VectorX<double>& affine) const
   const double affine_average = std::max(0.0, sum / static_cast<double>(count));
   const double sigma = std::min(kLargestCentering, std::pow(affine_average / average, 3));
   return sigma * average;
+}
+
+ComplementarityShift InteriorPointMethod::mehrotra_shift(const VectorX<double>& affine) const {
+  const VectorX<double> dx = affine.head(n_), ds = affine.segment(n_, m_d_);
+  Iterate step;
+  bound_multiplier_steps(0, {}, dx, ds, step);
+  ComplementarityShift shift;
+  // A lower bound's distance changes by the step, an upper one's by minus it.
+  auto products = [](const std::vector<int>& indices, const VectorX<double>& direction, double sign,
+                     const VectorX<double>& multiplier_step, VectorX<double>& out) {
+    out.setZero(multiplier_step.size());
+    for (int i : indices) out[i] = -sign * direction[i] * multiplier_step[i];
+  };
+  products(x_bounded_.lower, dx, 1, step.z_lower, shift.z_lower);
+  products(x_bounded_.upper, dx, -1, step.z_upper, shift.z_upper);
+  products(s_bounded_.lower, ds, 1, step.v_lower, shift.v_lower);
+  products(s_bounded_.upper, ds, -1, step.v_upper, shift.v_upper);
+  return shift;
+}
+
+VectorX<double> InteriorPointMethod::shift_gradient(const ComplementarityShift& shift) const {
+  const Iterate& it = current_;
+  VectorX<double> gradient = VectorX<double>::Zero(n_ + m_d_);
+  for (int i : x_bounded_.lower)
+    gradient[i] -= shift.z_lower[i] / (it.x[i] - nlp_.variable_lower()[i]);
+  for (int i : x_bounded_.upper)
+    gradient[i] += shift.z_upper[i] / (nlp_.variable_upper()[i] - it.x[i]);
+  for (int i : s_bounded_.lower)
+    gradient[n_ + i] -= shift.v_lower[i] / (it.s[i] - nlp_.inequality_lower()[i]);
+  for (int i : s_bounded_.upper)
+    gradient[n_ + i] += shift.v_upper[i] / (nlp_.inequality_upper()[i] - it.s[i]);
+  return gradient;
 }
 
 VectorX<double> InteriorPointMethod::barrier_dual_residual(double mu) const {
@@ -498,36 +551,40 @@ bool InteriorPointMethod::solve_newton_system(VectorX<double>& rhs) {
   return std::isfinite(ratio) && ratio <= kLargestSolveResidual;
 }
 
-void InteriorPointMethod::bound_multiplier_steps(double mu, const VectorX<double>& dx,
+void InteriorPointMethod::bound_multiplier_steps(double mu, const ComplementarityShift& shift,
+                                                 const VectorX<double>& dx,
                                                  const VectorX<double>& ds, Iterate& step) const {
   const Iterate& it = current_;
   step.z_lower.setZero(n_);
   step.z_upper.setZero(n_);
   step.v_lower.setZero(m_d_);
   step.v_upper.setZero(m_d_);
-  // (distance + sign d) (z + dz) = mu linearized: dz = (mu - sign z d) / distance - z, with
-  // d the bounded entry's step and sign +1 for a lower bound, -1 for an upper one.
-  auto steps = [mu](const std::vector<int>& indices, const VectorX<double>& multipliers,
-                    const VectorX<double>& direction, auto distance, double sign,
-                    VectorX<double>& multiplier_step) {
+  // (distance + sign d) (z + dz) = mu + shift linearized: dz = (mu + shift - sign z d) /
+  // distance - z, with d the bounded entry's step and sign +1 for a lower bound, -1 for an
+  // upper one.
+  auto steps = [&](const std::vector<int>& indices, const VectorX<double>& multipliers,
+                   const VectorX<double>& direction, auto distance, double sign,
+                   const VectorX<double>& shifts, VectorX<double>& multiplier_step) {
     for (int i : indices)
       multiplier_step[i] =
-          (mu - sign * multipliers[i] * direction[i]) / distance(i) - multipliers[i];
+          (mu + (shift.empty() ? 0 : shifts[i]) - sign * multipliers[i] * direction[i]) /
+              distance(i) -
+          multipliers[i];
   };
   const VectorX<double>&x_lower = nlp_.variable_lower(), &x_upper = nlp_.variable_upper();
   const VectorX<double>&s_lower = nlp_.inequality_lower(), &s_upper = nlp_.inequality_upper();
   steps(
       x_bounded_.lower, it.z_lower, dx, [&](int i) { return it.x[i] - x_lower[i]; }, 1,
-      step.z_lower);
+      shift.z_lower, step.z_lower);
   steps(
       x_bounded_.upper, it.z_upper, dx, [&](int i) { return x_upper[i] - it.x[i]; }, -1,
-      step.z_upper);
+      shift.z_upper, step.z_upper);
   steps(
       s_bounded_.lower, it.v_lower, ds, [&](int i) { return it.s[i] - s_lower[i]; }, 1,
-      step.v_lower);
+      shift.v_lower, step.v_lower);
   steps(
       s_bounded_.upper, it.v_upper, ds, [&](int i) { return s_upper[i] - it.s[i]; }, -1,
-      step.v_upper);
+      shift.v_upper, step.v_upper);
 }
 
 double InteriorPointMethod::primal_step_limit(const VectorX<double>& dx, const VectorX<double>& ds,
@@ -538,15 +595,27 @@ double InteriorPointMethod::primal_step_limit(const VectorX<double>& dx, const V
                    tau));
 }
 
-void InteriorPointMethod::take_step(double mu, const VectorX<double>& direction, double alpha) {
+double InteriorPointMethod::dual_step_limit(const Iterate& step, double tau) const {
+  return std::min({largest_multiplier_step(current_.z_lower, step.z_lower, x_bounded_.lower, tau),
+                   largest_multiplier_step(current_.z_upper, step.z_upper, x_bounded_.upper, tau),
+                   largest_multiplier_step(current_.v_lower, step.v_lower, s_bounded_.lower, tau),
+                   largest_multiplier_step(current_.v_upper, step.v_upper, s_bounded_.upper, tau)});
+}
+
+double InteriorPointMethod::step_lengths(double mu, const ComplementarityShift& shift,
+                                         const VectorX<double>& direction) const {
+  const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
+  Iterate step;
+  bound_multiplier_steps(mu, shift, dx, ds, step);
+  return primal_step_limit(dx, ds, tau_) * dual_step_limit(step, tau_);
+}
+
+void InteriorPointMethod::take_step(double mu, const ComplementarityShift& shift,
+                                    const VectorX<double>& direction, double alpha) {
   Iterate step;
   const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
-  bound_multiplier_steps(mu, dx, ds, step);
-  const double alpha_dual =
-      std::min({largest_multiplier_step(current_.z_lower, step.z_lower, x_bounded_.lower, tau_),
-                largest_multiplier_step(current_.z_upper, step.z_upper, x_bounded_.upper, tau_),
-                largest_multiplier_step(current_.v_lower, step.v_lower, s_bounded_.lower, tau_),
-                largest_multiplier_step(current_.v_upper, step.v_upper, s_bounded_.upper, tau_)});
+  bound_multiplier_steps(mu, shift, dx, ds, step);
+  const double alpha_dual = dual_step_limit(step, tau_);
   current_.x += alpha * dx;
   current_.s += alpha * ds;
   current_.y += alpha * direction.tail(m_);
@@ -708,6 +777,7 @@ bool InteriorPointMethod::acceptable(double theta_trial, double phi_trial, doubl
 }
 
 bool InteriorPointMethod::line_search(double mu, const VectorX<double>& dual_mu,
+                                      const ComplementarityShift& shift,
                                       const VectorX<double>& direction) {
   const Iterate& it = current_;
   const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
@@ -732,7 +802,7 @@ bool InteriorPointMethod::line_search(double mu, const VectorX<double>& dual_mu,
     bool f_type = false;
     if (!acceptable(trial.theta, phi_trial, alpha_test, slope, theta, phi, f_type)) return false;
     if (!f_type) filter_.add((1 - kThetaDecrease) * theta, phi - kPhiDecrease * theta);
-    take_step(mu, step, alpha);
+    take_step(mu, shift, step, alpha);
     evaluation_ = trial;
     return true;
   };
@@ -830,7 +900,7 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
     alpha = best_alpha;
     trial = best_trial;
     if (!decreased) return Restoration::Stationary;
-    take_step(mu, direction, alpha);
+    take_step(mu, {}, direction, alpha);
     evaluation_ = trial;
     reset_bound_multipliers(mu);
     if (!evaluate_derivatives()) return Restoration::Failed;
@@ -1056,6 +1126,9 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
     // inaccurate, or the line search finds no acceptable step, the restoration phase (as
     // Ipopt's emergency mode).
     VectorX<double> direction;
+    // The dual residual the step is of: dual_mu, plus the corrector's terms if it has one.
+    VectorX<double> step_dual = dual_mu, plain;
+    ComplementarityShift shift;
     remember_point_before_step();
     bool accurate = false, factorized = true;
     for (int attempt = 0; attempt < kInaccurateSolveRetries && !accurate; ++attempt) {
@@ -1078,11 +1151,32 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
         mu = probed;
         tau_ = std::max(kSmallestFractionToBoundary, 1 - mu);
         dual_mu = dual_residual(mu);
+        // Not where the inertia was corrected (Ipopt's skip_corr_if_neg_curv): that step is
+        // not the Newton step whose second-order term the corrector adds.
+        if (options_.corrector == Corrector::Affine && regularization_ == 0)
+          shift = mehrotra_shift(affine);
       }
       direction = newton_rhs(dual_mu, evaluation_.residual);
       accurate = solve_newton_system(direction);
+      if (accurate && !shift.empty()) {
+        step_dual = dual_mu + shift_gradient(shift);
+        VectorX<double> corrected = newton_rhs(step_dual, evaluation_.residual);
+        if (solve_newton_system(corrected) &&
+            step_lengths(mu, shift, corrected) >= step_lengths(mu, {}, direction)) {
+          plain = std::move(direction);
+          direction = std::move(corrected);
+        } else {
+          shift = {};
+          step_dual = dual_mu;
+        }
+      }
     }
-    if (!factorized || !accurate || !line_search(mu, dual_mu, direction)) {
+    bool stepped = factorized && accurate && line_search(mu, step_dual, shift, direction);
+    if (factorized && accurate && !stepped && !shift.empty()) {
+      // No step along the corrected direction: the Newton step without the corrector.
+      stepped = line_search(mu, dual_mu, {}, plain);
+    }
+    if (!stepped) {
       const std::string reason =
           !factorized ? "no factorization of the Newton system had a minimizer's inertia (" +
                             system_.solver().diagnosis() + ")"

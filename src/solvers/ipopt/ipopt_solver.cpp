@@ -89,6 +89,9 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
                              ? "monotone"
                              : "adaptive"));
   if (options.mu_oracle) setter.set("mu_oracle", std::string(mu_oracle_name(*options.mu_oracle)));
+  if (options.corrector)
+    setter.set("corrector_type",
+               std::string(*options.corrector == Corrector::Affine ? "affine" : "none"));
   if (is_torq_linear_solver(options.linear_solver)) {
     // torq's solver takes MA27's place (knot_linear_solver.hpp); MA27's companion scaling
     // routine (MC19) is not there, and a knot-wise elimination needs none.

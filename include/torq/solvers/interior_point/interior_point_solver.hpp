@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 
+#include "torq/solvers/corrector.hpp"
 #include "torq/solvers/hessian_approximation.hpp"
 #include "torq/solvers/kkt/knot_kkt_solver.hpp"
 #include "torq/solvers/solve_result.hpp"
@@ -49,6 +50,12 @@ struct InteriorPointOptions {
   double initial_barrier = 0.1;
   /// The default measured fewer iterations on every reference task (README).
   BarrierUpdate barrier_update = BarrierUpdate::AdaptiveProbing;
+  /// Mehrotra's corrector, in the adaptive update's free mode only (where the probing has
+  /// solved for the affine-scaling step: the corrected step is a third solve with the same
+  /// factorization). Where the filter line search accepts no step along the corrected
+  /// direction, the step without the corrector is taken instead. The default measured fewer
+  /// factorizations on seven of the eight reference problems (README).
+  Corrector corrector = Corrector::Affine;
   KktElimination elimination = KktElimination::Automatic;
   /// The exact Hessian of the Lagrangian, or a limited-memory BFGS approximation of it from
   /// the last `limited_memory_history` steps (Ipopt's hessian_approximation and

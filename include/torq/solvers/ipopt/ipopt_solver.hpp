@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "torq/solvers/corrector.hpp"
 #include "torq/solvers/hessian_approximation.hpp"
 #include "torq/solvers/kkt/knot_kkt_solver.hpp"
 #include "torq/solvers/solve_result.hpp"
@@ -40,6 +41,9 @@ struct IpoptOptions {
   /// measured fewer iterations on every reference task, README).
   std::optional<MuStrategy> mu_strategy;
   std::optional<MuOracle> mu_oracle;  // for the adaptive strategy; unset: Ipopt's default
+  /// Mehrotra's corrector (Ipopt's corrector_type); unset: each solver's default, Ipopt's
+  /// none and torq's method's affine (fewer factorizations on the reference tasks, README).
+  std::optional<Corrector> corrector;
   std::string linear_solver = "mumps";
   int print_level = 0;  // Ipopt's console output, 0..12
   /// Scales the NLP by physical magnitudes (torques by their limits, forces by the robot's
