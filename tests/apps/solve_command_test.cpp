@@ -528,6 +528,8 @@ TEST_F(SolveCommand, BadCommandLinesAreUsageErrors) {
       {{"solve", task_path, "--threads", "-1"}, "--threads: expected an integer in 0..256"},
       {{"solve", task_path, "--tolerance", "0"}, "--tolerance: expected a positive number"},
       {{"solve", task_path, "--mu-strategy", "fast"}, "--mu-strategy: expected monotone"},
+      {{"solve", task_path, "--corrector", "gondzio"},
+       "--corrector: expected none or affine, got 'gondzio'"},
       {{"solve", task_path, "--quiet=yes"}, "takes no value"},
   };
   for (const Case& c : cases) {
@@ -670,13 +672,22 @@ TEST_F(SolveCommand, TorqsInteriorPointMethodSolvesWhatIpoptSolves) {
                 1e-6 * ipopt["objective"].get<double>());
     expect_log_matches_csv(torq["log"], test::read_file(torq_out + "/solver_log.csv"));
   }
-  // The adaptive barrier update (Mehrotra's probing) finds the same optimum.
-  const test::CliResult adaptive =
-      solve(task_path, out("adaptive"), {"--solver", "torq", "--mu-strategy", "adaptive"});
-  ASSERT_EQ(adaptive.exit_code, kSolved) << adaptive;
-  EXPECT_NEAR(read_json(out("adaptive") + "/solution.json")["objective"].get<double>(),
-              read_json(out("ipopt-forward") + "/solution.json")["objective"].get<double>(),
-              1e-6 * read_json(out("ipopt-forward") + "/solution.json")["objective"].get<double>());
+  // The adaptive barrier update (Mehrotra's probing), without and with Mehrotra's corrector
+  // (the default), finds the same optimum, with both solvers.
+  const double optimum =
+      read_json(out("ipopt-forward") + "/solution.json")["objective"].get<double>();
+  for (const std::vector<std::string>& options :
+       {std::vector<std::string>{"--solver", "torq", "--corrector", "none"},
+        std::vector<std::string>{"--solver", "torq", "--corrector", "affine"},
+        std::vector<std::string>{"--solver", "ipopt", "--corrector", "affine"}}) {
+    SCOPED_TRACE(options[1] + " " + options[3]);
+    std::vector<std::string> arguments = options;
+    arguments.insert(arguments.end(), {"--mu-strategy", "adaptive"});
+    const test::CliResult adaptive = solve(task_path, out("adaptive"), arguments);
+    ASSERT_EQ(adaptive.exit_code, kSolved) << adaptive;
+    EXPECT_NEAR(read_json(out("adaptive") + "/solution.json")["objective"].get<double>(), optimum,
+                1e-6 * optimum);
+  }
   // The task file chooses the solver too.
   const test::CliResult from_file =
       solve(task(std::string(kEasyTask) + "solver: {solver: torq}\n", "torq.yaml"), out("file"));

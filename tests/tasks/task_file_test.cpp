@@ -528,6 +528,7 @@ TEST(TaskFile, SolverOptionsAndTypedPassThrough) {
   max_cpu_time: 30
   mu_strategy: adaptive
   mu_oracle: probing
+  corrector: affine
   linear_solver: mumps
   print_level: 3
   threads: 2
@@ -549,6 +550,7 @@ TEST(TaskFile, SolverOptionsAndTypedPassThrough) {
   EXPECT_EQ(options.mu_strategy, MuStrategy::Adaptive);
   ASSERT_TRUE(options.mu_oracle);
   EXPECT_EQ(*options.mu_oracle, MuOracle::Probing);
+  EXPECT_EQ(options.corrector, Corrector::Affine);
   EXPECT_EQ(options.linear_solver, "mumps");
   EXPECT_EQ(options.print_level, 3);
   EXPECT_EQ(task.threads, 2);
@@ -565,11 +567,15 @@ TEST(TaskFile, SolverOptionsAndTypedPassThrough) {
   hessian: exact
   mu_strategy: monotone
   mu_oracle: loqo
+  corrector: none
 )");
   EXPECT_EQ(other.problem.dynamics, DynamicsFormulation::Inverse);
   EXPECT_EQ(other.solver.hessian, HessianApproximation::Exact);
   EXPECT_EQ(other.solver.mu_strategy, MuStrategy::Monotone);
   EXPECT_EQ(*other.solver.mu_oracle, MuOracle::Loqo);
+  EXPECT_EQ(other.solver.corrector, Corrector::None);
+  // Unset: each solver's own default.
+  EXPECT_FALSE(parse(kIiwaHeader).solver.corrector);
 }
 
 // --- the shipped tasks -----------------------------------------------------------------------
@@ -808,6 +814,8 @@ TEST(BadTaskFile, BadEnumValues) {
                "expected 'monotone' or 'adaptive', got 'fast'");
   expect_error(std::string(kIiwaHeader) + "solver:\n  mu_oracle: guess\n", 5, "solver.mu_oracle",
                "got 'guess'");
+  expect_error(std::string(kIiwaHeader) + "solver:\n  corrector: mehrotra\n", 5, "solver.corrector",
+               "expected 'none' or 'affine', got 'mehrotra'");
   expect_error(std::string(kIiwaHeader) + "cost: time\n", 4, "cost",
                "expected 'none' or 'effort', got 'time'");
   expect_error(std::string(kAnymalHeader) +
