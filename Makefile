@@ -79,7 +79,7 @@ demo: deps
 	  $(BUILD_DIR)/bin/torq solve tasks/$$name.yaml --dynamics $$dynamics \
 	    --out $(DEMO_DIR)/$$name-$$dynamics "$$@" || status=1; echo; }; \
 	solve iiwa_circle inverse --solver torq; solve iiwa_circle forward --solver torq; \
-	solve anymal_jump inverse --linear-solver torq; solve anymal_jump forward --solver torq; \
+	solve anymal_jump inverse --solver torq; solve anymal_jump forward --solver torq; \
 	solve talos_jump inverse; \
 	echo "== the solutions side by side"; \
 	$(BUILD_DIR)/bin/torq compare $(DEMO_DIR)/iiwa_circle-inverse/solution.json \
