@@ -14,7 +14,7 @@ APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liburdfdom-dev libtinyxm
 # npm conflicts with Debian's npm package.
 NODE_PACKAGES := nodejs npm
 
-.PHONY: deps build test sanitize fuzz demo bench experiments models clean
+.PHONY: deps build test sanitize fuzz fuzz-campaign demo bench experiments models clean
 
 # Installs the Debian packages the build, tests, demo and benchmarks need. Quiet and
 # quick when everything is already there.
@@ -64,6 +64,23 @@ fuzz: deps
 	cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DTORQ_FUZZ=ON
 	cmake --build $(FUZZ_DIR) -j$(JOBS) --target torq_fuzz_seeds \
 	  $(foreach reader,urdf srdf task state solution,torq_fuzz_$(reader))
+
+# The long fuzzing (README, "Fuzzing"): each reader's target in turn for FUZZ_SECONDS, on
+# a corpus in $(FUZZ_DIR)/corpus that later runs continue from; what a target finds is kept
+# in $(FUZZ_DIR)/artifacts/READER/ and the run fails.
+FUZZ_SECONDS ?= 900
+FUZZ_READERS := urdf task srdf state solution
+fuzz-campaign: fuzz
+	@test -d $(FUZZ_DIR)/corpus || $(FUZZ_DIR)/bin/torq_fuzz_seeds $(FUZZ_DIR)/corpus
+	@status=0; for reader in $(FUZZ_READERS); do \
+	  mkdir -p $(FUZZ_DIR)/artifacts/$$reader; \
+	  echo "== torq_fuzz_$$reader for $(FUZZ_SECONDS) s ($(FUZZ_DIR)/fuzz-$$reader.log)"; \
+	  $(FUZZ_DIR)/bin/torq_fuzz_$$reader $(FUZZ_DIR)/corpus/$$reader \
+	    -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 \
+	    -artifact_prefix=$(FUZZ_DIR)/artifacts/$$reader/ > $(FUZZ_DIR)/fuzz-$$reader.log 2>&1 \
+	    || { status=1; echo "torq_fuzz_$$reader found an input: $(FUZZ_DIR)/artifacts/$$reader"; }; \
+	  grep -E "^Done|stat::number_of_executed_units" $(FUZZ_DIR)/fuzz-$$reader.log; done; \
+	exit $$status
 
 # The main job: the three reference tasks (FORMULATION.md) as shipped, the iiwa and the
 # ANYmal with forward and with inverse dynamics defects, TALOS with inverse ones (its
