@@ -1126,12 +1126,14 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
     // inaccurate, or the line search finds no acceptable step, the restoration phase (as
     // Ipopt's emergency mode).
     VectorX<double> direction;
-    // The dual residual the step is of: dual_mu, plus the corrector's terms if it has one.
-    VectorX<double> step_dual = dual_mu, plain;
+    // The dual residual the step is of (dual_mu, plus the corrector's terms if it has one),
+    // and with the corrector the step without it.
+    VectorX<double> step_dual, plain;
     ComplementarityShift shift;
     remember_point_before_step();
     bool accurate = false, factorized = true;
     for (int attempt = 0; attempt < kInaccurateSolveRetries && !accurate; ++attempt) {
+      shift = {};
       factorized = factorize_newton_system(mu, attempt > 0);
       if (!factorized) break;
       if (free_mode) {
@@ -1156,18 +1158,19 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
         if (options_.corrector == Corrector::Affine && regularization_ == 0)
           shift = mehrotra_shift(affine);
       }
+      step_dual = dual_mu;
       direction = newton_rhs(dual_mu, evaluation_.residual);
       accurate = solve_newton_system(direction);
       if (accurate && !shift.empty()) {
-        step_dual = dual_mu + shift_gradient(shift);
-        VectorX<double> corrected = newton_rhs(step_dual, evaluation_.residual);
+        VectorX<double> corrected_dual = dual_mu + shift_gradient(shift);
+        VectorX<double> corrected = newton_rhs(corrected_dual, evaluation_.residual);
         if (solve_newton_system(corrected) &&
             step_lengths(mu, shift, corrected) >= step_lengths(mu, {}, direction)) {
           plain = std::move(direction);
           direction = std::move(corrected);
+          step_dual = std::move(corrected_dual);
         } else {
           shift = {};
-          step_dual = dual_mu;
         }
       }
     }
