@@ -12,6 +12,12 @@ namespace {
 
 // Vertices of the polygon that circumscribes a cylinder's rim circles (see the header).
 constexpr int kRimVertices = 8;
+// The hull filter below visits every plane through three vertices against every vertex:
+// n^4 / 6 steps, 45 million at this bound (ANYmal's base has 96 vertices). A link of 80
+// boxes (640 vertices) took 4 s, and a fuzzed task file hit libFuzzer's timeout here;
+// beyond the bound every vertex is kept, since the row of a vertex inside the hull is
+// implied by the others' and only costs the solver.
+constexpr int kMostFilteredVertices = 128;
 
 void add_point(std::vector<ClearancePoint>& points, const Vector3<double>& position,
                double radius) {
@@ -27,11 +33,11 @@ void add_point(std::vector<ClearancePoint>& points, const Vector3<double>& posit
 /// vertex inside the hull, as where two of a link's boxes overlap, is never the lowest and
 /// its row would only cost the solver. A point is kept when it lies on a plane through three
 /// of the points with every point on one side (a supporting plane); every hull vertex lies
-/// on a facet's plane, and a point inside the hull on none. Fewer than 5 points, or points
-/// in one plane, are kept as they are.
+/// on a facet's plane, and a point inside the hull on none. Fewer than 5 points, more than
+/// kMostFilteredVertices, or points in one plane, are kept as they are.
 std::vector<ClearancePoint> hull_vertices(const std::vector<ClearancePoint>& vertices) {
   const int n = static_cast<int>(vertices.size());
-  if (n < 5) return vertices;
+  if (n < 5 || n > kMostFilteredVertices) return vertices;
   double scale = 0;
   for (const ClearancePoint& v : vertices)
     scale = std::max(scale, (v.position - vertices[0].position).norm());

@@ -75,6 +75,28 @@ TEST(ClearancePoints, OfACylinderAreAPrismThatContainsItAndIsAtMostSlightlyLower
   }
 }
 
+TEST(ClearancePoints, DropTheVerticesInsideTheHullUpTo128AndKeepEveryOneBeyond) {
+  VisualShape outer, inner;
+  outer.size = {1, 1, 1};
+  inner.size = {0.2, 0.3, 0.4};
+  inner.origin = {Matrix3<double>(Eigen::AngleAxisd(0.4, Vector3<double>(1, 2, 3).normalized())),
+                  Vector3<double>(0.1, -0.1, 0.05)};
+  // A box inside another: its corners are never the lowest point.
+  const std::vector<ClearancePoint> filtered = clearance_points({outer, inner});
+  ASSERT_EQ(filtered.size(), 8u);
+  for (const ClearancePoint& point : filtered)
+    EXPECT_TRUE(point.position.cwiseAbs().isApprox(outer.size / 2, 1e-12))
+        << point.position.transpose();
+  // Past 128 vertices the filter, n^4 / 6 steps, is skipped: the outer box and sixteen
+  // inner ones, 136 vertices, all kept.
+  std::vector<VisualShape> many = {outer};
+  for (int k = 0; k < 16; ++k) {
+    inner.origin.translation = Vector3<double>(0.025 * k - 0.2, 0.01 * k, -0.015 * k);
+    many.push_back(inner);
+  }
+  EXPECT_EQ(clearance_points(many).size(), 136u);
+}
+
 /// ANYmal standing with the clearance of `links` at knots 1 and 2 of 4.
 struct AnymalClearance {
   Robot anymal = load_robot("anymal_b");

@@ -21,8 +21,8 @@
 namespace torq {
 
 /// The candidate lowest points of a link's shapes (link coordinates, see above), without
-/// repeats and without the vertices inside the convex hull of the others (never the
-/// lowest); empty when no shape is a box, cylinder or sphere.
+/// repeats and, for a link of at most 128 vertices, without those inside the convex hull of
+/// the others (never the lowest); empty when no shape is a box, cylinder or sphere.
 std::vector<ClearancePoint> clearance_points(const std::vector<VisualShape>& shapes);
 
 class ClearanceConstraint final : public ConstraintBlock {
