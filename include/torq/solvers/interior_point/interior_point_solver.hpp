@@ -53,8 +53,8 @@ struct InteriorPointOptions {
   /// Mehrotra's corrector, in the adaptive update's free mode only (where the probing has
   /// solved for the affine-scaling step: the corrected step is a third solve with the same
   /// factorization). Where the filter line search accepts no step along the corrected
-  /// direction, the step without the corrector is taken instead. The default measured fewer
-  /// factorizations on seven of the eight reference problems (README).
+  /// direction, the step without the corrector is taken instead. The default: it took fewer
+  /// factorizations on five of the eight reference problems and lost on one (README).
   Corrector corrector = Corrector::Affine;
   KktElimination elimination = KktElimination::Automatic;
   /// The exact Hessian of the Lagrangian, or a limited-memory BFGS approximation of it from
