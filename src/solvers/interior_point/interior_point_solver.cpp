@@ -206,10 +206,13 @@ class InteriorPointMethod {
   /// Mehrotra's probing: the barrier parameter sigma * mu_average, sigma = (mu_affine /
   /// mu_average)^3, from the affine-scaling direction `affine` (the Newton step with mu = 0)
   /// and the complementarity a full step to the boundary along it would leave.
-  double probing_barrier(const VectorX<double>& affine) const;
+  /// `affine_step` holds the direction's bound multiplier steps (bound_multiplier_steps with
+  /// mu = 0), which the corrector uses too.
+  double probing_barrier(const VectorX<double>& affine, const Iterate& affine_step) const;
   /// Mehrotra's corrector: minus the product of each bound's distance and multiplier
   /// changes along the affine-scaling direction `affine`.
-  ComplementarityShift mehrotra_shift(const VectorX<double>& affine) const;
+  ComplementarityShift mehrotra_shift(const VectorX<double>& affine,
+                                      const Iterate& affine_step) const;
   /// What `shift` adds to the barrier problem's dual residual, over x then s (the shift over
   /// the distance, with the sign of the barrier gradient's term of the bound).
   VectorX<double> shift_gradient(const ComplementarityShift& shift) const;
@@ -367,11 +370,10 @@ double InteriorPointMethod::average_complementarity() const {
   return count > 0 ? sum / static_cast<double>(count) : 0;
 }
 
-double InteriorPointMethod::probing_barrier(const VectorX<double>& affine) const {
+double InteriorPointMethod::probing_barrier(const VectorX<double>& affine,
+                                            const Iterate& step) const {
   const Iterate& it = current_;
   const VectorX<double> dx = affine.head(n_), ds = affine.segment(n_, m_d_);
-  Iterate step;
-  bound_multiplier_steps(0, {}, dx, ds, step);
   // The longest steps to the boundary (tau = 1), primal and dual apart.
   const double alpha = primal_step_limit(dx, ds, 1);
   const double alpha_dual = dual_step_limit(step, 1);
@@ -405,10 +407,9 @@ double InteriorPointMethod::probing_barrier(const VectorX<double>& affine) const
   return sigma * average;
 }
 
-ComplementarityShift InteriorPointMethod::mehrotra_shift(const VectorX<double>& affine) const {
+ComplementarityShift InteriorPointMethod::mehrotra_shift(const VectorX<double>& affine,
+                                                         const Iterate& step) const {
   const VectorX<double> dx = affine.head(n_), ds = affine.segment(n_, m_d_);
-  Iterate step;
-  bound_multiplier_steps(0, {}, dx, ds, step);
   ComplementarityShift shift;
   // A lower bound's distance changes by the step, an upper one's by minus it.
   auto products = [](const std::vector<int>& indices, const VectorX<double>& direction, double sign,
@@ -1141,12 +1142,14 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
         // with the mu it suggests share the factorization.
         VectorX<double> affine = newton_rhs(barrier_dual_residual(0), evaluation_.residual);
         if (!solve_newton_system(affine)) continue;
+        Iterate affine_step;
+        bound_multiplier_steps(0, {}, affine.head(n_), affine.segment(n_, m_d_), affine_step);
         // Unlike Ipopt's, the free mode never raises mu: from the paper's problems' starting
         // points (bound multipliers 1, torques 80 N m from their limits) the heuristic asks
         // for mu of 25 and more, and the solves took more iterations (ANYmal forward 15
         // against 9 with mu capped so, iiwa 8 and 13 against 7 and 6).
         const double probed =
-            std::min(mu, std::clamp(probing_barrier(affine),
+            std::min(mu, std::clamp(probing_barrier(affine, affine_step),
                                     std::min(kSmallestAdaptiveBarrier, smallest_barrier),
                                     std::max(largest_barrier, smallest_barrier)));
         if (probed != mu) filter_.clear();  // the filter holds the last barrier problem's
@@ -1156,7 +1159,7 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
         // Not where the inertia was corrected (Ipopt's skip_corr_if_neg_curv): that step is
         // not the Newton step whose second-order term the corrector adds.
         if (options_.corrector == Corrector::Affine && regularization_ == 0)
-          shift = mehrotra_shift(affine);
+          shift = mehrotra_shift(affine, affine_step);
       }
       step_dual = dual_mu;
       direction = newton_rhs(dual_mu, evaluation_.residual);
