@@ -134,8 +134,7 @@ set_property(TARGET torq PROPERTY SOURCES ${TORQ_CORE_SOURCES})
 file(GLOB_RECURSE TORQ_KKT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/solvers/kkt/*.cpp)
 add_library(torq_kkt ${TORQ_KKT_SOURCES})
 target_link_libraries(torq_kkt PUBLIC torq)
-file(GLOB_RECURSE TORQ_IPOPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/solvers/*.cpp)
-list(FILTER TORQ_IPOPT_SOURCES EXCLUDE REGEX "${CMAKE_SOURCE_DIR}/src/solvers/(kkt|interior_point)/")
+file(GLOB_RECURSE TORQ_IPOPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/solvers/ipopt/*.cpp)
 add_library(torq_ipopt ${TORQ_IPOPT_SOURCES})
 target_link_libraries(torq_ipopt PUBLIC torq torq_kkt PRIVATE PkgConfig::IPOPT)
 # torq's own interior-point method, on the KKT solver: no Ipopt, no MUMPS.
@@ -143,8 +142,12 @@ file(GLOB_RECURSE TORQ_INTERIOR_POINT_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/solvers/interior_point/*.cpp)
 add_library(torq_interior_point ${TORQ_INTERIOR_POINT_SOURCES})
 target_link_libraries(torq_interior_point PUBLIC torq torq_kkt)
+# One entry for a solve with either backend (solvers/solve.hpp): the only library that
+# links both.
+add_library(torq_solve ${CMAKE_SOURCE_DIR}/src/solvers/solve.cpp)
+target_link_libraries(torq_solve PUBLIC torq_ipopt torq_interior_point)
 if(TARGET torq_solvers_tests)
-  target_link_libraries(torq_solvers_tests PRIVATE torq_ipopt torq_interior_point)
+  target_link_libraries(torq_solvers_tests PRIVATE torq_solve)
 endif()
 # --- end of transcription and the Ipopt adapter --------------------------------------------
 
@@ -180,7 +183,7 @@ endif()
 find_package(yaml-cpp REQUIRED)
 file(GLOB_RECURSE TORQ_TASKS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/tasks/*.cpp)
 add_library(torq_tasks ${TORQ_TASKS_SOURCES})
-target_link_libraries(torq_tasks PUBLIC torq_ipopt torq_interior_point torq_io PRIVATE yaml-cpp)
+target_link_libraries(torq_tasks PUBLIC torq_solve torq_io PRIVATE yaml-cpp)
 target_link_libraries(torq_cli PRIVATE torq_tasks)
 foreach(tests torq_tasks_tests torq_apps_tests torq_simulation_tests)
   if(TARGET ${tests})

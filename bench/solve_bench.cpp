@@ -180,7 +180,7 @@ std::vector<CaseResult> run_cases(const ReferenceTask& reference, DynamicsFormul
       if (timed_out[v]) continue;  // a solve that hit the time limit would only hit it again
       Task task = loaded;
       task.problem.dynamics = dynamics;
-      task.solver_backend = variants[v].solver;
+      task.solver.backend = variants[v].solver;
       task.solver.hessian = variants[v].hessian;
       task.threads = variants[v].threads;
       task.solver.max_cpu_time_s = settings.max_time_s;

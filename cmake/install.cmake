@@ -8,15 +8,17 @@ set(TORQ_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/torq)
 set(TORQ_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where cmake --install puts the Python module, relative to the prefix")
 
-# The exported names: torq::torq, torq::kkt, torq::ipopt, torq::interior_point, torq::io,
-# torq::tasks.
+# The exported names: torq::torq, torq::kkt, torq::ipopt, torq::interior_point,
+# torq::solve, torq::io, torq::tasks.
 set_target_properties(torq PROPERTIES EXPORT_NAME torq)
 set_target_properties(torq_kkt PROPERTIES EXPORT_NAME kkt)
 set_target_properties(torq_ipopt PROPERTIES EXPORT_NAME ipopt)
 set_target_properties(torq_interior_point PROPERTIES EXPORT_NAME interior_point)
+set_target_properties(torq_solve PROPERTIES EXPORT_NAME solve)
 set_target_properties(torq_io PROPERTIES EXPORT_NAME io)
 set_target_properties(torq_tasks PROPERTIES EXPORT_NAME tasks)
-install(TARGETS torq torq_kkt torq_ipopt torq_interior_point torq_io torq_tasks EXPORT torqTargets
+install(TARGETS torq torq_kkt torq_ipopt torq_interior_point torq_solve torq_io torq_tasks
+        EXPORT torqTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/torq DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS torq_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -203,10 +203,10 @@ SolveSettings parse_arguments(std::vector<std::string> arguments) {
 }
 
 void apply(const SolveSettings& settings, Task& task) {
-  if (settings.solver) task.solver_backend = *settings.solver;
+  SolverSettings& options = task.solver;
+  if (settings.solver) options.backend = *settings.solver;
   if (settings.dynamics) task.problem.dynamics = *settings.dynamics;
   if (settings.threads) task.threads = *settings.threads;
-  IpoptOptions& options = task.solver;
   if (settings.hessian) options.hessian = *settings.hessian;
   if (settings.tolerance) options.tolerance = *settings.tolerance;
   if (settings.max_time) options.max_wall_time_s = *settings.max_time;
@@ -214,12 +214,12 @@ void apply(const SolveSettings& settings, Task& task) {
   if (settings.max_iterations) options.max_iterations = *settings.max_iterations;
   if (settings.print_level) options.print_level = *settings.print_level;
   if (settings.mu_strategy) options.mu_strategy = *settings.mu_strategy;
-  if (settings.mu_oracle) options.mu_oracle = *settings.mu_oracle;
+  if (settings.mu_oracle) options.ipopt.mu_oracle = *settings.mu_oracle;
   if (settings.corrector) options.corrector = *settings.corrector;
   if (settings.physical_scaling) options.physical_scaling = *settings.physical_scaling;
   if (settings.linear_solver) options.linear_solver = *settings.linear_solver;
   for (const auto& [name, value] : settings.ipopt_options)
-    add_ipopt_option_from_text(options, name, value);
+    add_ipopt_option_from_text(options.ipopt, name, value);
 }
 
 std::string format_number(double value, int precision = 3) {
@@ -275,14 +275,14 @@ int run_solve_command(std::vector<std::string> arguments) {
       settings.initial_guess
           ? read_solution_start(*settings.initial_guess, transcription)
           : SolutionStart{transcription.initial_guess(task.nominal_configuration), {}, {}};
-  check_solver_options(task);  // a bad option must not leave an --out directory behind
+  check_solver_settings(task.solver);  // a bad option must not leave an --out directory behind
   const std::filesystem::path directory = create_output_directory(settings.out);
 
   std::cout << "task " << task.name << ": " << task.robot_model << ", " << task.problem.num_knots
             << " knots (" << task.duration << " s at " << task.rate << " Hz), "
             << dynamics_formulation_name(task.problem.dynamics) << " dynamics, "
             << option_word_text(kHessianWords, task.solver.hessian) << " Hessian, solver "
-            << option_word_text(kSolverWords, task.solver_backend) << "\n"
+            << option_word_text(kSolverWords, task.solver.backend) << "\n"
             << "  " << transcription.num_variables() << " variables, "
             << transcription.num_constraints() << " constraints, "
             << transcription.jacobian_rows().size() << " Jacobian and "

@@ -68,15 +68,15 @@ struct SolveKeywords {
 };
 
 void apply(const SolveKeywords& keywords, Task& task) {
-  if (keywords.solver) task.solver_backend = word_of("solver", *keywords.solver, kSolverWords);
+  SolverSettings& options = task.solver;
+  if (keywords.solver) options.backend = word_of("solver", *keywords.solver, kSolverWords);
   if (keywords.dynamics)
     task.problem.dynamics = word_of("dynamics", *keywords.dynamics, kDynamicsWords);
-  IpoptOptions& options = task.solver;
   if (keywords.hessian) options.hessian = word_of("hessian", *keywords.hessian, kHessianWords);
   if (keywords.mu_strategy)
     options.mu_strategy = word_of("mu_strategy", *keywords.mu_strategy, kMuStrategyWords);
   if (keywords.mu_oracle)
-    options.mu_oracle = word_of("mu_oracle", *keywords.mu_oracle, kMuOracleWords);
+    options.ipopt.mu_oracle = word_of("mu_oracle", *keywords.mu_oracle, kMuOracleWords);
   if (keywords.corrector)
     options.corrector = word_of("corrector", *keywords.corrector, kCorrectorWords);
   if (keywords.scaling)
@@ -114,11 +114,11 @@ void apply(const SolveKeywords& keywords, Task& task) {
   }
   for (const auto& [name, value] : keywords.ipopt_options) {
     if (const int* integer = std::get_if<int>(&value))
-      options.integer_options[name] = *integer;
+      options.ipopt.integer_options[name] = *integer;
     else if (const double* number = std::get_if<double>(&value))
-      options.numeric_options[name] = *number;
+      options.ipopt.numeric_options[name] = *number;
     else
-      options.string_options[name] = std::get<std::string>(value);
+      options.ipopt.string_options[name] = std::get<std::string>(value);
   }
 }
 
@@ -149,7 +149,7 @@ std::shared_ptr<SolutionRecord> solve_for_python(const Task& given, const SolveK
   apply(keywords, task);
   Transcription transcription(task.model(), task.problem);
   const SolutionStart start = guess_of(initial_guess, task, transcription);
-  check_solver_options(task);
+  check_solver_settings(task.solver);
 
   // Ipopt calls back from this thread with the GIL released: each iteration takes it back to
   // look for Ctrl-C and to call the user's callback. A Python exception from either stops the

@@ -12,6 +12,7 @@
 
 #include "torq/algorithms/kinematics.hpp"
 #include "torq/model/data.hpp"
+#include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/tasks/option_words.hpp"
 #include "torq/tasks/task.hpp"
 #include "torq/transcription/clearance_constraint.hpp"
@@ -613,9 +614,8 @@ class TaskReader {
     solver.expect_map({"solver", "dynamics", "hessian", "tolerance", "max_iterations", "max_time",
                        "max_cpu_time", "mu_strategy", "mu_oracle", "corrector", "linear_solver",
                        "print_level", "scaling", "threads", "options"});
-    IpoptOptions& options = task_.solver;
-    if (solver["solver"].defined())
-      task_.solver_backend = read_word(solver["solver"], kSolverWords);
+    SolverSettings& options = task_.solver;
+    if (solver["solver"].defined()) options.backend = read_word(solver["solver"], kSolverWords);
     if (solver["dynamics"].defined())
       task_.problem.dynamics = read_word(solver["dynamics"], kDynamicsWords);
     if (solver["hessian"].defined()) options.hessian = read_word(solver["hessian"], kHessianWords);
@@ -635,7 +635,7 @@ class TaskReader {
     if (solver["mu_strategy"].defined())
       options.mu_strategy = read_word(solver["mu_strategy"], kMuStrategyWords);
     if (solver["mu_oracle"].defined())
-      options.mu_oracle = read_word(solver["mu_oracle"], kMuOracleWords);
+      options.ipopt.mu_oracle = read_word(solver["mu_oracle"], kMuOracleWords);
     if (solver["corrector"].defined())
       options.corrector = read_word(solver["corrector"], kCorrectorWords);
     if (solver["linear_solver"].defined()) options.linear_solver = solver["linear_solver"].text();
@@ -657,14 +657,14 @@ class TaskReader {
       if (!pass_through.is_map())
         pass_through.fail("expected a map of Ipopt option names to values");
       for (const std::string& name : pass_through.keys())
-        add_ipopt_option(pass_through[name], name, options);
+        add_ipopt_option(pass_through[name], name, options.ipopt);
     }
   }
 
   /// A pass-through Ipopt option, typed by how its value is written
   /// (add_ipopt_option_from_text, as `torq solve --ipopt-option` types it).
   static void add_ipopt_option(const YamlField& field, const std::string& name,
-                               IpoptOptions& options) {
+                               IpoptSettings& options) {
     add_ipopt_option_from_text(options, name, field.text());
   }
 

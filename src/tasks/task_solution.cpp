@@ -121,13 +121,8 @@ io::Json solution_document(const Task& task, const Transcription& transcription,
   }
   json["targets"] = targets;
   json["limits"] = limits_of(task.problem, model);
-  json["solver"] = option_word_text(kSolverWords, task.solver_backend);
-  // torq's method always solves with torq's KKT solver (its automatic elimination unless
-  // one is named).
-  json["linear_solver"] =
-      task.solver_backend == SolverBackend::Torq && !is_torq_linear_solver(task.solver.linear_solver)
-          ? std::string("torq")
-          : task.solver.linear_solver;
+  json["solver"] = option_word_text(kSolverWords, task.solver.backend);
+  json["linear_solver"] = linear_solver_name(task.solver);
   json["status"] = std::string(solve_status_name(result.status));
   json["message"] = result.message;
   json["iterations"] = result.iterations;

@@ -688,6 +688,16 @@ TEST_F(SolveCommand, TorqsInteriorPointMethodSolvesWhatIpoptSolves) {
     EXPECT_NEAR(read_json(out("adaptive") + "/solution.json")["objective"].get<double>(), optimum,
                 1e-6 * optimum);
   }
+  // The physical scaling is both solvers' (the variables over their magnitudes): the same
+  // optimum.
+  for (const char* solver : {"torq", "ipopt"}) {
+    SCOPED_TRACE(solver);
+    const test::CliResult scaled =
+        solve(task_path, out("physical"), {"--solver", solver, "--scaling", "physical"});
+    ASSERT_EQ(scaled.exit_code, kSolved) << scaled;
+    EXPECT_NEAR(read_json(out("physical") + "/solution.json")["objective"].get<double>(), optimum,
+                1e-6 * optimum);
+  }
   // The task file chooses the solver too.
   const test::CliResult from_file =
       solve(task(std::string(kEasyTask) + "solver: {solver: torq}\n", "torq.yaml"), out("file"));
@@ -722,8 +732,8 @@ TEST_F(SolveCommand, IpoptOnlyOptionsWithTorqsSolverAreBadInputAndWriteNothing) 
   const std::string task_path = task(kEasyTask);
   const std::vector<std::vector<std::string>> cases = {
       {"--mu-strategy", "adaptive", "--mu-oracle", "quality-function"},
-      {"--scaling", "physical"},
-      {"--linear-solver", "mumps", "--ipopt-option", "max_iter=3"},
+      {"--linear-solver", "mumps"},
+      {"--ipopt-option", "max_iter=3"},
   };
   for (std::vector<std::string> arguments : cases) {
     SCOPED_TRACE(arguments[0]);

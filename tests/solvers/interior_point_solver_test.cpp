@@ -87,7 +87,7 @@ TEST_P(InteriorPointSwingUp, ReachesUprightAtIpoptsSolution) {
     largest_torque = std::max(largest_torque, tau.cwiseAbs().maxCoeff());
   EXPECT_LE(largest_torque, test::kSwingUpTorqueLimit + 1e-7);
 
-  IpoptOptions ipopt;
+  SolverSettings ipopt;
   ipopt.max_iterations = 300;
   const SolveResult reference = solve_with_ipopt(transcription, guess, ipopt);
   ASSERT_TRUE(reference.solved());
@@ -126,7 +126,7 @@ TEST_P(InteriorPointStrictlyConvex, AgreesWithIpoptOnTheOneSolution) {
   set_barrier(std::get<1>(GetParam()), options);
   const SolveResult result = solve_with_interior_point(transcription, guess, options);
   ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
-  IpoptOptions ipopt;
+  SolverSettings ipopt;
   ipopt.tolerance = 1e-10;
   const SolveResult reference = solve_with_ipopt(transcription, guess, ipopt);
   ASSERT_TRUE(reference.solved());
@@ -234,7 +234,7 @@ SolveResult solve_with(const std::string& solver, Transcription& transcription,
     options.warm_start = warm_start;
     return solve_with_interior_point(transcription, guess, options);
   }
-  IpoptOptions options;
+  SolverSettings options;
   options.warm_start = warm_start;
   return solve_with_ipopt(transcription, guess, options);
 }
@@ -302,7 +302,7 @@ TEST(SolverMultipliers, IpoptAndTorqsMethodAgreeOnTheSwingUpWithEffort) {
   Transcription transcription(pendulum, swing_up_with_effort(M_PI));
   const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
   const SolveResult torq = solve_with_interior_point(transcription, guess);
-  const SolveResult ipopt = solve_with_ipopt(transcription, guess, IpoptOptions{});
+  const SolveResult ipopt = solve_with_ipopt(transcription, guess, SolverSettings{});
   ASSERT_TRUE(torq.solved()) << torq.message;
   ASSERT_TRUE(ipopt.solved()) << ipopt.message;
   ASSERT_EQ(ipopt.constraint_multipliers.size(), transcription.num_constraints());
@@ -331,10 +331,55 @@ TEST(SolverMultipliers, IpoptAndTorqsMethodAgreeOnTheSwingUpWithEffort) {
     }
 }
 
+// The physical scaling divides the variables by their magnitudes (the slider's force by its
+// limit); the solution and the multipliers of the problem as posed do not change,
+// and Ipopt, scaled alike, finds the same point.
+TEST(InteriorPointPhysicalScaling, KeepsTheSolutionAndTheMultipliersOfTheProblemAsPosed) {
+  // 1 m from rest to rest in 1 s takes up to 6 N with the least effort: a limit of 5 N
+  // holds at the solution, so the bound multipliers are not small.
+  const Model<double> slider = slider_model(5);
+  Transcription transcription(slider, slider_problem(DynamicsFormulation::Inverse, 1.0, 1.0));
+  const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
+  const VectorX<double> magnitudes = transcription.typical_variable_magnitudes();
+  ASSERT_EQ(magnitudes.maxCoeff(), 5) << "the force's magnitude is its limit";
+  InteriorPointOptions options;
+  options.tolerance = 1e-10;
+  const SolveResult plain = solve_with_interior_point(transcription, guess, options);
+  options.physical_scaling = true;
+  const SolveResult scaled = solve_with_interior_point(transcription, guess, options);
+  ASSERT_TRUE(plain.solved()) << plain.message;
+  ASSERT_TRUE(scaled.solved()) << scaled.message;
+  EXPECT_LT((scaled.x - plain.x).lpNorm<Eigen::Infinity>(), 1e-8);
+  const double scale = plain.constraint_multipliers.lpNorm<Eigen::Infinity>();
+  ASSERT_GT(scale, 0);
+  EXPECT_LT(
+      (scaled.constraint_multipliers - plain.constraint_multipliers).lpNorm<Eigen::Infinity>(),
+      1e-6 * scale);
+  const VectorX<double> bounds = plain.upper_bound_multipliers - plain.lower_bound_multipliers;
+  ASSERT_GT(bounds.lpNorm<Eigen::Infinity>(), 1e-2) << "no active bound";
+  EXPECT_LT(((scaled.upper_bound_multipliers - scaled.lower_bound_multipliers) - bounds)
+                .lpNorm<Eigen::Infinity>(),
+            1e-6 * scale);
+
+  SolverSettings ipopt;
+  ipopt.tolerance = 1e-10;
+  ipopt.physical_scaling = true;
+  const SolveResult reference = solve_with_ipopt(transcription, guess, ipopt);
+  ASSERT_TRUE(reference.solved()) << reference.message;
+  EXPECT_LT((scaled.x - reference.x).lpNorm<Eigen::Infinity>(), 1e-8);
+
+  // A warm start from the scaled solve's own multipliers, scaled again, ends at once.
+  options.warm_start = Multipliers{scaled.constraint_multipliers, scaled.lower_bound_multipliers,
+                                   scaled.upper_bound_multipliers};
+  const SolveResult again = solve_with_interior_point(transcription, scaled.x, options);
+  ASSERT_TRUE(again.solved()) << again.message;
+  EXPECT_LE(again.iterations, 3);
+}
+
 TEST(IpoptWarmStart, MultipliersOfTheWrongSizeAreRefused) {
   const Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
   Transcription transcription(pendulum, swing_up_with_effort(M_PI));
-  IpoptOptions options;
+  SolverSettings options;
   options.warm_start = Multipliers{};
   EXPECT_THROW(solve_with_ipopt(transcription,
                                 transcription.initial_guess(VectorX<double>::Zero(1)), options),

@@ -24,7 +24,7 @@ struct SwingUp {
 };
 
 /// Expects solve_with_ipopt to throw an InputError whose message contains every `part`.
-void expect_rejected(const IpoptOptions& options, std::initializer_list<std::string> parts) {
+void expect_rejected(const SolverSettings& options, std::initializer_list<std::string> parts) {
   SwingUp swing_up;
   try {
     solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
@@ -44,32 +44,32 @@ TEST(IpoptAdapter, AnUnavailableLinearSolverIsAClearError) {
   const std::vector<std::string>& available = available_linear_solvers();
   for (const char* name : {"ma97", "ma27", "ma57", "ma77", "ma86", "pardiso", "wsmp"}) {
     if (std::find(available.begin(), available.end(), name) != available.end()) continue;
-    IpoptOptions options;
+    SolverSettings options;
     options.linear_solver = name;
     expect_rejected(options, {"linear_solver", name, "not available", "mumps"});
   }
-  IpoptOptions options;
+  SolverSettings options;
   options.linear_solver = "no_such_solver";
   expect_rejected(options, {"linear_solver", "no_such_solver"});
 }
 
 TEST(IpoptAdapter, UnknownOptionsAndWrongValuesAreInputErrorsNamingTheOption) {
-  IpoptOptions unknown;
-  unknown.string_options["no_such_option"] = "yes";
+  SolverSettings unknown;
+  unknown.ipopt.string_options["no_such_option"] = "yes";
   expect_rejected(unknown, {"no_such_option"});
-  IpoptOptions wrong_type;
-  wrong_type.numeric_options["max_iter"] = 3.5;  // an integer option
+  SolverSettings wrong_type;
+  wrong_type.ipopt.numeric_options["max_iter"] = 3.5;  // an integer option
   expect_rejected(wrong_type, {"max_iter"});
-  IpoptOptions out_of_range;
+  SolverSettings out_of_range;
   out_of_range.tolerance = -1;
   expect_rejected(out_of_range, {"tol"});
-  IpoptOptions wrong_value;
-  wrong_value.string_options["nlp_scaling_method"] = "sideways";
+  SolverSettings wrong_value;
+  wrong_value.ipopt.string_options["nlp_scaling_method"] = "sideways";
   expect_rejected(wrong_value, {"nlp_scaling_method", "sideways"});
 }
 
 TEST(IpoptAdapter, PassThroughOptionsAreTypedByHowTheirValueIsWritten) {
-  IpoptOptions options;
+  IpoptSettings options;
   add_ipopt_option_from_text(options, "acceptable_iter", "7");
   add_ipopt_option_from_text(options, "max_soc", "+4");
   add_ipopt_option_from_text(options, "bound_push", "1e-3");
@@ -95,8 +95,8 @@ TEST(IpoptAdapter, PassThroughOptionsAreTypedByHowTheirValueIsWritten) {
 
 TEST(IpoptAdapter, PassedThroughOptionsReachIpopt) {
   SwingUp swing_up;
-  IpoptOptions options;
-  options.integer_options["max_iter"] = 3;  // overrides max_iterations
+  SolverSettings options;
+  options.ipopt.integer_options["max_iter"] = 3;  // overrides max_iterations
   const SolveResult result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
   EXPECT_EQ(result.status, SolveStatus::IterationLimit);
   EXPECT_EQ(result.iterations, 3);
@@ -137,7 +137,7 @@ TEST(IpoptAdapter, RetainedFreedMemoryIsReusedWithoutPageFaults) {
 
 TEST(IpoptAdapter, IterationAndTimeLimitsAreStatuses) {
   SwingUp swing_up;
-  IpoptOptions options;
+  SolverSettings options;
   options.max_iterations = 2;
   SolveResult result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
   EXPECT_EQ(result.status, SolveStatus::IterationLimit);
@@ -154,7 +154,7 @@ TEST(IpoptAdapter, IterationAndTimeLimitsAreStatuses) {
 
 TEST(IpoptAdapter, WallTimeIsALimitOfItsOwnBesideCpuTime) {
   SwingUp swing_up;
-  IpoptOptions options;
+  SolverSettings options;
   options.max_wall_time_s = 1e-9;  // past after the first iteration
   const SolveResult result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
   EXPECT_EQ(result.status, SolveStatus::TimeLimit);
@@ -164,13 +164,13 @@ TEST(IpoptAdapter, WallTimeIsALimitOfItsOwnBesideCpuTime) {
 
 /// Ipopt's acceptable test made to pass at any point: the solve stops as
 /// solved_to_acceptable_level after `iterations` iterations.
-IpoptOptions acceptable_after(int iterations) {
-  IpoptOptions options;
+SolverSettings acceptable_after(int iterations) {
+  SolverSettings options;
   options.tolerance = 1e-30;  // never met: the acceptable test ends the solve
-  options.integer_options["acceptable_iter"] = iterations;
+  options.ipopt.integer_options["acceptable_iter"] = iterations;
   for (const char* name : {"acceptable_tol", "acceptable_constr_viol_tol",
                            "acceptable_dual_inf_tol", "acceptable_compl_inf_tol"})
-    options.numeric_options[name] = 1e20;
+    options.ipopt.numeric_options[name] = 1e20;
   return options;
 }
 
@@ -182,7 +182,7 @@ TEST(IpoptAdapter, ASolveAtTheAcceptableLevelKeepsThePointItConvergedTo) {
   TrajectoryProblem problem = test::swing_up_problem(DynamicsFormulation::Inverse);
   Transcription feasibility(pendulum, problem);
   const SolveResult feasible = solve_with_ipopt(
-      feasibility, feasibility.initial_guess(VectorX<double>::Zero(1)), IpoptOptions{});
+      feasibility, feasibility.initial_guess(VectorX<double>::Zero(1)), SolverSettings{});
   ASSERT_TRUE(feasible.solved()) << feasible.message;
   problem.minimize_effort = true;
   Transcription transcription(pendulum, problem);
@@ -203,7 +203,7 @@ TEST(IpoptAdapter, ASolveAtTheAcceptableLevelKeepsThePointItConvergedTo) {
 
   // The same solve stopped unconverged by the iteration limit at that iteration returns the
   // less infeasible earlier iterate, as before.
-  IpoptOptions limited = acceptable_after(1000);
+  SolverSettings limited = acceptable_after(1000);
   limited.max_iterations = result.iterations;
   const SolveResult unconverged = solve_with_ipopt(transcription, feasible.x, limited);
   ASSERT_EQ(unconverged.status, SolveStatus::IterationLimit) << unconverged.message;
@@ -215,8 +215,8 @@ TEST(IpoptAdapter, WarmStartInitPointSolves) {
   // Ipopt asks for multipliers with warm_start_init_point=yes; refusing them ended every
   // such solve as solver_error after 0 iterations.
   SwingUp swing_up;
-  IpoptOptions options;
-  options.string_options["warm_start_init_point"] = "yes";
+  SolverSettings options;
+  options.ipopt.string_options["warm_start_init_point"] = "yes";
   const SolveResult result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
   ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;
   EXPECT_GT(result.iterations, 0);
@@ -228,9 +228,9 @@ TEST(IpoptAdapter, LogHasEveryIterationWithObjectiveInfeasibilityAndTime) {
   TrajectoryProblem problem = test::swing_up_problem(DynamicsFormulation::Forward);
   problem.minimize_effort = true;  // a nonzero objective to log
   Transcription transcription(pendulum, problem);
-  IpoptOptions options;
+  SolverSettings options;
   options.mu_strategy = MuStrategy::Adaptive;
-  options.mu_oracle = MuOracle::Probing;
+  options.ipopt.mu_oracle = MuOracle::Probing;
   const SolveResult result = solve_with_ipopt(
       transcription, transcription.initial_guess(VectorX<double>::Zero(1)), options);
   ASSERT_TRUE(result.solved()) << result.message;
@@ -279,10 +279,10 @@ TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAPendulumWithContactsAndTargets) {
   problem.frame_targets.push_back({"tip", 3, Vector3<double>(0.3, 0, -0.8), {}});
   Transcription transcription(pendulum, problem);
 
-  IpoptOptions options;
-  options.derivative_test = DerivativeTest::SecondOrder;
+  SolverSettings options;
+  options.ipopt.derivative_test = DerivativeTest::SecondOrder;
   options.max_iterations = 0;  // the check runs before the first iteration
-  options.numeric_options["point_perturbation_radius"] = 0.1;
+  options.ipopt.numeric_options["point_perturbation_radius"] = 0.1;
   const SolveResult result =
       solve_with_ipopt(transcription, transcription.initial_guess(nominal), options);
   ASSERT_TRUE(result.derivative_check_errors.has_value()) << result.derivative_check_report;
@@ -309,10 +309,10 @@ TEST_P(IpoptDerivativeChecker, FindsNoErrorOnAnymalInStanceWithLinksAboveTheGrou
   }
   Transcription transcription(anymal.model, problem);
 
-  IpoptOptions options;
-  options.derivative_test = DerivativeTest::SecondOrder;
+  SolverSettings options;
+  options.ipopt.derivative_test = DerivativeTest::SecondOrder;
   options.max_iterations = 0;
-  options.numeric_options["point_perturbation_radius"] = 0.1;
+  options.ipopt.numeric_options["point_perturbation_radius"] = 0.1;
   const SolveResult result =
       solve_with_ipopt(transcription, transcription.initial_guess(standing), options);
   ASSERT_TRUE(result.derivative_check_errors.has_value()) << result.derivative_check_report;

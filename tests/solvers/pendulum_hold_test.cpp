@@ -19,9 +19,9 @@ TEST_P(PendulumHold, NeedsExactlyTheGravityTorque) {
   // degrees of freedom, relaxes the fixed bounds by bound_relax_factor (1e-8 by default),
   // which would move the torques by about M 1e-8 / h^2. A tighter relaxation (passed
   // through) keeps the answer exact.
-  IpoptOptions options;
+  SolverSettings options;
   options.tolerance = 1e-10;
-  options.numeric_options["bound_relax_factor"] = 1e-12;
+  options.ipopt.numeric_options["bound_relax_factor"] = 1e-12;
   const SolveResult result = solve_with_ipopt(
       transcription, transcription.initial_guess(VectorX<double>::Constant(1, angle)), options);
   ASSERT_TRUE(result.solved()) << solve_status_name(result.status) << ": " << result.message;

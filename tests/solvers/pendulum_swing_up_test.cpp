@@ -13,7 +13,7 @@ namespace torq {
 namespace {
 
 SolveResult solve_swing_up(Transcription& transcription, HessianApproximation hessian) {
-  IpoptOptions options;
+  SolverSettings options;
   options.hessian = hessian;
   options.max_iterations = 300;
   return solve_with_ipopt(transcription, transcription.initial_guess(VectorX<double>::Zero(1)),

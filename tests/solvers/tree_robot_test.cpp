@@ -55,7 +55,7 @@ TEST(TreeRobot, SixtyJointsSolveWithBothSolvers) {
     problem.dynamics = dynamics;
     Transcription transcription(tree, problem);
     const VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(tree.nq));
-    IpoptOptions ipopt;
+    SolverSettings ipopt;
     ipopt.max_iterations = 200;
     const SolveResult by_ipopt = solve_with_ipopt(transcription, guess, ipopt);
     InteriorPointOptions interior_point;

@@ -24,12 +24,12 @@ inline std::vector<CapturedKktMatrix> capture_kkt_matrices(const Task& task,
   TrajectoryProblem problem = task.problem;
   problem.dynamics = dynamics;
   Transcription transcription(task.model(), problem);
-  IpoptOptions options = task.solver;
+  SolverSettings options = task.solver;
   options.linear_solver = kTorqLinearSolver;
   options.max_iterations = iterations;
   options.print_level = 0;
   std::vector<CapturedKktMatrix> matrices;
-  options.on_kkt_factorization = [&](const KktMatrixView& view) {
+  options.ipopt.on_kkt_factorization = [&](const KktMatrixView& view) {
     matrices.push_back({view.layout, view.rows, view.columns,
                         std::vector<double>(view.values, view.values + view.rows.size())});
   };

@@ -164,7 +164,7 @@ TEST_P(KnotLinearSolverFullSolve, TakesMumpsIterations) {
   const char* solvers[2] = {"mumps", kTorqLinearSolver};
   for (int s = 0; s < 2; ++s) {
     Transcription transcription(task.model(), problem);
-    IpoptOptions options = task.solver;
+    SolverSettings options = task.solver;
     options.linear_solver = solvers[s];
     options.max_cpu_time_s = 120;
     results[s] = solve_with_ipopt(transcription,

@@ -431,7 +431,7 @@ TEST_P(ReferenceTask, SolvesAndTheSolutionDoesTheTaskWithinItsConstraints) {
   const auto& [reference, dynamics, solver] = GetParam();
   Task task = load_coarse_task(reference);
   task.problem.dynamics = dynamics;
-  task.solver_backend = solver;
+  task.solver.backend = solver;
   task.solver.hessian = HessianApproximation::Exact;
   task.solver.max_cpu_time_s = 150;  // a runaway solve fails rather than hangs
   const Model<double>& model = task.model();

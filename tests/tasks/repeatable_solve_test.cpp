@@ -2,8 +2,9 @@
 // logged objective and infeasibility, the iteration count, the status and the final point,
 // with Ipopt (MUMPS) and with torq's interior-point method. Nothing in a solve may depend on
 // leftover state (caches of a transcription, static buffers, the order of a hash map).
-// The same holds for any number of evaluation threads. Coarse shipped tasks: the iiwa circle (solved to the end by Ipopt, its first 12 iterations
-// by torq's method) and the ANYmal jump's first 5 iterations at 10 Hz.
+// The same holds for any number of evaluation threads. Coarse shipped tasks: the iiwa circle
+// (solved to the end by Ipopt, its first 12 iterations by torq's method) and the ANYmal jump's
+// first 5 iterations at 10 Hz.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -52,7 +53,7 @@ class RepeatedSolve : public ::testing::TestWithParam<RepeatCase> {};
 
 TEST_P(RepeatedSolve, GivesIdenticalIteratesAndSolution) {
   Task task = coarse_task(GetParam().task, GetParam().rate);
-  task.solver_backend = GetParam().solver;
+  task.solver.backend = GetParam().solver;
   task.solver.max_iterations = GetParam().max_iterations;
   const SolveResult first = solve_fresh(task);
   ASSERT_GE(first.iterations, 5) << first.message;
@@ -70,7 +71,7 @@ TEST_P(RepeatedSolve, GivesIdenticalIteratesAndSolution) {
 // in one thread's order, so the thread count changes nothing either.
 TEST_P(RepeatedSolve, GivesIdenticalIteratesOnAnyNumberOfThreads) {
   Task task = coarse_task(GetParam().task, GetParam().rate);
-  task.solver_backend = GetParam().solver;
+  task.solver.backend = GetParam().solver;
   task.solver.max_iterations = GetParam().max_iterations;
   task.threads = 1;
   const SolveResult one = solve_fresh(task);

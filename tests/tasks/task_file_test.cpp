@@ -541,24 +541,24 @@ TEST(TaskFile, SolverOptionsAndTypedPassThrough) {
     derivative_test_print_all: "yes"
 )");
   EXPECT_EQ(task.problem.dynamics, DynamicsFormulation::Forward);
-  const IpoptOptions& options = task.solver;
+  const SolverSettings& options = task.solver;
   EXPECT_EQ(options.hessian, HessianApproximation::LimitedMemory);
   EXPECT_DOUBLE_EQ(options.tolerance, 1e-5);
   EXPECT_EQ(options.max_iterations, 77);
   EXPECT_DOUBLE_EQ(options.max_wall_time_s, 12.5);  // max_time is wall time
   EXPECT_DOUBLE_EQ(options.max_cpu_time_s, 30);
   EXPECT_EQ(options.mu_strategy, MuStrategy::Adaptive);
-  ASSERT_TRUE(options.mu_oracle);
-  EXPECT_EQ(*options.mu_oracle, MuOracle::Probing);
+  ASSERT_TRUE(options.ipopt.mu_oracle);
+  EXPECT_EQ(*options.ipopt.mu_oracle, MuOracle::Probing);
   EXPECT_EQ(options.corrector, Corrector::Affine);
   EXPECT_EQ(options.linear_solver, "mumps");
   EXPECT_EQ(options.print_level, 3);
   EXPECT_EQ(task.threads, 2);
-  EXPECT_EQ(options.integer_options, (std::map<std::string, int>{{"acceptable_iter", 7}}));
+  EXPECT_EQ(options.ipopt.integer_options, (std::map<std::string, int>{{"acceptable_iter", 7}}));
   EXPECT_EQ(
-      options.numeric_options,
+      options.ipopt.numeric_options,
       (std::map<std::string, double>{{"bound_push", 1e-3}, {"mu_init", 0.5}, {"bound_frac", 1.0}}));
-  EXPECT_EQ(options.string_options,
+  EXPECT_EQ(options.ipopt.string_options,
             (std::map<std::string, std::string>{{"nlp_scaling_method", "none"},
                                                 {"derivative_test_print_all", "yes"}}));
   // The other enum values.
@@ -572,10 +572,11 @@ TEST(TaskFile, SolverOptionsAndTypedPassThrough) {
   EXPECT_EQ(other.problem.dynamics, DynamicsFormulation::Inverse);
   EXPECT_EQ(other.solver.hessian, HessianApproximation::Exact);
   EXPECT_EQ(other.solver.mu_strategy, MuStrategy::Monotone);
-  EXPECT_EQ(*other.solver.mu_oracle, MuOracle::Loqo);
+  EXPECT_EQ(*other.solver.ipopt.mu_oracle, MuOracle::Loqo);
   EXPECT_EQ(other.solver.corrector, Corrector::None);
   // Unset: each solver's own default.
   EXPECT_FALSE(parse(kIiwaHeader).solver.corrector);
+  EXPECT_FALSE(parse(kIiwaHeader).solver.linear_solver);
 }
 
 // --- the shipped tasks -----------------------------------------------------------------------

@@ -6,8 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "torq/solvers/ipopt/ipopt_solver.hpp"
-#include "torq/tasks/task.hpp"
+#include "torq/solvers/solver_settings.hpp"
 #include "torq/transcription/dynamics_formulation.hpp"
 
 namespace torq {
@@ -33,7 +32,7 @@ inline constexpr std::array<OptionWord<MuOracle>, 3> kMuOracleWords{
      {"loqo", MuOracle::Loqo}}};
 inline constexpr std::array<OptionWord<Corrector>, 2> kCorrectorWords{
     {{"none", Corrector::None}, {"affine", Corrector::Affine}}};
-/// Whether the NLP is scaled by physical magnitudes (IpoptOptions::physical_scaling).
+/// Whether the NLP is scaled by physical magnitudes (SolverSettings::physical_scaling).
 inline constexpr std::array<OptionWord<bool>, 2> kScalingWords{
     {{"gradient", false}, {"physical", true}}};
 

@@ -2,23 +2,20 @@
 // A trajectory-optimization task as a user writes it: a YAML file (docs in README.md,
 // examples in tasks/) naming the robot, the horizon, the nominal configuration, contacts
 // with stance intervals in seconds, end-effector targets, bounds, the cost and the solver
-// options. Loading it resolves everything to a TrajectoryProblem on a loaded robot, so a
+// settings. Loading it resolves everything to a TrajectoryProblem on a loaded robot, so a
 // task that loads is one the transcription accepts.
 #include <map>
 #include <optional>
 #include <string>
 
 #include "torq/model/robot_library.hpp"
-#include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/solvers/solver_settings.hpp"
 #include "torq/transcription/trajectory_problem.hpp"
 
 namespace torq {
 
 /// The most threads a task or `torq solve --threads` may ask for.
 constexpr int kMaxThreads = 256;
-
-/// Which solver solves a task: Ipopt, or torq's own interior-point method.
-enum class SolverBackend { Ipopt, Torq };
 
 struct Task {
   std::string path;  // the task file, as given
@@ -36,10 +33,8 @@ struct Task {
   VectorX<double> nominal_configuration;
 
   TrajectoryProblem problem;
-  SolverBackend solver_backend = SolverBackend::Ipopt;
-  /// Ipopt's options; torq's method takes the settings the two share from here
-  /// (tasks/solve_task.hpp).
-  IpoptOptions solver;
+  /// The solver (Ipopt or torq's method) and its settings: the task file's `solver:`.
+  SolverSettings solver;
   /// Threads that evaluate the transcription's blocks (Transcription::set_threads): 0, the
   /// default, one per core; the results do not depend on it.
   int threads = 0;

@@ -30,9 +30,12 @@ double relaxed_upper(double bound) {
 }  // namespace
 
 InteriorPointNlp::InteriorPointNlp(Transcription& transcription,
-                                   const VectorX<double>& initial_guess)
+                                   const VectorX<double>& initial_guess, bool physical_scaling)
     : transcription_(transcription), full_(initial_guess) {
   check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
+  const VectorX<double> magnitudes = physical_scaling
+                                         ? transcription.typical_variable_magnitudes()
+                                         : VectorX<double>::Ones(transcription.num_variables());
   const VectorX<double>& lower = transcription.variable_lower_bounds();
   const VectorX<double>& upper = transcription.variable_upper_bounds();
   std::vector<int> free_index(transcription.num_variables(), -1);
@@ -47,9 +50,12 @@ InteriorPointNlp::InteriorPointNlp(Transcription& transcription,
   const int n = num_variables();
   variable_lower_.resize(n);
   variable_upper_.resize(n);
+  variable_magnitudes_.resize(n);
   for (int i = 0; i < n; ++i) {
-    variable_lower_[i] = relaxed_lower(lower[free_variables_[i]]);
-    variable_upper_[i] = relaxed_upper(upper[free_variables_[i]]);
+    const int j = free_variables_[i];
+    variable_magnitudes_[i] = magnitudes[j];
+    variable_lower_[i] = relaxed_lower(lower[j] / magnitudes[j]);
+    variable_upper_[i] = relaxed_upper(upper[j] / magnitudes[j]);
   }
 
   const VectorX<double>& row_lower = transcription.constraint_lower_bounds();
@@ -62,11 +68,13 @@ InteriorPointNlp::InteriorPointNlp(Transcription& transcription,
   position_in_g_.assign(transcription.num_constraints(), -1);
   for (int r = 0; r < num_rows(); ++r) position_in_g_[rows_[r]] = r;
 
-  // The scales, from the gradients at the initial guess.
+  // The scales, from the gradients in the scaled variables at the initial guess.
   transcription.set_point(full_);
-  objective_scale_ = gradient_scale(transcription.objective_gradient().size() == 0
-                                        ? 0
-                                        : transcription.objective_gradient().cwiseAbs().maxCoeff());
+  const VectorX<double>& objective_gradient = transcription.objective_gradient();
+  objective_scale_ =
+      gradient_scale(objective_gradient.size() == 0
+                         ? 0
+                         : objective_gradient.cwiseAbs().cwiseProduct(magnitudes).maxCoeff());
   VectorX<double> largest = VectorX<double>::Zero(num_rows());
   const VectorX<double>& jacobian = transcription.jacobian_values();
   for (Eigen::Index e = 0; e < jacobian.size(); ++e) {
@@ -76,7 +84,7 @@ InteriorPointNlp::InteriorPointNlp(Transcription& transcription,
     jacobian_source_.push_back(static_cast<int>(e));
     jacobian_rows_.push_back(r);
     jacobian_columns_.push_back(column);
-    largest[r] = std::max(largest[r], std::abs(jacobian[e]));
+    largest[r] = std::max(largest[r], std::abs(jacobian[e]) * variable_magnitudes_[column]);
   }
   row_scales_.resize(num_rows());
   for (int r = 0; r < num_rows(); ++r) row_scales_[r] = gradient_scale(largest[r]);
@@ -109,18 +117,21 @@ InteriorPointNlp::InteriorPointNlp(Transcription& transcription,
 
 VectorX<double> InteriorPointNlp::free_part(const VectorX<double>& full) const {
   VectorX<double> free(num_variables());
-  for (int i = 0; i < num_variables(); ++i) free[i] = full[free_variables_[i]];
+  for (int i = 0; i < num_variables(); ++i)
+    free[i] = full[free_variables_[i]] / variable_magnitudes_[i];
   return free;
 }
 
 VectorX<double> InteriorPointNlp::full_point(const VectorX<double>& free) const {
   VectorX<double> full = full_;
-  for (int i = 0; i < num_variables(); ++i) full[free_variables_[i]] = free[i];
+  for (int i = 0; i < num_variables(); ++i)
+    full[free_variables_[i]] = free[i] * variable_magnitudes_[i];
   return full;
 }
 
 void InteriorPointNlp::set_point(const VectorX<double>& x) {
-  for (int i = 0; i < num_variables(); ++i) full_[free_variables_[i]] = x[i];
+  for (int i = 0; i < num_variables(); ++i)
+    full_[free_variables_[i]] = x[i] * variable_magnitudes_[i];
   transcription_.set_point(full_);
 }
 
@@ -129,7 +140,7 @@ double InteriorPointNlp::objective() { return objective_scale_ * transcription_.
 const VectorX<double>& InteriorPointNlp::gradient() {
   const VectorX<double>& full = transcription_.objective_gradient();
   for (int i = 0; i < num_variables(); ++i)
-    gradient_[i] = objective_scale_ * full[free_variables_[i]];
+    gradient_[i] = objective_scale_ * full[free_variables_[i]] * variable_magnitudes_[i];
   return gradient_;
 }
 
@@ -143,8 +154,9 @@ const VectorX<double>& InteriorPointNlp::constraints() {
 const VectorX<double>& InteriorPointNlp::jacobian_values() {
   const VectorX<double>& values = transcription_.jacobian_values();
   for (std::size_t e = 0; e < jacobian_source_.size(); ++e)
-    jacobian_values_[static_cast<Eigen::Index>(e)] =
-        row_scales_[jacobian_rows_[e]] * values[jacobian_source_[e]];
+    jacobian_values_[static_cast<Eigen::Index>(e)] = row_scales_[jacobian_rows_[e]] *
+                                                     values[jacobian_source_[e]] *
+                                                     variable_magnitudes_[jacobian_columns_[e]];
   return jacobian_values_;
 }
 
@@ -154,7 +166,9 @@ const VectorX<double>& InteriorPointNlp::hessian_values(double objective_factor,
   const VectorX<double>& values =
       transcription_.hessian_values(objective_factor * objective_scale_, multipliers_);
   for (std::size_t e = 0; e < hessian_source_.size(); ++e)
-    hessian_values_[static_cast<Eigen::Index>(e)] = values[hessian_source_[e]];
+    hessian_values_[static_cast<Eigen::Index>(e)] = values[hessian_source_[e]] *
+                                                    variable_magnitudes_[hessian_rows_[e]] *
+                                                    variable_magnitudes_[hessian_columns_[e]];
   return hessian_values_;
 }
 

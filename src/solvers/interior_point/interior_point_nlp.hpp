@@ -5,7 +5,9 @@
 // d_L <= d(x) <= d_U, scaled by Ipopt's gradient-based rule at the initial guess (objective
 // and rows, so that no gradient exceeds 100), with the inequality and variable bounds
 // relaxed by 1e-8 relative (Ipopt's bound_relax_factor), so that the interior is never
-// empty.
+// empty. With physical scaling the variables are first divided by their typical magnitudes
+// (Transcription::typical_variable_magnitudes), as Ipopt's user-scaling does with the same
+// magnitudes, and the gradient rule then applies to the scaled variables.
 #include <vector>
 
 #include "torq/transcription/transcription.hpp"
@@ -14,7 +16,8 @@ namespace torq::detail {
 
 class InteriorPointNlp {
  public:
-  InteriorPointNlp(Transcription& transcription, const VectorX<double>& initial_guess);
+  InteriorPointNlp(Transcription& transcription, const VectorX<double>& initial_guess,
+                   bool physical_scaling = false);
 
   Transcription& transcription() { return transcription_; }
   const KnotLayout& knot_layout() const { return transcription_.knot_layout(); }
@@ -37,8 +40,12 @@ class InteriorPointNlp {
   double objective_scale() const { return objective_scale_; }
   /// The scale of each row of g.
   const VectorX<double>& row_scales() const { return row_scales_; }
+  /// The magnitude m of each free variable: the method's variable is x / m (1 without
+  /// physical scaling). A bound multiplier or dual residual of x is the method's divided by
+  /// m (and by the objective scale).
+  const VectorX<double>& variable_magnitudes() const { return variable_magnitudes_; }
 
-  /// The free part of a full point, and the full point of free values.
+  /// The free part of a full point (scaled), and the full point of free values.
   VectorX<double> free_part(const VectorX<double>& full) const;
   VectorX<double> full_point(const VectorX<double>& free) const;
 
@@ -75,6 +82,7 @@ class InteriorPointNlp {
   VectorX<double> equality_values_;  // the right-hand sides of c, scaled
   double objective_scale_ = 1;
   VectorX<double> row_scales_;
+  VectorX<double> variable_magnitudes_;
   // Entries of the transcription's Jacobian and Hessian that are kept, and where they go.
   std::vector<int> jacobian_source_, hessian_source_;
   std::vector<int> jacobian_rows_, jacobian_columns_, hessian_rows_, hessian_columns_;

@@ -154,7 +154,7 @@ class InteriorPointMethod {
   InteriorPointMethod(Transcription& transcription, const VectorX<double>& guess,
                       const InteriorPointOptions& options)
       : options_(options),
-        nlp_(transcription, guess),
+        nlp_(transcription, guess, options.physical_scaling),
         system_(nlp_, options.elimination,
                 options.hessian == HessianApproximation::LimitedMemory
                     ? options.limited_memory_history
@@ -270,8 +270,10 @@ class InteriorPointMethod {
   void remember_point_before_step();
   void update_limited_memory_hessian();
 
-  /// Unscaled measures of the current iterate.
+  /// Unscaled measures of the current iterate: the largest violation of a row, and of the
+  /// dual residual `dual` (of the method's variables) the largest in the transcription's.
   double unscaled_violation() const;
+  double unscaled_dual_infeasibility(const VectorX<double>& dual) const;
   void record(int iteration, double dual_infeasibility, double mu);
   double elapsed() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -685,8 +687,9 @@ bool InteriorPointMethod::warm_start_multipliers(const InteriorPointOptions::War
                         " variables)";
     return false;
   }
-  // Into the scaled problem: y = y_t s_f / D (a row of g is D times the transcription's);
-  // the bound multipliers of s are those of the inequality rows' bounds in g, which the
+  // Into the scaled problem: y = y_t s_f / D (a row of g is D times the transcription's),
+  // z = z_t s_f m (a variable of the method is the transcription's over m); the bound
+  // multipliers of s are those of the inequality rows' bounds in g, which the
   // transcription's multiplier of the row carries with its sign (negative at the lower).
   Iterate& it = current_;
   const double scale = nlp_.objective_scale();
@@ -695,12 +698,15 @@ bool InteriorPointMethod::warm_start_multipliers(const InteriorPointOptions::War
     it.y[r] = start.constraint_multipliers[nlp_.rows()[r]] * scale / nlp_.row_scales()[r];
   it.z_lower.setZero(n_);
   it.z_upper.setZero(n_);
+  const VectorX<double>& magnitudes = nlp_.variable_magnitudes();
   for (int i : x_bounded_.lower)
     it.z_lower[i] =
-        std::max(kWarmStartPush, start.lower_bound_multipliers[nlp_.free_variables()[i]] * scale);
+        std::max(kWarmStartPush,
+                 start.lower_bound_multipliers[nlp_.free_variables()[i]] * scale * magnitudes[i]);
   for (int i : x_bounded_.upper)
     it.z_upper[i] =
-        std::max(kWarmStartPush, start.upper_bound_multipliers[nlp_.free_variables()[i]] * scale);
+        std::max(kWarmStartPush,
+                 start.upper_bound_multipliers[nlp_.free_variables()[i]] * scale * magnitudes[i]);
   // The slack's bound multipliers follow from the row's: -y_d - v_lower + v_upper = 0.
   it.v_lower.setZero(m_d_);
   it.v_upper.setZero(m_d_);
@@ -964,6 +970,15 @@ void InteriorPointMethod::reset_bound_multipliers(double mu) {
   for (int i : s_bounded_.upper) reset(it.v_upper[i], nlp_.inequality_upper()[i] - it.s[i]);
 }
 
+double InteriorPointMethod::unscaled_dual_infeasibility(const VectorX<double>& dual) const {
+  // The slacks' part over the objective's scale alone (the rows' scales left in).
+  double largest = 0;
+  for (int i = 0; i < n_; ++i)
+    largest = std::max(largest, std::abs(dual[i]) / nlp_.variable_magnitudes()[i]);
+  for (int i = n_; i < dual.size(); ++i) largest = std::max(largest, std::abs(dual[i]));
+  return largest / nlp_.objective_scale();
+}
+
 double InteriorPointMethod::unscaled_violation() const {
   double largest = 0;
   for (int r = 0; r < m_; ++r)
@@ -1014,8 +1029,9 @@ SolveResult InteriorPointMethod::finish(SolveStatus status, std::string message,
     result_.lower_bound_multipliers = VectorX<double>::Zero(transcription.num_variables());
     result_.upper_bound_multipliers = VectorX<double>::Zero(transcription.num_variables());
     for (int i = 0; i < n_; ++i) {
-      result_.lower_bound_multipliers[nlp_.free_variables()[i]] = current_.z_lower[i] / scale;
-      result_.upper_bound_multipliers[nlp_.free_variables()[i]] = current_.z_upper[i] / scale;
+      const double divisor = scale * nlp_.variable_magnitudes()[i];
+      result_.lower_bound_multipliers[nlp_.free_variables()[i]] = current_.z_lower[i] / divisor;
+      result_.upper_bound_multipliers[nlp_.free_variables()[i]] = current_.z_upper[i] / divisor;
     }
   }
   if (!result_.converged() && least_infeasible_.size() == n_ && least_infeasible_.allFinite()) {
@@ -1068,7 +1084,7 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
     const double violation = unscaled_violation();
     const double scale = nlp_.objective_scale();
     if (error <= options_.tolerance && violation <= options_.constraint_violation_tolerance &&
-        dual_infeasibility / scale <= options_.dual_infeasibility_tolerance &&
+        unscaled_dual_infeasibility(dual) <= options_.dual_infeasibility_tolerance &&
         complementarity(0) / scale <= options_.complementarity_tolerance)
       return finish(SolveStatus::Solved, "optimal solution found", iteration);
     // Ipopt's acceptable_constr_viol_tol and acceptable_compl_inf_tol.

@@ -51,18 +51,6 @@ class OptionSetter {
   Ipopt::OptionsList& options_;
 };
 
-const char* mu_oracle_name(MuOracle oracle) {
-  switch (oracle) {
-    case MuOracle::QualityFunction:
-      return "quality-function";
-    case MuOracle::Probing:
-      return "probing";
-    case MuOracle::Loqo:
-      return "loqo";
-  }
-  return "quality-function";
-}
-
 void check_linear_solver(const std::string& name) {
   const std::vector<std::string>& available = available_linear_solvers();
   if (std::find(available.begin(), available.end(), name) != available.end()) return;
@@ -73,7 +61,12 @@ void check_linear_solver(const std::string& name) {
                    (list.empty() ? "none" : list));
 }
 
-void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
+/// The linear solver Ipopt is to use: the settings', or MUMPS (whatever the backend says).
+std::string linear_solver_of(const SolverSettings& settings) {
+  return settings.linear_solver.value_or(kIpoptDefaultLinearSolver);
+}
+
+void set_options(Ipopt::OptionsList& list, const SolverSettings& options) {
   OptionSetter setter(list);
   setter.set("sb", std::string("yes"));  // no banner
   setter.set("print_level", options.print_level);
@@ -88,22 +81,25 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
              std::string(options.mu_strategy.value_or(MuStrategy::Monotone) == MuStrategy::Monotone
                              ? "monotone"
                              : "adaptive"));
-  if (options.mu_oracle) setter.set("mu_oracle", std::string(mu_oracle_name(*options.mu_oracle)));
+  if (options.ipopt.mu_oracle)
+    setter.set("mu_oracle", std::string(mu_oracle_name(*options.ipopt.mu_oracle)));
   if (options.corrector)
     setter.set("corrector_type",
                std::string(*options.corrector == Corrector::Affine ? "affine" : "none"));
-  if (is_torq_linear_solver(options.linear_solver)) {
+  const std::string linear_solver = linear_solver_of(options);
+  if (is_torq_linear_solver(linear_solver)) {
     // torq's solver takes MA27's place (knot_linear_solver.hpp); MA27's companion scaling
     // routine (MC19) is not there, and a knot-wise elimination needs none.
     setter.set("linear_solver", std::string("ma27"));
     setter.set("linear_system_scaling", std::string("none"));
   } else {
-    setter.set("linear_solver", options.linear_solver);
+    setter.set("linear_solver", linear_solver);
   }
-  if (options.derivative_test != DerivativeTest::None)
-    setter.set("derivative_test",
-               std::string(options.derivative_test == DerivativeTest::FirstOrder ? "first-order"
-                                                                                 : "second-order"));
+  if (options.ipopt.derivative_test != DerivativeTest::None)
+    setter.set(
+        "derivative_test",
+        std::string(options.ipopt.derivative_test == DerivativeTest::FirstOrder ? "first-order"
+                                                                                : "second-order"));
   if (options.warm_start) {
     // The point and multipliers kept as given (the barrier parameter: solve_with_ipopt).
     setter.set("warm_start_init_point", std::string("yes"));
@@ -112,9 +108,9 @@ void set_options(Ipopt::OptionsList& list, const IpoptOptions& options) {
           "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
       setter.set(name, 1e-9);
   }
-  for (const auto& [name, value] : options.string_options) setter.set(name, value);
-  for (const auto& [name, value] : options.integer_options) setter.set(name, value);
-  for (const auto& [name, value] : options.numeric_options) setter.set(name, value);
+  for (const auto& [name, value] : options.ipopt.string_options) setter.set(name, value);
+  for (const auto& [name, value] : options.ipopt.integer_options) setter.set(name, value);
+  for (const auto& [name, value] : options.ipopt.numeric_options) setter.set(name, value);
 }
 
 struct StatusMeaning {
@@ -169,12 +165,13 @@ std::optional<int> derivative_check_errors(const std::string& report) {
 }
 
 /// An application with `options` set: throws InputError for a bad option.
-Ipopt::SmartPtr<Ipopt::IpoptApplication> configured_application(const IpoptOptions& options,
+Ipopt::SmartPtr<Ipopt::IpoptApplication> configured_application(const SolverSettings& options,
                                                                 bool console_output) {
   // A pass-through linear_solver overrides the option; check the one Ipopt will use.
-  const auto linear_solver = options.string_options.find("linear_solver");
-  check_linear_solver(linear_solver != options.string_options.end() ? linear_solver->second
-                                                                    : options.linear_solver);
+  const auto linear_solver = options.ipopt.string_options.find("linear_solver");
+  check_linear_solver(linear_solver != options.ipopt.string_options.end()
+                          ? linear_solver->second
+                          : linear_solver_of(options));
   Ipopt::SmartPtr<Ipopt::IpoptApplication> application =
       new Ipopt::IpoptApplication(console_output);
   set_options(*application->Options(), options);
@@ -190,7 +187,7 @@ void retain_freed_memory() {
 #endif
 }
 
-void add_ipopt_option_from_text(IpoptOptions& options, const std::string& name,
+void add_ipopt_option_from_text(IpoptSettings& options, const std::string& name,
                                 std::string_view text) {
   const std::optional<double> number = parse_finite_number(text);
   const bool whole = number && text.find_first_of(".eE") == std::string_view::npos &&
@@ -207,21 +204,21 @@ void add_ipopt_option_from_text(IpoptOptions& options, const std::string& name,
     options.string_options[name] = std::string(text);
 }
 
-void check_ipopt_options(const IpoptOptions& options) {
+void check_ipopt_settings(const SolverSettings& options) {
   configured_application(options, /*console_output=*/false);
 }
 
 SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>& initial_guess,
-                             const IpoptOptions& options) {
+                             const SolverSettings& options) {
   check_size(initial_guess.size(), transcription.num_variables(), "initial guess");
-  IpoptOptions effective = options;
-  if (options.warm_start && !options.numeric_options.count("mu_init"))
-    effective.numeric_options["mu_init"] =
+  SolverSettings effective = options;
+  if (options.warm_start && !options.ipopt.numeric_options.count("mu_init"))
+    effective.ipopt.numeric_options["mu_init"] =
         warm_start_barrier(transcription.constraint_violation(initial_guess));
   Ipopt::SmartPtr<Ipopt::IpoptApplication> application =
       configured_application(effective, /*console_output=*/options.print_level > 0);
   Ipopt::SmartPtr<detail::CaptureJournal> derivative_report;
-  if (options.derivative_test != DerivativeTest::None) {
+  if (options.ipopt.derivative_test != DerivativeTest::None) {
     derivative_report = new detail::CaptureJournal(Ipopt::J_NLP, Ipopt::J_WARNING);
     application->Jnlst()->AddJournal(Ipopt::GetRawPtr(derivative_report));
   }
@@ -243,9 +240,10 @@ SolveResult solve_with_ipopt(Transcription& transcription, const VectorX<double>
   if (options.warm_start) nlp->set_warm_start(&*options.warm_start);
   const auto start = std::chrono::steady_clock::now();
   std::optional<detail::KnotLinearSolverScope> knot_solver;
-  if (is_torq_linear_solver(options.linear_solver))
-    knot_solver.emplace(transcription, torq_elimination(options.linear_solver),
-                        options.on_kkt_factorization);
+  if (const std::string linear_solver = linear_solver_of(options);
+      is_torq_linear_solver(linear_solver))
+    knot_solver.emplace(transcription, torq_elimination(linear_solver),
+                        options.ipopt.on_kkt_factorization);
   const ApplicationReturnStatus status = application->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   result.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,8 +1,9 @@
-// A task solved through the installed torq::tasks (task files, the transcription, Ipopt):
-// the iiwa holds its end effector at a point for 0.5 s.
+// A task solved through the installed torq::tasks (task files, the transcription, either
+// solver): the iiwa holds its end effector at a point for 0.5 s, solved with Ipopt and then
+// with torq's own interior-point method through the one entry, torq::solve.
 #include <cstdio>
 
-#include "torq/solvers/ipopt/ipopt_solver.hpp"
+#include "torq/solvers/solve.hpp"
 #include "torq/tasks/task.hpp"
 
 int main() {
@@ -16,10 +17,18 @@ targets:
 )";
   torq::Task task = torq::parse_task(task_text, "hold.yaml", ".");
   torq::Transcription transcription(task.model(), task.problem);
-  const torq::SolveResult result = torq::solve_with_ipopt(
-      transcription, transcription.initial_guess(task.nominal_configuration), task.solver);
-  std::printf("status %s after %d iterations, constraint violation %.3g\n",
-              std::string(torq::solve_status_name(result.status)).c_str(), result.iterations,
-              result.constraint_violation);
-  return result.solved() ? 0 : 1;
+  const Eigen::VectorXd guess = transcription.initial_guess(task.nominal_configuration);
+  torq::SolverSettings settings = task.solver;  // the task file's solver: section
+  bool solved = true;
+  for (const torq::SolverBackend backend :
+       {torq::SolverBackend::Ipopt, torq::SolverBackend::Torq}) {
+    settings.backend = backend;
+    const torq::SolveResult result = torq::solve(transcription, guess, settings);
+    std::printf("%s: status %s after %d iterations, constraint violation %.3g\n",
+                backend == torq::SolverBackend::Ipopt ? "ipopt" : "torq",
+                std::string(torq::solve_status_name(result.status)).c_str(), result.iterations,
+                result.constraint_violation);
+    solved = solved && result.solved();
+  }
+  return solved ? 0 : 1;
 }

@@ -12,6 +12,7 @@
 #include "torq/solvers/hessian_approximation.hpp"
 #include "torq/solvers/kkt/knot_kkt_solver.hpp"
 #include "torq/solvers/solve_result.hpp"
+#include "torq/solvers/solver_settings.hpp"
 #include "torq/transcription/transcription.hpp"
 
 namespace torq {
@@ -57,6 +58,10 @@ struct InteriorPointOptions {
   /// factorizations on five of the eight reference problems and lost on one (README).
   Corrector corrector = Corrector::Affine;
   KktElimination elimination = KktElimination::Automatic;
+  /// Scales the variables by their typical magnitudes (Transcription::
+  /// typical_variable_magnitudes) before the objective and rows are scaled by their
+  /// gradients; otherwise the gradients alone set the scales (Ipopt's gradient-based rule).
+  bool physical_scaling = false;
   /// The exact Hessian of the Lagrangian, or a limited-memory BFGS approximation of it from
   /// the last `limited_memory_history` steps (Ipopt's hessian_approximation and
   /// limited_memory_max_history; here at most 32); with the approximation the Hessian is
@@ -77,6 +82,14 @@ struct InteriorPointOptions {
   /// the status user_stop.
   std::function<bool(const IterationRecord&)> on_iteration;
 };
+
+/// The method's options from the settings a caller gives either backend: the tolerance, the
+/// limits, the Hessian, the barrier update (unset: the adaptive one) and the corrector
+/// (unset: the affine one), the scaling, the print level, the progress callback, the warm
+/// start, and the elimination a torq linear solver name selects. Throws InputError naming a
+/// setting only Ipopt has (the quality-function and loqo oracles, the derivative test, a
+/// linear solver of Ipopt's, pass-through Ipopt options).
+InteriorPointOptions interior_point_options(const SolverSettings& settings);
 
 /// Solves the transcription from `initial_guess` (every outcome is a status of the result).
 SolveResult solve_with_interior_point(Transcription& transcription,

@@ -52,6 +52,8 @@
 #include <string>
 #include <vector>
 
+#include "torq/solvers/solver_settings.hpp"
+
 namespace torq {
 
 enum class KktIndexKind {
@@ -88,6 +90,13 @@ enum class KktFactorizationStatus {
 /// elimination stops (a row with no acceptable pivot down to the first stage), Riccati if
 /// it certifies a minimizer's inertia; otherwise the matrix is reported singular.
 enum class KktElimination { Pivoted, Riccati, Automatic };
+
+/// The elimination a torq linear solver name (solver_settings.hpp) selects.
+inline KktElimination torq_elimination(const std::string& name) {
+  return name == kTorqPivotedLinearSolver   ? KktElimination::Pivoted
+         : name == kTorqRiccatiLinearSolver ? KktElimination::Riccati
+                                            : KktElimination::Automatic;
+}
 
 /// "Pivoted", "Riccati" or "Automatic".
 const char* kkt_elimination_name(KktElimination elimination);
