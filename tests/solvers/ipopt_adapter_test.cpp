@@ -16,12 +16,7 @@
 namespace torq {
 namespace {
 
-/// A swing-up transcription and its initial guess, for the tests that only need a solve.
-struct SwingUp {
-  Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
-  Transcription transcription{pendulum, test::swing_up_problem(DynamicsFormulation::Inverse)};
-  VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
-};
+using test::SwingUp;
 
 /// Expects solve_with_ipopt to throw an InputError whose message contains every `part`.
 void expect_rejected(const SolverSettings& options, std::initializer_list<std::string> parts) {

@@ -12,11 +12,7 @@
 namespace torq {
 namespace {
 
-struct SwingUp {
-  Model<double> pendulum = test::pendulum_model(1, test::kSwingUpTorqueLimit);
-  Transcription transcription{pendulum, test::swing_up_problem(DynamicsFormulation::Inverse)};
-  VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
-};
+using test::SwingUp;
 
 /// Expects check_solver_settings and solve to throw an InputError containing `part`.
 void expect_rejected(const SolverSettings& settings, const std::string& part) {

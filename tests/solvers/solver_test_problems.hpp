@@ -44,6 +44,14 @@ inline TrajectoryProblem swing_up_problem(DynamicsFormulation dynamics, int num_
 /// it straight up, so that it has to swing.
 constexpr double kSwingUpTorqueLimit = 3.0;  // N m
 
+/// The inverse-dynamics swing-up's transcription and initial guess, for the tests that only
+/// need a solve.
+struct SwingUp {
+  Model<double> pendulum = pendulum_model(1, kSwingUpTorqueLimit);
+  Transcription transcription{pendulum, swing_up_problem(DynamicsFormulation::Inverse)};
+  VectorX<double> guess = transcription.initial_guess(VectorX<double>::Zero(1));
+};
+
 /// Test-name suffix of a test parameterized by the formulation ("forward", "inverse").
 inline std::string formulation_name(const ::testing::TestParamInfo<DynamicsFormulation>& info) {
   return std::string(dynamics_formulation_name(info.param));

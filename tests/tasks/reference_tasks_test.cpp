@@ -423,15 +423,17 @@ int first_flight_knot(const ReferenceCase& reference, const Task& task) {
 
 // --- the test ------------------------------------------------------------------------------
 
-using ReferenceSolve = std::tuple<ReferenceCase, DynamicsFormulation, SolverBackend>;
+/// A reference task, the formulation, the solver, and whether the NLP is scaled physically.
+using ReferenceSolve = std::tuple<ReferenceCase, DynamicsFormulation, SolverBackend, bool>;
 
 class ReferenceTask : public ::testing::TestWithParam<ReferenceSolve> {};
 
 TEST_P(ReferenceTask, SolvesAndTheSolutionDoesTheTaskWithinItsConstraints) {
-  const auto& [reference, dynamics, solver] = GetParam();
+  const auto& [reference, dynamics, solver, physical_scaling] = GetParam();
   Task task = load_coarse_task(reference);
   task.problem.dynamics = dynamics;
   task.solver.backend = solver;
+  task.solver.physical_scaling = physical_scaling;
   task.solver.hessian = HessianApproximation::Exact;
   task.solver.max_cpu_time_s = 150;  // a runaway solve fails rather than hangs
   const Model<double>& model = task.model();
@@ -640,27 +642,31 @@ INSTANTIATE_TEST_SUITE_P(BothFormulations, AnymalJumpWithEffortCost,
 std::string reference_solve_name(const ::testing::TestParamInfo<ReferenceSolve>& info) {
   return std::string(std::get<0>(info.param).task) + "_" +
          std::string(dynamics_formulation_name(std::get<1>(info.param))) + "_" +
-         option_word_text(kSolverWords, std::get<2>(info.param));
+         option_word_text(kSolverWords, std::get<2>(info.param)) +
+         (std::get<3>(info.param) ? "_physical_scaling" : "");
 }
 
 INSTANTIATE_TEST_SUITE_P(BothFormulations, ReferenceTask,
                          ::testing::Combine(::testing::Values(kIiwa, kAnymal, kTalos),
                                             ::testing::Values(DynamicsFormulation::Forward,
                                                               DynamicsFormulation::Inverse),
-                                            ::testing::Values(SolverBackend::Ipopt)),
+                                            ::testing::Values(SolverBackend::Ipopt),
+                                            ::testing::Values(false)),
                          reference_solve_name);
 
-// torq's interior-point method solves all but the TALOS jump's forward formulation: there
-// torq's KKT solver certifies a minimizer's inertia only with regularizations of 1e4-1e6,
-// the steps shrink, and the restoration fails (as Ipopt's does with torq's KKT solver;
-// README, "torq's interior-point method").
+// torq's interior-point method solves every task. The TALOS jump's forward formulation
+// needs the physical scaling: with the gradient-based one torq's KKT solver certifies a
+// minimizer's inertia only with regularizations of 1e4-1e6, the steps shrink, and the
+// restoration fails (24 iterations at 20 Hz; README, "torq's interior-point method").
 INSTANTIATE_TEST_SUITE_P(
     TorqsInteriorPointMethod, ReferenceTask,
-    ::testing::Values(ReferenceSolve{kIiwa, DynamicsFormulation::Forward, SolverBackend::Torq},
-                      ReferenceSolve{kIiwa, DynamicsFormulation::Inverse, SolverBackend::Torq},
-                      ReferenceSolve{kAnymal, DynamicsFormulation::Forward, SolverBackend::Torq},
-                      ReferenceSolve{kAnymal, DynamicsFormulation::Inverse, SolverBackend::Torq},
-                      ReferenceSolve{kTalos, DynamicsFormulation::Inverse, SolverBackend::Torq}),
+    ::testing::Values(
+        ReferenceSolve{kIiwa, DynamicsFormulation::Forward, SolverBackend::Torq, false},
+        ReferenceSolve{kIiwa, DynamicsFormulation::Inverse, SolverBackend::Torq, false},
+        ReferenceSolve{kAnymal, DynamicsFormulation::Forward, SolverBackend::Torq, false},
+        ReferenceSolve{kAnymal, DynamicsFormulation::Inverse, SolverBackend::Torq, false},
+        ReferenceSolve{kTalos, DynamicsFormulation::Inverse, SolverBackend::Torq, false},
+        ReferenceSolve{kTalos, DynamicsFormulation::Forward, SolverBackend::Torq, true}),
     reference_solve_name);
 
 }  // namespace
