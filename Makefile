@@ -83,10 +83,10 @@ fuzz-campaign: fuzz
 	exit $$status
 
 # The main job: the three reference tasks (FORMULATION.md) as shipped, the iiwa and the
-# ANYmal with forward and with inverse dynamics defects, TALOS with inverse ones (its
-# forward formulation takes minutes to hours: README), each with the solver that measured
-# fastest on it (README, "Quick start"), then all side by side and one page of torq view
-# per robot (their paths are printed).
+# Every reference task with forward and with inverse dynamics defects, each with the solver
+# and scaling that measured fastest on it (README, "Quick start"; TALOS's forward
+# formulation converges only with the physical scaling), then all
+# side by side and one page of torq view per robot (their paths are printed).
 DEMO_DIR ?= $(BUILD_DIR)/demo
 demo: deps
 	$(MAKE) build
@@ -95,20 +95,20 @@ demo: deps
 	  echo "== torq solve tasks/$$name.yaml --dynamics $$dynamics $$*"; \
 	  $(BUILD_DIR)/bin/torq solve tasks/$$name.yaml --dynamics $$dynamics \
 	    --out $(DEMO_DIR)/$$name-$$dynamics "$$@" || status=1; echo; }; \
-	solve iiwa_circle inverse --solver torq; solve iiwa_circle forward --solver torq; \
+	solve iiwa_circle inverse --solver torq --scaling physical; \
+	solve iiwa_circle forward --solver torq --scaling physical; \
 	solve anymal_jump inverse --solver torq; solve anymal_jump forward --solver torq; \
-	solve talos_jump inverse; \
+	solve talos_jump inverse --solver torq --scaling physical; \
+	solve talos_jump forward --solver torq --scaling physical; \
 	echo "== the solutions side by side"; \
 	$(BUILD_DIR)/bin/torq compare $(DEMO_DIR)/iiwa_circle-inverse/solution.json \
 	  $(DEMO_DIR)/iiwa_circle-forward/solution.json $(DEMO_DIR)/anymal_jump-inverse/solution.json \
 	  $(DEMO_DIR)/anymal_jump-forward/solution.json $(DEMO_DIR)/talos_jump-inverse/solution.json \
-	  || status=1; \
+	  $(DEMO_DIR)/talos_jump-forward/solution.json || status=1; \
 	echo; echo "== the reports: one page per robot (open them in a browser)"; \
-	for name in iiwa_circle anymal_jump; do \
+	for name in iiwa_circle anymal_jump talos_jump; do \
 	  $(BUILD_DIR)/bin/torq view $(DEMO_DIR)/$$name-inverse/solution.json \
 	    $(DEMO_DIR)/$$name-forward/solution.json --out $(DEMO_DIR)/$$name.html || status=1; done; \
-	$(BUILD_DIR)/bin/torq view $(DEMO_DIR)/talos_jump-inverse/solution.json \
-	  --out $(DEMO_DIR)/talos_jump.html || status=1; \
 	exit $$status
 
 # Full solves of the reference tasks: 18 configurations (Ipopt with both Hessians, torq's
