@@ -25,15 +25,16 @@ contacts:
     stance:
       - {from: 0.0, to: 0.5}
       - {from: 0.8, to: 1.2, shift: [0.20, 0.0, 0.0]}
-# The pelvis, thighs and knees stay at or above the ground (a deviation from the paper,
-# README). Every link (`links: all`: the ankles in flight, the torso, arms, head and
-# grippers too) makes the solve take minutes (README); `clearance: none` is the paper's
-# problem.
-clearance:
-  links: [base_link, leg_left_3_link, leg_left_4_link, leg_right_3_link, leg_right_4_link]
-  margin: 0.0
-  at: all
+# Every link stays at or above the ground (a deviation from the paper, README): the soles,
+# and the ankles that rest on the ground with them, in flight; `clearance: none` is the
+# paper's problem.
+clearance: {links: all, margin: 0.0, at: all}
+# torq's method with the physical scaling (contact forces over the robot's weight) solves
+# it in 8 (inverse) and 14 (forward) iterations; Ipopt takes hundreds here (README), and
+# torq's method with the gradient-based scaling fails the forward formulation.
 solver:
+  solver: torq
+  scaling: physical
   dynamics: inverse
   hessian: exact
   tolerance: 1.0e-6

@@ -29,6 +29,11 @@ void write_task_variant(const ExperimentContext& context, const TaskVariant& var
   if (variant.rate) root["rate"] = *variant.rate;
   if (variant.cost) root["cost"] = *variant.cost;
   if (variant.without_clearance) root["clearance"] = "none";
+  // The runs name their solver and its options on the command line, as the paper's
+  // comparison needs them: a shipped file's choice for everyday use (TALOS: torq's method
+  // with the physical scaling) is not carried into them.
+  if (YAML::Node solver = root["solver"]; solver && solver.IsMap())
+    for (const char* key : {"solver", "scaling"}) solver.remove(key);
   for (const char* key : {"model", "srdf"}) {
     YAML::Node robot = root["robot"];
     if (!robot || !robot.IsMap() || !robot[key]) continue;
@@ -50,11 +55,10 @@ RunSpec solve_run(const ExperimentContext& context, const std::string& id,
   fs::create_directories(directory);
   write_task_variant(context, variant, directory / "task.yaml");
   std::vector<std::string> command{
-      context.torq, "solve",           (directory / "task.yaml").string(),
-      "--dynamics", dynamics,          "--quiet",
-      "--out",      directory.string(),
+      context.torq, "solve", (directory / "task.yaml").string(), "--dynamics", dynamics, "--quiet",
+      "--out", directory.string(),
       // One thread, as the paper's times were taken; `--jobs` runs solves side by side.
-      "--threads",  "1"};
+      "--threads", "1"};
   command.insert(command.end(), extra.begin(), extra.end());
   return {id, command, directory, context.timeout_s > 0 ? context.timeout_s : timeout_s};
 }

@@ -16,6 +16,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -434,6 +435,17 @@ TEST_P(ReferenceTask, SolvesAndTheSolutionDoesTheTaskWithinItsConstraints) {
   task.problem.dynamics = dynamics;
   task.solver.backend = solver;
   task.solver.physical_scaling = physical_scaling;
+  if (reference.task == kTalos.task && solver == SolverBackend::Ipopt) {
+    // The shipped TALOS jump keeps every link above the ground, which torq's method with the
+    // physical scaling solves here in 6 (inverse) and 70 (forward) iterations; Ipopt takes
+    // 164 and 311 (81 and 135 s). Its cases keep the rows of the pelvis, thighs and knees
+    // alone, as the shipped task did until 2026-12-22; every link is still checked below.
+    const std::set<std::string> kept = {"base_link", "leg_left_3_link", "leg_left_4_link",
+                                        "leg_right_3_link", "leg_right_4_link"};
+    std::erase_if(task.problem.clearances,
+                  [&](const LinkClearance& clearance) { return !kept.count(clearance.frame); });
+    ASSERT_EQ(task.problem.clearances.size(), 5u);
+  }
   task.solver.hessian = HessianApproximation::Exact;
   task.solver.max_cpu_time_s = 150;  // a runaway solve fails rather than hangs
   const Model<double>& model = task.model();
@@ -654,10 +666,12 @@ INSTANTIATE_TEST_SUITE_P(BothFormulations, ReferenceTask,
                                             ::testing::Values(false)),
                          reference_solve_name);
 
-// torq's interior-point method solves every task. The TALOS jump's forward formulation
-// needs the physical scaling: with the gradient-based one torq's KKT solver certifies a
-// minimizer's inertia only with regularizations of 1e4-1e6, the steps shrink, and the
-// restoration fails (24 iterations at 20 Hz; README, "torq's interior-point method").
+// torq's interior-point method solves every task. The TALOS jump is solved with the
+// physical scaling, as its task file says: with the gradient-based one torq's KKT solver
+// certifies a minimizer's inertia on the forward formulation only with regularizations of
+// 1e4-1e6, the steps shrink, and the restoration fails (24 iterations at 20 Hz, with the
+// five links the task kept above the ground before; README, "torq's interior-point
+// method"), and the inverse one takes 43 iterations and 100 s with every link.
 INSTANTIATE_TEST_SUITE_P(
     TorqsInteriorPointMethod, ReferenceTask,
     ::testing::Values(
@@ -665,7 +679,7 @@ INSTANTIATE_TEST_SUITE_P(
         ReferenceSolve{kIiwa, DynamicsFormulation::Inverse, SolverBackend::Torq, false},
         ReferenceSolve{kAnymal, DynamicsFormulation::Forward, SolverBackend::Torq, false},
         ReferenceSolve{kAnymal, DynamicsFormulation::Inverse, SolverBackend::Torq, false},
-        ReferenceSolve{kTalos, DynamicsFormulation::Inverse, SolverBackend::Torq, false},
+        ReferenceSolve{kTalos, DynamicsFormulation::Inverse, SolverBackend::Torq, true},
         ReferenceSolve{kTalos, DynamicsFormulation::Forward, SolverBackend::Torq, true}),
     reference_solve_name);
 

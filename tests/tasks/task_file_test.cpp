@@ -644,29 +644,20 @@ TEST(ShippedTasks, TalosJump) {
     EXPECT_TRUE((sole.stances[1].position - sole.stances[0].position)
                     .isApprox(Vector3<double>(0.2, 0, 0), 1e-12));
   }
-  // The pelvis, thighs and knees at every knot, nothing else.
-  EXPECT_EQ(task.problem.clearances.size(), 5u);
+  // Every link above the ground: the pelvis, thighs, knees, arms at every knot; the ankles
+  // that end at the soles in flight only, and so the ankle-roll link, whose box reaches
+  // below the sole beside it in the nominal stance.
   ASSERT_NE(clearance_of(task, "leg_left_4_link"), nullptr);
   EXPECT_EQ(clearance_of(task, "leg_left_4_link")->knots, range(0, 150));
-  EXPECT_EQ(clearance_of(task, "leg_left_6_link"), nullptr);
-}
-
-TEST(ShippedTasks, TalosJumpWithEveryLinkClear) {
-  const std::string path = std::string(TORQ_SOURCE_DIR) + "/tasks/talos_jump.yaml";
-  const std::string text = read_text_file(path, "task file");
-  const std::size_t from = text.find("\nclearance:"), to = text.find("\nsolver:");
-  ASSERT_NE(from, std::string::npos);
-  ASSERT_NE(to, std::string::npos);
-  const Task task = parse_task(text.substr(0, from) + "\nclearance: {links: all}" + text.substr(to),
-                               path, std::string(TORQ_SOURCE_DIR) + "/tasks");
-  // The ankles that end at the soles are held clear in flight only, and so is the
-  // ankle-roll link, whose box reaches below the sole beside it in the nominal stance.
   for (const char* link : {"leg_left_6_link", "leg_right_5_link"}) {
     ASSERT_NE(clearance_of(task, link), nullptr) << link;
     EXPECT_EQ(clearance_of(task, link)->knots, range(63, 99)) << link;
   }
   ASSERT_NE(clearance_of(task, "arm_left_7_link"), nullptr);
   EXPECT_EQ(clearance_of(task, "arm_left_7_link")->knots, range(0, 150));
+  // Solved by torq's method with the physical scaling (Ipopt takes minutes there: README).
+  EXPECT_EQ(task.solver.backend, SolverBackend::Torq);
+  EXPECT_TRUE(task.solver.physical_scaling);
 }
 
 // --- bad task files ---------------------------------------------------------------------------
