@@ -62,16 +62,23 @@ class QuickExperiments {
  public:
   void run_all() {
     dir_ = std::make_unique<test::ScratchDirectory>();
-    write_smaller_task(*dir_, "iiwa_circle", {{"duration: 2.0", "duration: 1.0"}});
+    // The iiwa's file names torq's method and the physical scaling, as the shipped TALOS
+    // jump does: the runs take their solver and scaling from the experiment, not the file.
+    write_smaller_task(*dir_, "iiwa_circle",
+                       {{"duration: 2.0", "duration: 1.0"},
+                        {"\nsolver:\n", "\nsolver:\n  solver: torq\n  scaling: physical\n"}});
     const std::string stances = "stance: [[0.0, 1.0], [1.2, 2.0]]";
     const std::string shorter = "stance: [[0.0, 0.4], [0.6, 1.0]]";
     write_smaller_task(*dir_, "anymal_jump",
                        {{"duration: 2.0", "duration: 1.0"},
                         {"clearance: {links: all", "clearance: {links: [base]"},
-                        {stances, shorter}, {stances, shorter}, {stances, shorter}, {stances, shorter}});
-    result_ = run_torq({"experiment", "all", "--quick", "--jobs", "2", "--task", "iiwa_circle",
-                        "--task", "anymal_jump", "--tasks", dir_->file("tasks"), "--out",
-                        dir_->file("out")});
+                        {stances, shorter},
+                        {stances, shorter},
+                        {stances, shorter},
+                        {stances, shorter}});
+    result_ =
+        run_torq({"experiment", "all", "--quick", "--jobs", "2", "--task", "iiwa_circle", "--task",
+                  "anymal_jump", "--tasks", dir_->file("tasks"), "--out", dir_->file("out")});
   }
   std::string out(const std::string& name = "") const { return dir_->file("out/" + name); }
   void writes_every_report_and_figure() const;
@@ -106,6 +113,12 @@ void QuickExperiments::writes_every_report_and_figure() const {
       EXPECT_EQ(table1[r][column(table1, "status")], "solved") << table1[r][column(table1, "run")];
     }
   EXPECT_EQ(torq_method_rows, 4);  // iiwa and ANYmal, both formulations
+  for (std::size_t r = 1; r < table1.size(); ++r) {
+    const std::string run = table1[r][column(table1, "run")];
+    const json solution = json::parse(test::read_file(out(run + "/solution.json")));
+    EXPECT_EQ(solution["solver"], table1[r][column(table1, "solver")]) << run;
+    EXPECT_FALSE(Contains(test::read_file(out(run + "/task.yaml")), "physical")) << run;
+  }
   EXPECT_TRUE(Contains(test::read_file(out("table1.md")), "| torq's method | torq | exact |"));
   EXPECT_TRUE(Contains(test::read_file(out("minimization.md")), "[3.567804e+04]"));
   // One progress line per run, with what is left.
@@ -117,10 +130,12 @@ void QuickExperiments::table2_numbers_are_those_of_its_runs() const {
   const auto csv = read_csv(out("table2.csv"));
   ASSERT_EQ(csv.size(), 5u);  // 20 and 10 Hz, forward and inverse
   for (std::size_t r = 1; r < csv.size(); ++r) {
-    const json solution = json::parse(test::read_file(out(csv[r][column(csv, "run")] + "/solution.json")));
+    const json solution =
+        json::parse(test::read_file(out(csv[r][column(csv, "run")] + "/solution.json")));
     EXPECT_EQ(csv[r][column(csv, "status")], solution["status"]);
     EXPECT_EQ(std::stoi(csv[r][column(csv, "iterations")]), solution["iterations"].get<int>());
-    EXPECT_NEAR(std::stod(csv[r][column(csv, "solve_time_s")]), solution["solve_time_s"].get<double>(), 1e-4);
+    EXPECT_NEAR(std::stod(csv[r][column(csv, "solve_time_s")]),
+                solution["solve_time_s"].get<double>(), 1e-4);
   }
   // The same solve by hand: the same iterations and objective.
   const std::string run = out("table2/runs/anymal_jump-10hz-inverse");
@@ -151,9 +166,8 @@ void QuickExperiments::resume_completes_an_interrupted_sweep() const {
   fs::remove(killed + "/solution.json");
   const std::string kept = out("table2/runs/anymal_jump-10hz-inverse/solution.json");
   const auto kept_time = fs::last_write_time(kept);
-  const test::CliResult resumed =
-      run_torq({"experiment", "table2", "--quick", "--resume", "--tasks", dir_->file("tasks"),
-                "--out", out()});
+  const test::CliResult resumed = run_torq({"experiment", "table2", "--quick", "--resume",
+                                            "--tasks", dir_->file("tasks"), "--out", out()});
   ASSERT_EQ(resumed.exit_code, 0) << resumed;
   EXPECT_TRUE(Contains(resumed.out, "resume: 3 of 4 runs already on disk"));
   EXPECT_TRUE(Contains(resumed.out, "[4/4] anymal_jump-20hz-forward"));
@@ -185,7 +199,8 @@ TEST(ExperimentCommand, QuickPresetOfEveryExperimentAndResume) {
 
 TEST(ExperimentCommand, BadCommandLines) {
   const test::ScratchDirectory dir;
-  for (const auto& [arguments, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+  for (const auto& [arguments, message] :
+       std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"experiment"}, "missing the experiment's name"},
            {{"experiment", "table3"}, "unknown experiment 'table3'"},
            {{"experiment", "table2", "--jobs", "0"}, "--jobs: expected a positive integer"},
