@@ -64,8 +64,9 @@ namespace detail {
 /// where it leaves dID/dq and dID/dv.
 enum class DerivativeInputs {
   None,
-  /// The kinematics at (q, v), the contact wrenches and M (forward_dynamics_derivatives
-  /// computed them): data.mass_matrix is not written, and the results are left as
+  /// The kinematics at (q, v), the contact wrenches, M and the world composite inertias
+  /// of mass_matrix_from_kinematics (forward_dynamics_derivatives computed them):
+  /// data.mass_matrix is not written, and the results are left as
   /// -dID/dq^T in data.ddq_dq and -dID/dv^T in data.ddq_dv (data.dtau_dq and data.dtau_dv
   /// are not written), the right-hand sides of forward_dynamics_derivatives' transposed
   /// solve with M.
@@ -138,6 +139,108 @@ void assemble_inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data,
   }
 }
 
+/// Body k's world-frame terms for inverse_dynamics_derivatives: velocity, acceleration (with
+/// gravity), force (inverse dynamics already summed data.f over each subtree), inertia (into
+/// data.composite_inertia[k] if `write_inertia`, for the subtree sums) and the
+/// velocity-coupling matrix B (B u = I (u x v) + u x* (I v) + v x* (I u)). Flattened (every
+/// call in it inlined), as coordinate_vectors.
+template <typename S>
+[[gnu::flatten]] void world_body_terms(const Model<S>& model, Data<S>& data, int k,
+                                       bool write_inertia, bool with_contacts) {
+  const SE3<S>& oMi = data.oMi[k];
+  data.ov[k] = oMi.act(data.v[k]);
+  data.oa[k] = oMi.act(data.a[k]);
+  data.of[k] = oMi.act(data.f[k]);
+  InertialParameters<S> I;
+  I.set_expressed_in(oMi, model.inertias[k]);
+  if (write_inertia) data.composite_inertia[k] = I;
+  const Force<S> momentum = I * data.ov[k];
+  // B = [I v]x*-of-motion - I [v]x - (I [v]x)^T, with I = [m 1, -m [c]x; m [c]x, J]
+  // (J about the world origin) and [v]x = [[w]x, [v_lin]x; 0, [w]x], block by block:
+  // the left column is zero (a translation u has u x v = [u x w; 0], whose terms cancel
+  // by the Jacobi identity), the top right block is -2 [h_lin]x (h = I v the momentum)
+  // and the bottom right one -[h_ang]x - (m[c]x [v_lin]x + [v_lin]x m[c]x) + [w]x J -
+  // J [w]x. Three 3x3 products instead of a 6x6 one, and the subtree sums and the
+  // products with B skip the zero column.
+  const Matrix3<S> w_cross = skew(data.ov[k].angular), v_cross = skew(data.ov[k].linear);
+  const Matrix3<S> mass_com_cross = skew(I.first_moment);
+  const Matrix3<S>& J = I.rotational;
+  Matrix6<S>& B = data.oB[k];
+  B.template leftCols<3>().setZero();
+  B.template topRightCorner<3, 3>() = S(-2) * skew(momentum.linear);
+  B.template bottomRightCorner<3, 3>().noalias() =
+      w_cross * J - J * w_cross - mass_com_cross * v_cross - v_cross * mass_com_cross;
+  B.template bottomRightCorner<3, 3>() -= skew(momentum.angular);
+  // The contact terms C are zero without contacts, and then never read.
+  if (with_contacts) data.oC[k].setZero();
+}
+
+/// The per-coordinate vectors of inverse_dynamics_derivatives for coordinate j, into
+/// data.column_work, from the subtree sums of the world body terms. Flattened (every call
+/// in it inlined): as part of the long caller, the compiler left the small spatial products
+/// (Motion::cross, InertialParameters' product, 3x3 products) out of line, their results
+/// going through memory (about 16 % of the ANYmal ABA derivatives, perf).
+template <typename S>
+[[gnu::flatten]] void coordinate_vectors(const Model<S>& model, Data<S>& data,
+                                         const ConstVectorRef<S>& v, const ConstVectorRef<S>& a,
+                                         bool with_contacts, int j) {
+  auto& IcS = data.column_work[0];   // I_c S_i
+  auto& BcTS = data.column_work[1];  // B_c^T S_i
+  auto& CcTS = data.column_work[2];  // C_c^T S_i
+  auto& Gq = data.column_work[3];    // change of the subtree force of j's body, per unit q_j
+  auto& Gv = data.column_work[4];    // the same per unit v_j
+  auto& U = data.column_work[5];     // u_j = S_j x v_p
+  auto& W = data.column_work[6];     // S_j x a_p - u_j x v_p
+  auto& Cv = data.column_work[7];    // acceleration offset of a unit v_j
+  const Matrix6X<S>& Sw = data.joint_jacobian_world;
+  const Motion<S> world_acceleration = -model.gravity;
+  const int b = data.dof_body[j];
+  const Motion<S> Sj = Motion<S>::FromVector(Sw.col(j));
+  const InertialParameters<S>& Ic = data.composite_inertia[b];
+  const Force<S> IcS_j = Ic * Sj;
+  IcS.col(j).template head<3>() = IcS_j.linear;
+  IcS.col(j).template tail<3>() = IcS_j.angular;
+  // B's left column is zero (world_body_terms): B^T S has a zero top half, B x uses x's
+  // bottom half.
+  const auto B_right = data.oB[b].template rightCols<3>();
+  BcTS.col(j).template head<3>().setZero();
+  BcTS.col(j).template tail<3>().noalias() = B_right.transpose() * Sw.col(j);
+  if (with_contacts) CcTS.col(j).noalias() = data.oC[b].transpose() * Sw.col(j);
+  // u = S_j x v_p, and the acceleration offset c of a unit v_j, which reuses it.
+  Motion<S> vp, ap, u, c;
+  switch (detail::dof_kind(model, data, j)) {
+    case DofKind::OneDof: {
+      const int p = model.parents[b];
+      vp = p > 0 ? data.ov[p] : Motion<S>::Zero();
+      ap = p > 0 ? data.oa[p] : world_acceleration;
+      u = Sj.cross(vp);
+      c = u * S(-2);
+      break;
+    }
+    case DofKind::BaseTranslation:
+      vp = Motion<S>::Zero();
+      ap = world_acceleration;
+      u = Motion<S>::Zero();
+      c = Motion<S>::Zero();
+      break;
+    case DofKind::BaseRotation: {
+      const int iv = model.idx_v[b];
+      vp = Motion<S>(v.template segment<3>(iv), Vector3<S>::Zero());
+      ap = world_acceleration + Motion<S>(a.template segment<3>(iv), Vector3<S>::Zero());
+      u = Sj.cross(vp);
+      c = -u - Sj.cross(data.ov[b]);
+      break;
+    }
+  }
+  const Motion<S> w = Sj.cross(ap) - u.cross(vp);
+  U.col(j) = u.vector();
+  W.col(j) = w.vector();
+  Cv.col(j) = c.vector();
+  Gq.col(j) = (Sj.cross(data.of[b]) - Ic * w).vector() - B_right * u.angular;
+  if (with_contacts) Gq.col(j).noalias() += data.oC[b] * Sw.col(j);
+  Gv.col(j) = (Ic * c).vector() + B_right * Sj.angular;
+}
+
 /// inverse_dynamics_derivatives, reusing what `inputs` says data already holds.
 template <typename S>
 void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q,
@@ -160,36 +263,10 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
   const int nv = model.nv;
   const bool with_contacts = !contacts.empty();
 
-  // World-frame body quantities: velocity, acceleration (with gravity), inertia, subtree
-  // force (inverse dynamics already summed data.f over each subtree) and the
-  // velocity-coupling matrix B (B u = I (u x v) + u x* (I v) + v x* (I u)).
-  for (int k = 1; k < nb; ++k) {
-    const SE3<S>& oMi = data.oMi[k];
-    data.ov[k] = oMi.act(data.v[k]);
-    data.oa[k] = oMi.act(data.a[k]);
-    data.of[k] = oMi.act(data.f[k]);
-    data.oI[k] = model.inertias[k].transformed_by(oMi).matrix();
-    const Matrix6<S>& I = data.oI[k];
-    const Vector6<S> momentum = I * data.ov[k].vector();
-    // B = [I v]x*-of-motion - I [v]x - (I [v]x)^T, with I = [m 1, -m [c]x; m [c]x, J]
-    // (J about the world origin) and [v]x = [[w]x, [v_lin]x; 0, [w]x], block by block:
-    // the left column is zero (a translation u has u x v = [u x w; 0], whose terms cancel
-    // by the Jacobi identity), the top right block is -2 [h_lin]x (h = I v the momentum)
-    // and the bottom right one -[h_ang]x - (m[c]x [v_lin]x + [v_lin]x m[c]x) + [w]x J -
-    // J [w]x. Three 3x3 products instead of a 6x6 one, and the subtree sums and the
-    // products with B skip the zero column.
-    const Matrix3<S> w_cross = skew(data.ov[k].angular), v_cross = skew(data.ov[k].linear);
-    const auto mass_com_cross = I.template bottomLeftCorner<3, 3>();
-    const auto J = I.template bottomRightCorner<3, 3>();
-    Matrix6<S>& B = data.oB[k];
-    B.template leftCols<3>().setZero();
-    B.template topRightCorner<3, 3>() = S(-2) * skew(Vector3<S>(momentum.template head<3>()));
-    B.template bottomRightCorner<3, 3>().noalias() =
-        w_cross * J - J * w_cross - mass_com_cross * v_cross - v_cross * mass_com_cross;
-    B.template bottomRightCorner<3, 3>() -= skew(Vector3<S>(momentum.template tail<3>()));
-    // The contact terms C are zero without contacts, and then never read.
-    if (with_contacts) data.oC[k].setZero();
-  }
+  // World-frame body quantities. The inertias are the ten coefficients of the mass-matrix
+  // pass (data.composite_inertia, summed over subtrees below): a reusing caller's pass
+  // summed them already, and their products with motions cost less than 6x6 ones.
+  for (int k = 1; k < nb; ++k) world_body_terms(model, data, k, !reuse, with_contacts);
   // Point contacts: the force keeps its world direction while its point moves, which is
   // not a transport of the wrench. Deviation for a twist S = [s; w]: [w x f; p x (w x f)].
   int offset = 0;
@@ -209,67 +286,13 @@ void inverse_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
   for (int k = nb - 1; k >= 1; --k) {
     const int p = model.parents[k];
     if (p > 0) {
-      data.oI[p] += data.oI[k];
+      if (!reuse) data.composite_inertia[p] += data.composite_inertia[k];
       data.oB[p].template rightCols<3>() += data.oB[k].template rightCols<3>();
       if (with_contacts) data.oC[p] += data.oC[k];
     }
   }
 
-  // Per-coordinate vectors.
-  auto& IcS = data.column_work[0];   // I_c S_i
-  auto& BcTS = data.column_work[1];  // B_c^T S_i
-  auto& CcTS = data.column_work[2];  // C_c^T S_i
-  auto& Gq = data.column_work[3];    // change of the subtree force of j's body, per unit q_j
-  auto& Gv = data.column_work[4];    // the same per unit v_j
-  auto& U = data.column_work[5];     // u_j = S_j x v_p
-  auto& W = data.column_work[6];     // S_j x a_p - u_j x v_p
-  auto& Cv = data.column_work[7];    // acceleration offset of a unit v_j
-  const Matrix6X<S>& Sw = data.joint_jacobian_world;
-  const Motion<S> world_acceleration = -model.gravity;
-  for (int j = 0; j < nv; ++j) {
-    const int b = data.dof_body[j];
-    const Motion<S> Sj = Motion<S>::FromVector(Sw.col(j));
-    IcS.col(j).noalias() = data.oI[b] * Sw.col(j);
-    // B's left column is zero (above): B^T S has a zero top half, B x uses x's bottom half.
-    const auto B_right = data.oB[b].template rightCols<3>();
-    BcTS.col(j).template head<3>().setZero();
-    BcTS.col(j).template tail<3>().noalias() = B_right.transpose() * Sw.col(j);
-    if (with_contacts) CcTS.col(j).noalias() = data.oC[b].transpose() * Sw.col(j);
-    // u = S_j x v_p, and the acceleration offset c of a unit v_j, which reuses it.
-    Motion<S> vp, ap, u, c;
-    switch (detail::dof_kind(model, data, j)) {
-      case DofKind::OneDof: {
-        const int p = model.parents[b];
-        vp = p > 0 ? data.ov[p] : Motion<S>::Zero();
-        ap = p > 0 ? data.oa[p] : world_acceleration;
-        u = Sj.cross(vp);
-        c = u * S(-2);
-        break;
-      }
-      case DofKind::BaseTranslation:
-        vp = Motion<S>::Zero();
-        ap = world_acceleration;
-        u = Motion<S>::Zero();
-        c = Motion<S>::Zero();
-        break;
-      case DofKind::BaseRotation: {
-        const int iv = model.idx_v[b];
-        vp = Motion<S>(v.template segment<3>(iv), Vector3<S>::Zero());
-        ap = world_acceleration + Motion<S>(a.template segment<3>(iv), Vector3<S>::Zero());
-        u = Sj.cross(vp);
-        c = -u - Sj.cross(data.ov[b]);
-        break;
-      }
-    }
-    const Motion<S> w = Sj.cross(ap) - u.cross(vp);
-    U.col(j) = u.vector();
-    W.col(j) = w.vector();
-    Cv.col(j) = c.vector();
-    Gq.col(j) = Sj.cross(data.of[b]).vector() - data.oI[b] * W.col(j) -
-                B_right * U.col(j).template tail<3>();
-    if (with_contacts) Gq.col(j).noalias() += data.oC[b] * Sw.col(j);
-    Gv.col(j).noalias() = B_right * Sw.col(j).template tail<3>() + data.oI[b] * Cv.col(j);
-  }
+  for (int j = 0; j < nv; ++j) coordinate_vectors(model, data, v, a, with_contacts, j);
 
   if (reuse) {
     assemble_inverse_dynamics_derivatives(model, data, with_contacts, false,
