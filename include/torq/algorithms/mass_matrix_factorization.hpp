@@ -66,9 +66,14 @@ struct AncestorBatch {
 };
 
 /// Rows a step of solve_transposed_with_mass_matrix handles at once: blocks of up to four
-/// chunks (their sums are independent, so they overlap), a chunk being one AVX-512 register
-/// of doubles, two AVX2 ones.
+/// chunks (their sums are independent, so they overlap), a chunk being one register of
+/// doubles. Without AVX-512 a chunk of eight rows would be two AVX2 registers, and the
+/// rows past a multiple of eight (or all of them, below eight) cost a whole masked chunk.
+#ifdef __AVX512F__
 constexpr int kSolveChunk = 8;
+#else
+constexpr int kSolveChunk = 4;
+#endif
 template <typename S, int Rows = kSolveChunk>
 using SolveBlock = Eigen::Matrix<S, Rows, 1>;
 
