@@ -36,7 +36,7 @@ struct Data {
   std::vector<S> u;
 
   // Mass matrix (composite-rigid-body algorithm) work space: world-frame inertias, then
-  // their sums over each subtree.
+  // their sums over each subtree; the inverse-dynamics derivatives use (or write) them too.
   std::vector<InertialParameters<S>> composite_inertia;
 
   // Joint Jacobian columns: the motion of each joint's child body for unit velocity,
@@ -64,12 +64,11 @@ struct Data {
 
   // Inverse-dynamics derivatives (inverse_dynamics_derivatives.hpp): world-frame work space
   // and results with respect to (q, v), q with MRP for a floating base.
-  std::vector<Motion<S>> ov, oa;  // body velocities and accelerations, world
-  std::vector<Force<S>> of;       // body forces, then subtree sums, world
-  std::vector<Matrix6<S>> oI, oB,
-      oC;                        // inertia, velocity-coupling, contact terms; then subtree sums
-  Matrix6X<S> column_work[8];    // per-dof work vectors
-  Matrix6X<S> contact_jacobian;  // one contact frame's Jacobian (contact_jacobian_transpose)
+  std::vector<Motion<S>> ov, oa;   // body velocities and accelerations, world
+  std::vector<Force<S>> of;        // body forces, then subtree sums, world
+  std::vector<Matrix6<S>> oB, oC;  // velocity-coupling, contact terms; then subtree sums
+  Matrix6X<S> column_work[8];      // per-dof work vectors
+  Matrix6X<S> contact_jacobian;    // one contact frame's Jacobian (contact_jacobian_transpose)
   MatrixX<S> dtau_dq, dtau_dv;
 
   // Gradient of mu^T ID (inverse_dynamics_gradient.hpp): per body the world twist
@@ -111,7 +110,6 @@ Data<S>::Data(const Model<S>& model)
       ov(model.num_bodies()),
       oa(model.num_bodies()),
       of(model.num_bodies()),
-      oI(model.num_bodies(), Matrix6<S>::Zero()),
       oB(model.num_bodies(), Matrix6<S>::Zero()),
       oC(model.num_bodies(), Matrix6<S>::Zero()),
       dtau_dq(MatrixX<S>::Zero(model.nv, model.nv)),
