@@ -54,7 +54,8 @@ TEST_P(MassMatrixFactorization, FactorizesFromTheUpperTriangleAlone) {
 
 /// The transposed solve, X^T <- X^T M^-1 for several matrices at once, against a dense
 /// solve: dense right-hand sides, and ones with rows past each coordinate's subtree zero
-/// (the identity and random matrices with that pattern).
+/// (random matrices with that pattern, and the identity as such), one matrix a call and
+/// several at once.
 void expect_transposed_solve_matches(const Model<double>& model, std::mt19937& rng) {
   Data<double> data(model);
   const auto s = test::random_state(model, rng);
@@ -71,15 +72,25 @@ void expect_transposed_solve_matches(const Model<double>& model, std::mt19937& r
   const MatrixX<double> dense_expected = solved_transposed(dense);
   const MatrixX<double> within_expected = solved_transposed(within_subtree);
   MatrixX<double> identity = MatrixX<double>::Identity(nv, nv);
+  MatrixX<double> within_subtree_together = within_subtree;
+  MatrixX<double> identity_together = identity;
   const MatrixX<double> inverse = M.inverse();
   solve_transposed_with_mass_matrix(model, data, RightHandSides::Dense, dense);
-  solve_transposed_with_mass_matrix(model, data, RightHandSides::WithinSubtree, within_subtree,
-                                    identity);
+  solve_transposed_with_mass_matrix(model, data, RightHandSides::WithinSubtree, within_subtree);
+  solve_transposed_with_mass_matrix(model, data, RightHandSides::Identity, identity);
+  // Both at once, as forward_dynamics_derivatives calls it.
+  solve_transposed_with_mass_matrix(model, data,
+                                    {RightHandSides::WithinSubtree, RightHandSides::Identity},
+                                    within_subtree_together, identity_together);
   const double tolerance = 1e-10 * (1 + inverse.norm());
   EXPECT_LT((dense - dense_expected).norm(), tolerance * (1 + dense_expected.norm())) << nv;
   EXPECT_LT((within_subtree - within_expected).norm(), tolerance * (1 + within_expected.norm()))
       << nv;
   EXPECT_LT((identity - inverse).norm(), tolerance) << nv;
+  EXPECT_LT((within_subtree_together - within_expected).norm(),
+            tolerance * (1 + within_expected.norm()))
+      << nv;
+  EXPECT_LT((identity_together - inverse).norm(), tolerance) << nv;
 }
 
 TEST_P(MassMatrixFactorization, SolvesTransposedRightHandSidesInBlocks) {

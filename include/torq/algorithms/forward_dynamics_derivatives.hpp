@@ -38,8 +38,10 @@ void forward_dynamics_derivatives(const Model<S>& model, Data<S>& data, const Co
   // Solved transposed, dFD/dq^T = -dID/dq^T M^-1 (M is symmetric, and nq = nv), which
   // works on whole columns (solve_transposed_with_mass_matrix); M^-1 is its own transpose.
   data.ddq_dtau.setIdentity();
-  solve_transposed_with_mass_matrix(model, data, RightHandSides::WithinSubtree, data.ddq_dq,
-                                    data.ddq_dv, data.ddq_dtau);
+  solve_transposed_with_mass_matrix(
+      model, data,
+      {RightHandSides::WithinSubtree, RightHandSides::WithinSubtree, RightHandSides::Identity},
+      data.ddq_dq, data.ddq_dv, data.ddq_dtau);
   data.ddq_dq.transposeInPlace();
   data.ddq_dv.transposeInPlace();
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <type_traits>
+#include <utility>
 
 #include "torq/algorithms/check.hpp"
 #include "torq/algorithms/detail/joint_motion.hpp"
@@ -109,21 +110,23 @@ SolveBlock<S> tail_mask(Eigen::Index end) {
   return mask;
 }
 
-/// First half, one batch of ancestors of i: X_j -= L_ij X_i over rows [0, end).
+/// First half, one batch of ancestors of i: X_j -= L_ij X_i over rows [begin, end), begin a
+/// multiple of a chunk (so that the masked chunk of for_each_block is the one before end).
 template <typename S>
-void subtract_from_ancestors(const AncestorBatch<S>& batch, MatrixX<S>& X, int i, Eigen::Index end,
-                             const SolveBlock<S>& mask) {
-  const S* xi = X.col(i).data();
-  const bool blocked = for_each_block(end, [&]<int Rows>(Eigen::Index r, bool masked) {
+void subtract_from_ancestors(const AncestorBatch<S>& batch, MatrixX<S>& X, int i,
+                             Eigen::Index begin, Eigen::Index end, const SolveBlock<S>& mask) {
+  const S* xi = X.col(i).data() + begin;
+  const bool blocked = for_each_block(end - begin, [&]<int Rows>(Eigen::Index r, bool masked) {
     SolveBlock<S, Rows> x = Eigen::Map<const SolveBlock<S, Rows>>(xi + r);
     if constexpr (Rows == kSolveChunk)
       if (masked) x = x.cwiseProduct(mask);
     for (int k = 0; k < batch.count; ++k)
-      Eigen::Map<SolveBlock<S, Rows>>(X.col(batch.index[k]).data() + r) -= batch.factor[k] * x;
+      Eigen::Map<SolveBlock<S, Rows>>(X.col(batch.index[k]).data() + begin + r) -=
+          batch.factor[k] * x;
   });
   if (!blocked)
-    for (Eigen::Index r = 0; r < end; ++r)
-      for (int k = 0; k < batch.count; ++k) X(r, batch.index[k]) -= batch.factor[k] * xi[r];
+    for (Eigen::Index r = 0; r < end - begin; ++r)
+      for (int k = 0; k < batch.count; ++k) X(begin + r, batch.index[k]) -= batch.factor[k] * xi[r];
 }
 
 /// Second half, one batch of ancestors of i: X_i -= sum over the batch of L_ij X_j.
@@ -171,17 +174,40 @@ enum class RightHandSides {
   /// (an entry couples two coordinates on one branch of the tree) and the identity: the
   /// first half of the solve then skips those rows.
   WithinSubtree,
+  /// The identity, for M^-1. In the first half X_i stays zero outside the subtree of i,
+  /// rows [i, end of the subtree) (the descendants that update it are zero there too), so
+  /// the first half also skips the rows before i's chunk.
+  Identity,
 };
+
+namespace detail {
+
+/// The rows [begin, end) of X_i that the first half of solve_transposed_with_mass_matrix
+/// updates, in whole chunks where possible: rows outside them are zero in X_i.
+template <typename S>
+std::pair<Eigen::Index, Eigen::Index> first_half_rows(const Model<S>& model, const Data<S>& data,
+                                                      RightHandSides structure, int i) {
+  const Eigen::Index n = model.nv;
+  if (structure == RightHandSides::Dense) return {0, n};
+  const Eigen::Index chunks =
+      (detail::dof_subtree_end(model, data, i) + kSolveChunk - 1) / kSolveChunk;
+  const Eigen::Index end = std::min(n, chunks * kSolveChunk);
+  if (structure == RightHandSides::WithinSubtree) return {0, end};
+  return {i / kSolveChunk * kSolveChunk, end};
+}
+
+}  // namespace detail
 
 /// Overwrites each row b^T of every matrix Xt (each nv x nv) with b^T M^-1 = (M^-1 b)^T,
 /// using the factor of factorize_mass_matrix. The same steps as solve_with_mass_matrix, but
 /// each step updates a whole column of Xt (one entry of every right-hand side at once), in
 /// chunks of rows held in registers: the work vectorizes and is not a chain of dependent
 /// scalar updates, as a column-by-column solve is. Several matrices in one call share the
-/// walk over the tree.
+/// walk over the tree; structures[k] is the structure of the k-th matrix.
 template <typename S, typename... Matrices>
-void solve_transposed_with_mass_matrix(const Model<S>& model, const Data<S>& data,
-                                       RightHandSides structure, Matrices&... Xt) {
+void solve_transposed_with_mass_matrix(
+    const Model<S>& model, const Data<S>& data,
+    const std::array<RightHandSides, sizeof...(Matrices)>& structures, Matrices&... Xt) {
   static_assert((std::is_same_v<Matrices, MatrixX<S>> && ...), "plain nv x nv matrices");
   using detail::kSolveChunk;
   const MatrixX<S>& L = data.mass_matrix_ltl;
@@ -190,18 +216,19 @@ void solve_transposed_with_mass_matrix(const Model<S>& model, const Data<S>& dat
     check_size(Xt.cols(), model.nv, "transposed right-hand sides")),
    ...);
   const detail::SolveBlock<S> mask = detail::tail_mask<S>(n);
+  constexpr std::size_t count = sizeof...(Matrices);
   for (int i = model.nv - 1; i >= 0; --i) {  // y^T L = b^T
-    Eigen::Index end = n;
-    if (structure == RightHandSides::WithinSubtree) {
-      // Rows past the subtree are zero in X_i: rounding up to whole chunks costs nothing.
-      const Eigen::Index chunks =
-          (detail::dof_subtree_end(model, data, i) + kSolveChunk - 1) / kSolveChunk;
-      end = std::min(n, chunks * kSolveChunk);
-    }
+    std::array<std::pair<Eigen::Index, Eigen::Index>, count> rows;
+    for (std::size_t k = 0; k < count; ++k)
+      rows[k] = detail::first_half_rows(model, data, structures[k], i);
     const S inverse_diagonal = S(1) / L(i, i);
-    ((Xt.col(i).head(end) *= inverse_diagonal), ...);
+    std::size_t k = 0;
+    ((Xt.col(i).segment(rows[k].first, rows[k].second - rows[k].first) *= inverse_diagonal, ++k),
+     ...);
     detail::for_each_ancestor_batch(data, i, [&](const detail::AncestorBatch<S>& batch) {
-      (detail::subtract_from_ancestors(batch, Xt, i, end, mask), ...);
+      std::size_t m = 0;
+      ((detail::subtract_from_ancestors(batch, Xt, i, rows[m].first, rows[m].second, mask), ++m),
+       ...);
     });
   }
   for (int i = 0; i < model.nv; ++i) {  // x^T L^T = y^T
@@ -211,6 +238,15 @@ void solve_transposed_with_mass_matrix(const Model<S>& model, const Data<S>& dat
     const S inverse_diagonal = S(1) / L(i, i);
     ((Xt.col(i) *= inverse_diagonal), ...);
   }
+}
+
+/// solve_transposed_with_mass_matrix with one structure for every matrix.
+template <typename S, typename... Matrices>
+void solve_transposed_with_mass_matrix(const Model<S>& model, const Data<S>& data,
+                                       RightHandSides structure, Matrices&... Xt) {
+  std::array<RightHandSides, sizeof...(Matrices)> structures;
+  structures.fill(structure);
+  solve_transposed_with_mass_matrix(model, data, structures, Xt...);
 }
 
 }  // namespace torq
