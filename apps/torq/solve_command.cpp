@@ -38,7 +38,7 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
                                knot-structured KKT solver (it takes --hessian,
                                --tolerance, --max-iterations, --max-time, --max-cpu-time,
                                --print-level, --mu-strategy, --mu-oracle probing,
-                               --corrector, and
+                               --corrector, --scaling, and
                                --linear-solver torq-pivoted or torq-riccati; the
                                Ipopt-only options are errors)
   --dynamics forward|inverse   dynamics defects from forward dynamics (velocity defects) or
@@ -63,7 +63,8 @@ DIR/solver_log.csv, then prints a summary. Options given here override the task'
                                for torq's method
   --scaling physical|gradient  scale the NLP by physical magnitudes (torques by their
                                limits, forces by the weight, then rows by their largest
-                               derivative) or by Ipopt's gradient-based rule alone
+                               derivative) or by Ipopt's gradient-based rule alone;
+                               both solvers; default: the task's, else gradient
   --linear-solver NAME         torq (torq's knot-structured KKT solver, in Ipopt;
                                torq-pivoted and torq-riccati: one of its eliminations
                                alone) or one this Ipopt offers (here: mumps; HSL solvers
