@@ -8,12 +8,15 @@
 //
 //   build/bin/torq_bench --benchmark_filter=transcription --benchmark_repetitions=5
 //
-// Names: transcription/TASK/PASS/threads:N, with PASS jacobian or hessian.
+// Names: transcription/TASK/PASS/threads:N, with PASS jacobian, hessian or
+// jacobian_then_hessian (both at the same point, as an interior-point iteration asks for
+// them), TASK a shipped task with its own dynamics or TASK_forward with forward dynamics.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <string>
 
@@ -64,19 +67,20 @@ struct Evaluation {
   }
 };
 
-enum class Pass { Jacobian, Hessian };
+// Iteration: the Jacobian and then the Hessian at the same point, as an interior-point
+// iteration asks for them (a block may reuse the first pass's work in the second).
+enum class Pass { Jacobian, Hessian, Iteration };
 
 void run_pass(benchmark::State& state, Evaluation& evaluation, Pass pass) {
   Transcription& transcription = *evaluation.transcription;
   transcription.set_threads(static_cast<int>(state.range(0)));
   double nudge = 1e-9;
   for (auto _ : state) {
-    evaluation.x[0] += nudge;  // a new point: nothing cached
+    evaluation.x.array() += nudge;  // a new point at every knot: nothing cached
     nudge = -nudge;
     transcription.set_point(evaluation.x);
-    if (pass == Pass::Jacobian)
-      benchmark::DoNotOptimize(transcription.jacobian_values().data());
-    else
+    if (pass != Pass::Hessian) benchmark::DoNotOptimize(transcription.jacobian_values().data());
+    if (pass != Pass::Jacobian)
       benchmark::DoNotOptimize(transcription.hessian_values(1.0, evaluation.multipliers).data());
     benchmark::ClobberMemory();
   }
@@ -89,16 +93,21 @@ void run_pass(benchmark::State& state, Evaluation& evaluation, Pass pass) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void register_task(const std::string& label, const std::string& name, int rate) {
-  // Shared by the four benchmarks of the task, built at the first that runs.
+/// The benchmarks of a shipped task, with its own dynamics formulation or `dynamics`.
+void register_task(const std::string& label, const std::string& name, int rate,
+                   std::optional<torq::DynamicsFormulation> dynamics = std::nullopt) {
+  // Shared by the six benchmarks of the task, built at the first that runs.
   auto evaluation = std::make_shared<std::unique_ptr<Evaluation>>();
   for (const auto& [pass, pass_name] :
-       {std::pair{Pass::Jacobian, "jacobian"}, std::pair{Pass::Hessian, "hessian"}})
+       {std::pair{Pass::Jacobian, "jacobian"}, std::pair{Pass::Hessian, "hessian"},
+        std::pair{Pass::Iteration, "jacobian_then_hessian"}})
     benchmark::RegisterBenchmark(("transcription/" + label + "/" + pass_name).c_str(),
                                  [=](benchmark::State& state) {
-                                   if (!*evaluation)
-                                     *evaluation =
-                                         std::make_unique<Evaluation>(shipped_task(name, rate));
+                                   if (!*evaluation) {
+                                     Task task = shipped_task(name, rate);
+                                     if (dynamics) task.problem.dynamics = *dynamics;
+                                     *evaluation = std::make_unique<Evaluation>(std::move(task));
+                                   }
                                    run_pass(state, **evaluation, pass);
                                  })
         ->ArgName("threads")
@@ -112,6 +121,8 @@ const bool registered = [] {
   register_task("iiwa_circle", "iiwa_circle", 0);
   register_task("anymal_jump", "anymal_jump", 0);
   register_task("talos_jump", "talos_jump", 0);
+  for (const char* name : {"iiwa_circle", "anymal_jump", "talos_jump"})
+    register_task(std::string(name) + "_forward", name, 0, torq::DynamicsFormulation::Forward);
   // 2 s at 2500 Hz: 5001 knots.
   register_task("scale/iiwa_circle_5001_knots", "iiwa_circle", 2500);
   return true;

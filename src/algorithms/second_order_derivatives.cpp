@@ -75,8 +75,9 @@ struct SecondOrderDerivatives::Impl {
   VectorX<D> frame_gradient;  // frame_derivative^T mu
   VectorX<double> gradient_value;
   // Work space of forward_dynamics_hessian.
-  MatrixX<double> inverse_dynamics_hessian, cross, ddq_dlambda;
-  VectorX<double> ddq, weights;
+  MatrixX<double> inverse_dynamics_hessian, cross;
+  VectorX<double> weights;
+  ForwardDynamicsFirstOrder first_order;
 
   /// Writes the Hessian of mu^T ID over (q, v, a, lambda) into H.
   void inverse_dynamics_hessian_into(const ConstVectorRef<double>& q,
@@ -336,25 +337,40 @@ const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
   // H_qa, are nonzero: the product is nq x nz.
   Impl& im = *impl_;
   const Model<double>& model = im.model;
+  Data<double>& data = im.data;
+  forward_dynamics_derivatives(model, data, q, v, tau, contacts, lambda);
+  ForwardDynamicsFirstOrder& first = im.first_order;
+  first.ddq = data.ddq;
+  first.ddq_dq = data.ddq_dq;
+  first.ddq_dv = data.ddq_dv;
+  first.ddq_dtau = data.ddq_dtau;
+  first.ddq_dlambda.resize(model.nv, contact_dimension(contacts));
+  if (first.ddq_dlambda.cols() > 0)
+    forward_dynamics_contact_derivative(model, data, contacts, first.ddq_dlambda);
+  return forward_dynamics_hessian(q, v, contacts, lambda, first, mu);
+}
+
+const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
+    const ConstVectorRef<double>& q, const ConstVectorRef<double>& v, ContactList contacts,
+    const ConstVectorRef<double>& lambda, const ForwardDynamicsFirstOrder& first,
+    const ConstVectorRef<double>& mu) {
+  Impl& im = *impl_;
+  const Model<double>& model = im.model;
   check_size(mu.size(), model.nv, "mu (forward dynamics weights)");
   const int nq = model.nq, nv = model.nv, nl = contact_dimension(contacts);
   const int nz = nq + 2 * nv + nl, qv = nq + nv;
-  Data<double>& data = im.data;
-  forward_dynamics_derivatives(model, data, q, v, tau, contacts, lambda);
-  im.ddq = data.ddq;
-  im.weights.noalias() = data.ddq_dtau * mu;  // y = M^-1 mu
-  im.ddq_dlambda.resize(nv, nl);
-  if (nl > 0) forward_dynamics_contact_derivative(model, data, contacts, im.ddq_dlambda);
-  // Hessian of y^T ID over (q, v, a, lambda); data.ddq_* are not touched by it.
+  check_size(first.ddq_dlambda.cols(), nl, "the first derivatives' columns of lambda");
+  im.weights.noalias() = first.ddq_dtau * mu;  // y = M^-1 mu
+  // Hessian of y^T ID over (q, v, a, lambda).
   MatrixX<double>& H_id = im.inverse_dynamics_hessian;
-  im.inverse_dynamics_hessian_into(q, v, im.ddq, contacts, lambda, im.weights, H_id);
+  im.inverse_dynamics_hessian_into(q, v, first.ddq, contacts, lambda, im.weights, H_id);
   const auto H_qa = H_id.block(0, qv, nq, nv);
   MatrixX<double>& cross = im.cross;  // H_qa D, the q rows of H_za D
   cross.resize(nq, nz);
-  cross.leftCols(nq).noalias() = H_qa * data.ddq_dq;
-  cross.middleCols(nq, nv).noalias() = H_qa * data.ddq_dv;
-  cross.middleCols(qv, nv).noalias() = H_qa * data.ddq_dtau;
-  if (nl > 0) cross.rightCols(nl).noalias() = H_qa * im.ddq_dlambda;
+  cross.leftCols(nq).noalias() = H_qa * first.ddq_dq;
+  cross.middleCols(nq, nv).noalias() = H_qa * first.ddq_dv;
+  cross.middleCols(qv, nv).noalias() = H_qa * first.ddq_dtau;
+  if (nl > 0) cross.rightCols(nl).noalias() = H_qa * first.ddq_dlambda;
   // In H_id the order is (q, v, a, lambda); in z it is (q, v, tau, lambda).
   forward_dynamics_hessian_.setZero(nz, nz);
   forward_dynamics_hessian_.topLeftCorner(qv, qv) = -H_id.topLeftCorner(qv, qv);

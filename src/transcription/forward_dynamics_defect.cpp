@@ -38,7 +38,8 @@ ForwardDynamicsDefect::ForwardDynamicsDefect(TranscriptionContext& context, int 
     fd_index_.push_back(nq + nv + context.model.first_actuated_dof() + i);
   for (int i = 0; i < lambda_.size; ++i) fd_index_.push_back(nq + 2 * nv + i);
   fd_weights_.setZero(nv);
-  contact_derivative_.setZero(context.model.nv, lambda_.size);
+  first_order_.ddq_dlambda.setZero(nv, lambda_.size);
+  first_order_point_.setZero(nq + 2 * nv + lambda_.size);
 }
 
 std::string ForwardDynamicsDefect::name() const {
@@ -76,24 +77,47 @@ void ForwardDynamicsDefect::integrate_velocity(const VectorX<double>& x, bool wi
   generalized_force_.resize(model.nv);
   generalized_force_from_actuation_into(model, segment(x, tau_), generalized_force_);
   lambda_value_ = segment(x, lambda_);
-  if (with_derivatives)
-    forward_dynamics_derivatives(model, data, q_value_, v_value_, generalized_force_,
-                                 context_.contacts, lambda_value_);
-  else
+  if (with_derivatives && first_order_is_current()) {
+    next_velocity_ = v_value_ + h * first_order_.ddq;  // and D is the one of this point
+    return;
+  }
+  if (!with_derivatives) {
     forward_dynamics(model, data, q_value_, v_value_, generalized_force_, context_.contacts,
                      lambda_value_);
-  next_velocity_ = v_value_ + h * data.ddq;
-  if (!with_derivatives) return;
+    next_velocity_ = v_value_ + h * data.ddq;
+    return;
+  }
+  forward_dynamics_derivatives(model, data, q_value_, v_value_, generalized_force_,
+                               context_.contacts, lambda_value_);
+  ForwardDynamicsFirstOrder& first = first_order_;
+  first.ddq = data.ddq;
+  first.ddq_dq = data.ddq_dq;
+  first.ddq_dv = data.ddq_dv;
+  first.ddq_dtau = data.ddq_dtau;
+  if (!lambda_.empty())
+    forward_dynamics_contact_derivative(model, data, context_.contacts, first.ddq_dlambda);
+  first_order_point_ << q_value_, v_value_, generalized_force_, lambda_value_;
+  has_first_order_ = true;
+  next_velocity_ = v_value_ + h * first.ddq;
   MatrixX<double>& D = next_velocity_derivative_;
-  D.middleCols(hessian_.offset(kQ), model.nq) = h * data.ddq_dq;
-  D.middleCols(hessian_.offset(kV), model.nv) = h * data.ddq_dv;
+  D.middleCols(hessian_.offset(kQ), model.nq) = h * first.ddq_dq;
+  D.middleCols(hessian_.offset(kV), model.nv) = h * first.ddq_dv;
   D.middleCols(hessian_.offset(kV), model.nv).diagonal().array() += 1.0;
   // S^T tau puts the actuated torques in the last entries of the generalized forces.
-  D.middleCols(hessian_.offset(kTau), tau_.size) = h * data.ddq_dtau.rightCols(tau_.size);
-  if (!lambda_.empty()) {
-    forward_dynamics_contact_derivative(model, data, context_.contacts, contact_derivative_);
-    D.middleCols(hessian_.offset(kLambda), lambda_.size) = h * contact_derivative_;
-  }
+  D.middleCols(hessian_.offset(kTau), tau_.size) = h * first.ddq_dtau.rightCols(tau_.size);
+  if (!lambda_.empty())
+    D.middleCols(hessian_.offset(kLambda), lambda_.size) = h * first.ddq_dlambda;
+}
+
+bool ForwardDynamicsDefect::first_order_is_current() const {
+  if (!has_first_order_) return false;
+  const int nq = context_.model.nq, nv = context_.model.nv;
+  // Exact comparison: the same x gives the same values, and any other point, however close,
+  // needs its own derivatives.
+  return first_order_point_.head(nq) == q_value_ &&
+         first_order_point_.segment(nq, nv) == v_value_ &&
+         first_order_point_.segment(nq + nv, nv) == generalized_force_ &&
+         first_order_point_.tail(lambda_value_.size()) == lambda_value_;
 }
 
 void ForwardDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<VectorX<double>> values,
@@ -112,7 +136,8 @@ void ForwardDynamicsDefect::evaluate(const VectorX<double>& x, Eigen::Ref<Vector
   auto configuration_derivative =
       TranscriptionContext::work_block(context_.work().configuration_derivative, nq, D.cols());
   configuration_rate_matrix_product(model, q_value_, h, D, configuration_derivative);
-  auto rate_derivative = TranscriptionContext::work_block(context_.work().configuration_map, nq, nq);
+  auto rate_derivative =
+      TranscriptionContext::work_block(context_.work().configuration_map, nq, nq);
   configuration_rate_derivative_into(model, q_value_, next_velocity_, rate_derivative);
   auto by_q = configuration_derivative.middleCols(hessian_.offset(kQ), nq);
   by_q += h * rate_derivative;
@@ -142,7 +167,7 @@ void ForwardDynamicsDefect::add_hessian(const VectorX<double>& x,
   fd_weights_ = h * mu_v;
   add_configuration_rate_transpose_product(model, q_value_, h * h, mu_q, fd_weights_);
   const MatrixX<double>& fd_hessian = context_.work().second_order.forward_dynamics_hessian(
-      q_value_, v_value_, generalized_force_, context_.contacts, lambda_value_, fd_weights_);
+      q_value_, v_value_, context_.contacts, lambda_value_, first_order_, fd_weights_);
 
   // From FD's arguments (q, v, generalized forces, lambda) to (q_k, v_k, tau_k, lambda_k).
   const int n = hessian_.size();

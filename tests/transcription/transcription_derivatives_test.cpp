@@ -243,6 +243,30 @@ TEST_P(TranscriptionDerivatives, CostGradientAndHessianMatchFiniteDifferences) {
                     test::central_differences(gradient, instance.x), 1e-8));
 }
 
+// A block may keep what its Jacobian pass computed for its Hessian at the same point (the
+// forward dynamics defect keeps FD's first derivatives); whatever was evaluated before, at
+// this point or at others, the Hessian at x is the one a fresh transcription gives.
+TEST_P(TranscriptionDerivatives, HessianIsTheSameWhateverWasEvaluatedBefore) {
+  Instance fresh = make_instance(GetParam()), used = make_instance(GetParam());
+  const VectorX<double> multipliers =
+      VectorX<double>::Random(fresh.transcription->num_constraints());
+  const VectorX<double> other = fresh.x + 0.01 * VectorX<double>::Random(fresh.x.size());
+  const MatrixX<double> reference = dense_hessian(*fresh.transcription, fresh.x, 0.5, multipliers);
+  Transcription& t = *used.transcription;
+  dense_jacobian(t, other);  // derivatives kept at another point
+  EXPECT_TRUE(close(dense_hessian(t, used.x, 0.5, multipliers), reference, 0))
+      << "after a Jacobian elsewhere";
+  dense_jacobian(t, used.x);  // at this point, then values only elsewhere
+  t.set_point(other);
+  t.constraint_values();
+  EXPECT_TRUE(close(dense_hessian(t, used.x, 0.5, multipliers), reference, 0))
+      << "after values elsewhere";
+  dense_jacobian(t, used.x);  // at this point: what the Hessian reuses
+  EXPECT_TRUE(close(dense_hessian(t, used.x, 0.5, multipliers), reference, 0))
+      << "after a Jacobian here";
+  EXPECT_FALSE(close(dense_hessian(t, other, 0.5, multipliers), reference, 1e-6)) << "elsewhere";
+}
+
 INSTANTIATE_TEST_SUITE_P(
     PendulumAndAnymal, TranscriptionDerivatives,
     ::testing::Values(DerivativeCase{"pendulum_forward", false, DynamicsFormulation::Forward},

@@ -21,6 +21,14 @@
 
 namespace torq {
 
+/// The first derivatives of ddq = FD(q, v, tau, lambda) at one point, as
+/// forward_dynamics_derivatives and forward_dynamics_contact_derivative leave them: what the
+/// forward-dynamics Hessian builds on, kept by a caller that has already computed them.
+struct ForwardDynamicsFirstOrder {
+  VectorX<double> ddq;
+  MatrixX<double> ddq_dq, ddq_dv, ddq_dtau, ddq_dlambda;  // ddq_dtau = M^-1; nv x dim lambda
+};
+
 class SecondOrderDerivatives {
  public:
   /// Builds the dual-number copies of the model and its work space, once. Each Hessian is
@@ -47,6 +55,15 @@ class SecondOrderDerivatives {
                                                   const ConstVectorRef<double>& tau,
                                                   ContactList contacts,
                                                   const ConstVectorRef<double>& lambda,
+                                                  const ConstVectorRef<double>& mu);
+  /// The same from FD's first derivatives at (q, v, tau, lambda), which the caller computed
+  /// (the forward dynamics defect's Jacobian pass at the same point), instead of computing
+  /// them again; tau itself enters only through them.
+  const MatrixX<double>& forward_dynamics_hessian(const ConstVectorRef<double>& q,
+                                                  const ConstVectorRef<double>& v,
+                                                  ContactList contacts,
+                                                  const ConstVectorRef<double>& lambda,
+                                                  const ForwardDynamicsFirstOrder& first_order,
                                                   const ConstVectorRef<double>& mu);
 
   /// Hessian of mu^T p(q), p the world position of a frame (nq x nq).
