@@ -105,9 +105,8 @@ struct KnotKktSolver::Impl {
     // The front's variables: the controls, the stage's own rows and the variables delayed
     // to it by the next front (fully summed), then the previous stage's primal variables.
     int nf = 0, nd_in = 0;
-    MatrixXd front;
+    MatrixXd front;  // the factor's columns (L below its pivots): front rows x pivots
     detail::FrontFactorization pivots;
-    MatrixXd delayed_block;     // nd_in x nd_in: the delayed variables among themselves
     MatrixXd delayed_coupling;  // nd_in x n_max: with this stage's primal variables
     VectorXd delayed_rhs, delayed_solution, front_y, gs0;
 
@@ -133,6 +132,14 @@ struct KnotKktSolver::Impl {
   bool auxiliary_active = false;
   bool recursion_stopped = false;      // a stage could not be eliminated: inertia incomplete
   std::vector<double> reflector_work;  // one row of the widest block a reflector acts on
+  // The front being factorized, shared by the stages: each keeps only its factor's columns
+  // (Stage::front). A front is mostly the variables delayed through it (hundreds, against
+  // the few dozen it eliminates), so a whole front per stage held the ANYmal's forward jump
+  // at 2 GB, and first touching those pages took more time than the factorizations' work.
+  MatrixXd front_work;
+  // The variables a front delays to the previous one, among themselves (nd_in x nd_in): read
+  // by that front only, before it writes the next.
+  MatrixXd delayed_block;
   VectorXd residual, correction;
 
   Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
@@ -1005,6 +1012,16 @@ void ensure_size(M& m, int rows, int cols) {
 void ensure_size(VectorXd& v, int n) {
   if (v.size() < n) v.resize(n);
 }
+// ensure_size with a quarter's headroom in each dimension that grows, for buffers whose size
+// changes from factorization to factorization (the fronts, with their delays), so that they
+// are not reallocated each time they grow by a few rows.
+void ensure_size_with_headroom(MatrixXd& m, int rows, int cols) {
+  if (m.rows() >= rows && m.cols() >= cols) return;
+  const auto grown = [](Eigen::Index have, int need) {
+    return need <= have ? have : std::max<Eigen::Index>(need, have + have / 4);
+  };
+  m.resize(grown(m.rows(), rows), grown(m.cols(), cols));
+}
 }  // namespace
 
 // Each inequality row with its slack is a 2 x 2 pivot [sigma c; c -delta]; condensed, it
@@ -1149,17 +1166,19 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
     return KktFactorizationStatus::Breakdown;
   }
   s.nf = nf;
-  ensure_size(s.front, N, N);
+  ensure_size_with_headroom(front_work, N, N);
   if (static_cast<int>(s.pivots.order.size()) < N) s.pivots.reserve(N);
-  auto A = s.front.topLeftCorner(N, N);
-  A.setZero();
+  auto A = front_work.topLeftCorner(N, N);
+  // Every block of the lower triangle is written below but the own rows' columns, which
+  // are zero but for their diagonal; the upper triangle is the lower's transpose.
+  A.block(nU, nU, own + nd, own).setZero();
   const auto Jo = s.own_jacobian.topLeftCorner(own, n);
   const auto Dp = s.delayed_coupling.topLeftCorner(nd, n);
   A.topLeftCorner(nU, nU) = H.bottomRightCorner(nU, nU);
   A.block(nU, 0, own, nU) = Jo.rightCols(nU);
   A.block(nU + own, 0, nd, nU) = Dp.rightCols(nU);
   for (int r = 0; r < own; ++r) A(nU + r, nU + r) = -s.own_regularization[r];
-  A.block(nU + own, nU + own, nd, nd) = s.delayed_block.topLeftCorner(nd, nd);
+  A.block(nU + own, nU + own, nd, nd) = delayed_block.topLeftCorner(nd, nd);
   if (k > 0) {
     const auto F = s.state_from_previous.topLeftCorner(nS, np);
     // The fully summed variables' coupling with the state, through F.
@@ -1175,6 +1194,9 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   inertia.positive += s.pivots.positive;
   inertia.negative += s.pivots.negative;
   const int eliminated = s.pivots.eliminated, remaining = nf - eliminated;
+  // What the solves need of the front: its factor's columns.
+  ensure_size_with_headroom(s.front, N, eliminated);
+  s.front.topLeftCorner(N, eliminated) = A.leftCols(eliminated);
   if (k == 0) {
     if (remaining > 0) {
       diagnosis = "stage 0: " + std::to_string(remaining) + " dependent equality rows";
@@ -1189,12 +1211,13 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   Stage& prev = stages[k - 1];
   const int extra = mL - nS, delayed = remaining + extra;
   prev.cost_to_go.topLeftCorner(np, np) = A.bottomRightCorner(np, np);
-  ensure_size(prev.delayed_block, delayed, delayed);
-  ensure_size(prev.delayed_coupling, delayed, prev.n_max);
-  prev.delayed_block.topLeftCorner(delayed, delayed).setZero();
-  prev.delayed_block.topLeftCorner(remaining, remaining) =
+  ensure_size_with_headroom(delayed_block, delayed, delayed);
+  ensure_size_with_headroom(prev.delayed_coupling, delayed, prev.n_max);
+  delayed_block.topLeftCorner(delayed, delayed).setZero();
+  delayed_block.topLeftCorner(remaining, remaining) =
       A.block(eliminated, eliminated, remaining, remaining);
-  prev.delayed_coupling.topLeftCorner(delayed, prev.n_max).setZero();
+  // Only the previous stage's auxiliary columns (beyond np) are not written below.
+  prev.delayed_coupling.block(0, np, delayed, prev.n_max - np).setZero();
   prev.delayed_coupling.topLeftCorner(remaining, np) =
       A.block(nf, eliminated, np, remaining).transpose();
   prev.delayed_coupling.block(remaining, 0, extra, np) = s.link_rest.block(nS, 0, extra, np);
@@ -1255,7 +1278,7 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
     auto perm = s.ytmp.head(nf);
     for (int p = 0; p < nf; ++p) perm[p] = y[s.pivots.order[p]];
     y.head(nf) = perm;
-    detail::front_forward(s.front.topLeftCorner(N, N), s.pivots, y);
+    detail::front_forward(s.front.topLeftCorner(N, s.pivots.eliminated), s.pivots, y);
     if (k > 0) {
       Stage& prev = stages[k - 1];
       const int eliminated = s.pivots.eliminated, remaining = nf - eliminated;
@@ -1280,7 +1303,7 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
       y.segment(eliminated, remaining) = s.delayed_solution.head(remaining);
       y.tail(np) = prev.w.head(np);
     }
-    detail::front_backward(s.front.topLeftCorner(N, N), s.pivots, y);
+    detail::front_backward(s.front.topLeftCorner(N, s.pivots.eliminated), s.pivots, y);
     auto x = s.ytmp.head(nf);  // in the front's variable order
     for (int p = 0; p < nf; ++p) x[s.pivots.order[p]] = y[p];
     auto wk = s.w.head(n);
