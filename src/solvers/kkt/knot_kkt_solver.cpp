@@ -100,6 +100,7 @@ struct KnotKktSolver::Impl {
     // --- solve work ---------------------------------------------------------------------
     VectorXd g, b, u0, null_rhs, vs, f, c_link, w, rho, y_rows, deferred_dual, ytmp, link_dual;
     VectorXd inequality_rhs, slack_rhs;
+    VectorXd inequality_work;  // per inequality row: its share of g, or J w
 
     // --- the pivoted factorization (a front per stage) ---------------------------------------
     // The front's variables: the controls, the stage's own rows and the variables delayed
@@ -159,8 +160,7 @@ struct KnotKktSolver::Impl {
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   KktFactorizationStatus pair_links_with_state(int k);
   void substitute_state(int k, const Eigen::Ref<const MatrixXd>& V, Eigen::Ref<MatrixXd> out);
-  static void recover_inequalities(const Stage& s, const Eigen::Ref<const VectorXd>& w,
-                                   double* rhs);
+  static void recover_inequalities(Stage& s, const Eigen::Ref<const VectorXd>& w, double* rhs);
   // KktElimination::Riccati
   KktFactorizationStatus factorize_stage(int k);
   void solve_once(double* rhs);
@@ -380,6 +380,7 @@ void KnotKktSolver::Impl::analyse() {
     s.link_dual.setZero(in_links);
     s.inequality_rhs.setZero(inequalities);
     s.slack_rhs.setZero(inequalities);
+    s.inequality_work.setZero(inequalities);
   }
 
   // Second pass: where each entry's value goes.
@@ -809,14 +810,20 @@ void KnotKktSolver::Impl::gather(const double* rhs) {
   for (Stage& s : stages) {
     s.g.setZero();
     for (int j = 0; j < s.n; ++j) s.g[j] = rhs[s.primal[j]];
-    for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+    const int inequalities = static_cast<int>(s.inequality_rows.size());
+    if (inequalities == 0) continue;
+    auto t = s.inequality_work.head(inequalities);
+    for (int i = 0; i < inequalities; ++i) {
       s.inequality_rhs[i] = rhs[s.inequality_rows[i]];
       s.slack_rhs[i] = rhs[s.slacks[i]];
       const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i];
-      const double t = s.condensed[i] * s.inequality_rhs[i] -
-                       c * s.slack_rhs[i] / (c * c + s.inequality_regularization[i] * sigma);
-      s.g.head(s.n) += t * s.inequality_jacobian.row(i).transpose();
+      t[i] = s.condensed[i] * s.inequality_rhs[i] -
+             c * s.slack_rhs[i] / (c * c + s.inequality_regularization[i] * sigma);
     }
+    // g += J^T t over the columns the rows touch (condense_inequalities found them): a dot
+    // product down each column, where a row of the column-major J is strided.
+    const auto J = s.inequality_jacobian.topRows(inequalities);
+    for (int j : s.inequality_columns) s.g[j] += J.col(j).dot(t);
   }
   for (int k = 1; k < layout.num_stages; ++k)
     for (std::size_t r = 0; r < stages[k - 1].link_rows.size(); ++r)
@@ -1357,12 +1364,19 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
 
 // With a stage's primal solution w, its inequality rows' multipliers and slacks (condensed
 // by condense_inequalities) into rhs.
-void KnotKktSolver::Impl::recover_inequalities(const Stage& s, const Eigen::Ref<const VectorXd>& w,
+void KnotKktSolver::Impl::recover_inequalities(Stage& s, const Eigen::Ref<const VectorXd>& w,
                                                double* rhs) {
-  for (std::size_t i = 0; i < s.inequality_rows.size(); ++i) {
+  const int inequalities = static_cast<int>(s.inequality_rows.size());
+  if (inequalities == 0) return;
+  // J w column by column over the columns the rows touch (see gather).
+  auto Jw = s.inequality_work.head(inequalities);
+  Jw.setZero();
+  const auto J = s.inequality_jacobian.topRows(inequalities);
+  for (int j : s.inequality_columns) Jw += w[j] * J.col(j);
+  for (int i = 0; i < inequalities; ++i) {
     const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i],
                  delta = s.inequality_regularization[i];
-    const double jw = s.inequality_jacobian.row(i).dot(w.head(s.n));
+    const double jw = Jw[i];
     const double yd =
         s.condensed[i] * (jw - s.inequality_rhs[i]) + c * s.slack_rhs[i] / (c * c + delta * sigma);
     rhs[s.inequality_rows[i]] = yd;
