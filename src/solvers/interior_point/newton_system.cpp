@@ -73,6 +73,8 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
   for (int r = 0; r < num_rows_; ++r) add(first_row + r, first_row + r);
   values_.resize(static_cast<Eigen::Index>(rows.size()));
   solver_ = std::make_unique<KnotKktSolver>(newton_layout(nlp), rows, columns, elimination);
+  // The method answers a breakdown with its restoration phase, not a regularization.
+  solver_->set_breakdown(KktBreakdown::Early);
   if (limited_memory_history > 0) {
     if (limited_memory_history > kMostLimitedMemoryPairs)
       throw InternalError("NewtonSystem: a history of " + std::to_string(limited_memory_history) +

@@ -25,6 +25,22 @@ constexpr double kRankTolerance = 1e-10;
 // A link block E whose triangular factor has a diagonal entry below this fraction of its
 // largest does not determine the next stage's state: the matrix is singular.
 constexpr double kLinkTolerance = 1e-13;
+// At most this many delayed variables per variable and row of the stage receiving them: the
+// pivoted elimination stops there (a breakdown), since delays that keep growing from front
+// to front (pure-state rows that find no pivot among the controls) make each front cost
+// O(N^3).
+constexpr int kMaxDelayedPerStage = 8;
+// With KktBreakdown::Early the fronts stop much earlier, and the automatic elimination hands
+// the matrix to the Riccati elimination. Traced on the paper's ANYmal jump, a factorization
+// whose delays grow past its stage's own size mostly stops at the cap anyway (865 of 864
+// delays, after 370-600 ms), where the Riccati elimination then served in 20 ms. Measured
+// with torq's method over the paper's problems and the shipped ANYmal jump, both
+// formulations, for caps of 8, 3, 2, 1.5, 1, 0.75, 0.5, 0.25 and 0 (README, the KKT
+// solver's section): at 1 every problem solves in as many iterations as at 8 or fewer, in
+// 18 % (ANYmal inverse) to 70 % of the factorization time; at 2 and 1.5 the ANYmal inverse
+// takes 23 iterations instead of 11, at 0.5 the shipped ANYmal inverse jump 76 instead of
+// 20, and at 0 it is not solved in 300 s.
+constexpr int kMaxDelayedPerStageEarly = 1;
 
 std::string entry_text(int row, int column) {
   return "entry (" + std::to_string(row) + ", " + std::to_string(column) + ")";
@@ -157,6 +173,7 @@ struct KnotKktSolver::Impl {
   // Automatic, with prefer_riccati: take the Riccati recursion's wrong inertia without the
   // pivoted fronts, until a factorization succeeds (factorize).
   bool trust_riccati_inertia = false;
+  KktBreakdown breakdown = KktBreakdown::Late;
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   KktFactorizationStatus pair_links_with_state(int k);
   void substitute_state(int k, const Eigen::Ref<const MatrixXd>& V, Eigen::Ref<MatrixXd> out);
@@ -1008,18 +1025,6 @@ namespace {
 // column. Ipopt runs MUMPS with 1e-6 (raised when its solves are inaccurate) and MA27 with
 // 1e-8; the knot order leaves fewer pivots to chance than a general ordering does.
 constexpr double kPivotThreshold = 1e-6;
-// At most this many delayed variables per variable and row of the stage receiving them. A
-// factorization whose delays grow past it is one the pivoted fronts would not finish
-// cheaply: fronts of hundreds of variables, most of them delayed again, cost O(N^3) each,
-// and most such factorizations stopped at the cap anyway (the paper's ANYmal jump: 865 of 864
-// delays after 370-600 ms, against 20 ms for the Riccati elimination, which then serves).
-// Measured with torq's method over the paper's problems and the shipped ANYmal jump (both
-// formulations) for caps 8, 3, 2, 1.5, 1, 0.75, 0.5, 0.25 and 0: at 1 every problem solves
-// in as many iterations as at 8 or fewer, in 18 % (ANYmal inverse) to 70 % of the
-// factorization time; at 2 and 1.5 the ANYmal inverse takes 23 iterations instead of 11; at
-// 0.5 the shipped ANYmal inverse jump takes 76 instead of 20, and at 0 (the Riccati
-// elimination wherever a row is delayed) it is not solved in 300 s.
-constexpr int kMaxDelayedPerStage = 1;
 
 template <typename M>
 void ensure_size(M& m, int rows, int cols) {
@@ -1176,7 +1181,11 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   // Delays that keep growing from front to front (pure-state rows at fine resolutions, which
   // find no pivot among the controls) make each front cost O(N^3): stop rather than take
   // hours over one factorization.
-  if (nd > kMaxDelayedPerStage * std::max(1, s.n_max + own)) {
+  const int delay_limit =
+      breakdown == KktBreakdown::Early && elimination == KktElimination::Automatic
+          ? kMaxDelayedPerStageEarly
+          : kMaxDelayedPerStage;
+  if (nd > delay_limit * std::max(1, s.n_max + own)) {
     diagnosis = "stage " + std::to_string(k) + ": " + std::to_string(nd) +
                 " delayed pivots (the pivoted elimination cannot pair pure-state rows at this "
                 "resolution; the Riccati elimination or MUMPS can)";
@@ -1415,6 +1424,7 @@ KktFactorizationStatus KnotKktSolver::factorize(const double* values) {
 }
 
 KktInertia KnotKktSolver::inertia() const { return impl_->inertia; }
+void KnotKktSolver::set_breakdown(KktBreakdown breakdown) { impl_->breakdown = breakdown; }
 const std::string& KnotKktSolver::diagnosis() const { return impl_->diagnosis; }
 
 void KnotKktSolver::Impl::accumulate_product(const double* x, double* out, double sign) const {

@@ -91,6 +91,16 @@ enum class KktFactorizationStatus {
 /// it certifies a minimizer's inertia; otherwise the matrix is reported singular.
 enum class KktElimination { Pivoted, Riccati, Automatic };
 
+/// How soon the pivoted elimination gives up when its fronts' delays grow (Breakdown).
+/// Late: only where a front would carry eight delayed variables per variable and row of its
+/// stage, for a caller that can only regularize and factorize again (Ipopt, through its
+/// linear-solver interface, which reports a breakdown as a singular matrix). Early: at one
+/// per variable and row, for a caller that answers a breakdown with another kind of step
+/// (torq's interior-point method: its restoration phase). Only the automatic elimination
+/// stops early, which then tries the Riccati elimination on the matrix at once instead of
+/// growing the fronts.
+enum class KktBreakdown { Late, Early };
+
 /// The elimination a torq linear solver name (solver_settings.hpp) selects.
 inline KktElimination torq_elimination(const std::string& name) {
   return name == kTorqPivotedLinearSolver   ? KktElimination::Pivoted
@@ -120,6 +130,8 @@ class KnotKktSolver {
   /// Factorizes the matrix with `values` in the order of the pattern. A value that is not
   /// finite makes it Singular, with the entry in the diagnosis.
   KktFactorizationStatus factorize(const double* values);
+  /// KktBreakdown::Late unless set.
+  void set_breakdown(KktBreakdown breakdown);
   /// The inertia of the last factorized matrix (exact unless it was singular).
   KktInertia inertia() const;
   /// What went wrong in the last factorization, e.g. "stage 3: 2 dependent equality rows".
