@@ -218,10 +218,16 @@ KktInertia dense_inertia(const MatrixXd& matrix) {
 
 /// Factorizes and solves one random system; expects the dense reference's inertia and a
 /// small residual. Returns the status.
-KktFactorizationStatus check(unsigned seed, const Options& options, KktElimination elimination) {
+/// `breakdown` as KnotKktSolver::set_breakdown; `served`, if given, the elimination that
+/// factorized it.
+KktFactorizationStatus check(unsigned seed, const Options& options, KktElimination elimination,
+                             KktBreakdown breakdown = KktBreakdown::Late,
+                             KktElimination* served = nullptr) {
   const RandomSystem system = random_system(seed, options);
   KnotKktSolver solver(system.layout, system.rows, system.columns, elimination);
+  solver.set_breakdown(breakdown);
   const KktFactorizationStatus status = solver.factorize(system.values.data());
+  if (served) *served = solver.last_elimination();
   const KktInertia expected = dense_inertia(system.dense);
   if (status == KktFactorizationStatus::Breakdown) {
     ADD_FAILURE() << "seed " << seed << ": breakdown: " << solver.diagnosis();
@@ -355,6 +361,28 @@ TEST(PivotedElimination, ReportsABreakdownWhereDelaysGrowWithoutEnd) {
     EXPECT_EQ(solver.factorize(system.values.data()), KktFactorizationStatus::Breakdown)
         << "seed " << seed << ": " << solver.diagnosis();
     EXPECT_NE(solver.diagnosis().find("delayed pivots"), std::string::npos) << solver.diagnosis();
+  }
+}
+
+// With KktBreakdown::Early the automatic elimination's fronts stop at one delayed variable
+// per variable and row of their stage instead of eight, and the Riccati elimination takes the
+// matrix: on this system (controls reaching the links by 1e-3, 40 stages; found among
+// 48 random ones as the one where the dense reference is nonsingular and the two caps
+// differ) the pivoted fronts finish with their delays under the late cap and stop under the
+// early one. Either way the dense reference's inertia and a backward error of 1e-14.
+TEST(AutomaticElimination, AnEarlyBreakdownHandsTheMatrixToTheRiccatiElimination) {
+  Options options;
+  options.stages = 40;
+  options.control_authority = 1e-3;
+  options.hessian_scale = 10;
+  for (unsigned seed : {3u}) {
+    KktElimination late = KktElimination::Automatic, early = KktElimination::Automatic;
+    EXPECT_EQ(check(seed, options, KktElimination::Automatic, KktBreakdown::Late, &late),
+              KktFactorizationStatus::Success);
+    EXPECT_EQ(check(seed, options, KktElimination::Automatic, KktBreakdown::Early, &early),
+              KktFactorizationStatus::Success);
+    EXPECT_EQ(late, KktElimination::Pivoted) << "seed " << seed;
+    EXPECT_EQ(early, KktElimination::Riccati) << "seed " << seed;
   }
 }
 

@@ -1425,6 +1425,9 @@ KktFactorizationStatus KnotKktSolver::factorize(const double* values) {
 
 KktInertia KnotKktSolver::inertia() const { return impl_->inertia; }
 void KnotKktSolver::set_breakdown(KktBreakdown breakdown) { impl_->breakdown = breakdown; }
+KktElimination KnotKktSolver::last_elimination() const {
+  return impl_->pivoted ? KktElimination::Pivoted : KktElimination::Riccati;
+}
 const std::string& KnotKktSolver::diagnosis() const { return impl_->diagnosis; }
 
 void KnotKktSolver::Impl::accumulate_product(const double* x, double* out, double sign) const {

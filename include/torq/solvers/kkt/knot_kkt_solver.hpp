@@ -132,6 +132,9 @@ class KnotKktSolver {
   KktFactorizationStatus factorize(const double* values);
   /// KktBreakdown::Late unless set.
   void set_breakdown(KktBreakdown breakdown);
+  /// The elimination of the last factorization: Pivoted or Riccati (the automatic one tries
+  /// both).
+  KktElimination last_elimination() const;
   /// The inertia of the last factorized matrix (exact unless it was singular).
   KktInertia inertia() const;
   /// What went wrong in the last factorization, e.g. "stage 3: 2 dependent equality rows".
