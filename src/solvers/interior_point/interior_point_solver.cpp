@@ -848,6 +848,15 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
   const double theta_start = evaluation_.theta;
   const double phi_start = evaluation_.objective + mu * barrier_terms(current_.x, current_.s);
   filter_.add((1 - kThetaDecrease) * theta_start, phi_start - kPhiDecrease * theta_start);
+  // The restoration has no other step to take where its matrix breaks down: there the
+  // pivoted fronts are let grow (KktBreakdown::Late). With the early stop, torq's method
+  // took the paper's TALOS inverse jump (gradient-based scaling) to a false `infeasible`
+  // after 7 iterations, where it solves it in 18.
+  system_.set_breakdown(KktBreakdown::Late);
+  struct EarlyAgain {
+    NewtonSystem& system;
+    ~EarlyAgain() { system.set_breakdown(KktBreakdown::Early); }
+  } early_again{system_};
   VectorX<double> reference(n_ + m_d_);
   reference << current_.x, current_.s;
   // Ipopt's restoration objective weighs the distance to the start by sqrt(mu) D_R^2, and

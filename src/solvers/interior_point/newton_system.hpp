@@ -60,6 +60,8 @@ class NewtonSystem {
                                    const VectorX<double>& primal_diagonal,
                                    const VectorX<double>& row_diagonal);
   const KnotKktSolver& solver() const { return *solver_; }
+  /// KnotKktSolver::set_breakdown (KktBreakdown::Early unless set).
+  void set_breakdown(KktBreakdown breakdown) { solver_->set_breakdown(breakdown); }
   /// The number of Hessian values factorize() takes: none with a limited-memory Hessian.
   int num_hessian_values() const { return num_hessian_; }
   /// The inertia of the last factorized matrix, the low-rank part included.
