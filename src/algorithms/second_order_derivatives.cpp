@@ -322,6 +322,21 @@ const MatrixX<double>& SecondOrderDerivatives::inverse_dynamics_hessian(
   return inverse_dynamics_hessian_;
 }
 
+void forward_dynamics_first_order(const Model<double>& model, Data<double>& data,
+                                  const ConstVectorRef<double>& q, const ConstVectorRef<double>& v,
+                                  const ConstVectorRef<double>& tau, ContactList contacts,
+                                  const ConstVectorRef<double>& lambda,
+                                  ForwardDynamicsFirstOrder& out) {
+  forward_dynamics_derivatives(model, data, q, v, tau, contacts, lambda);
+  out.ddq = data.ddq;
+  out.ddq_dq = data.ddq_dq;
+  out.ddq_dv = data.ddq_dv;
+  out.ddq_dtau = data.ddq_dtau;
+  out.ddq_dlambda.resize(model.nv, contact_dimension(contacts));
+  if (out.ddq_dlambda.cols() > 0)
+    forward_dynamics_contact_derivative(model, data, contacts, out.ddq_dlambda);
+}
+
 const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
     const ConstVectorRef<double>& q, const ConstVectorRef<double>& v,
     const ConstVectorRef<double>& tau, ContactList contacts, const ConstVectorRef<double>& lambda,
@@ -336,18 +351,8 @@ const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(
   // linear in a with a coefficient that depends on q alone, so of H_za only the q rows,
   // H_qa, are nonzero: the product is nq x nz.
   Impl& im = *impl_;
-  const Model<double>& model = im.model;
-  Data<double>& data = im.data;
-  forward_dynamics_derivatives(model, data, q, v, tau, contacts, lambda);
-  ForwardDynamicsFirstOrder& first = im.first_order;
-  first.ddq = data.ddq;
-  first.ddq_dq = data.ddq_dq;
-  first.ddq_dv = data.ddq_dv;
-  first.ddq_dtau = data.ddq_dtau;
-  first.ddq_dlambda.resize(model.nv, contact_dimension(contacts));
-  if (first.ddq_dlambda.cols() > 0)
-    forward_dynamics_contact_derivative(model, data, contacts, first.ddq_dlambda);
-  return forward_dynamics_hessian(q, v, contacts, lambda, first, mu);
+  forward_dynamics_first_order(im.model, im.data, q, v, tau, contacts, lambda, im.first_order);
+  return forward_dynamics_hessian(q, v, contacts, lambda, im.first_order, mu);
 }
 
 const MatrixX<double>& SecondOrderDerivatives::forward_dynamics_hessian(

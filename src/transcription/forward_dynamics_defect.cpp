@@ -87,15 +87,9 @@ void ForwardDynamicsDefect::integrate_velocity(const VectorX<double>& x, bool wi
     next_velocity_ = v_value_ + h * data.ddq;
     return;
   }
-  forward_dynamics_derivatives(model, data, q_value_, v_value_, generalized_force_,
-                               context_.contacts, lambda_value_);
   ForwardDynamicsFirstOrder& first = first_order_;
-  first.ddq = data.ddq;
-  first.ddq_dq = data.ddq_dq;
-  first.ddq_dv = data.ddq_dv;
-  first.ddq_dtau = data.ddq_dtau;
-  if (!lambda_.empty())
-    forward_dynamics_contact_derivative(model, data, context_.contacts, first.ddq_dlambda);
+  forward_dynamics_first_order(model, data, q_value_, v_value_, generalized_force_,
+                               context_.contacts, lambda_value_, first);
   first_order_point_ << q_value_, v_value_, generalized_force_, lambda_value_;
   has_first_order_ = true;
   next_velocity_ = v_value_ + h * first.ddq;

@@ -29,6 +29,15 @@ struct ForwardDynamicsFirstOrder {
   MatrixX<double> ddq_dq, ddq_dv, ddq_dtau, ddq_dlambda;  // ddq_dtau = M^-1; nv x dim lambda
 };
 
+/// FD's first derivatives at (q, v, tau, lambda), tau the generalized forces (nv), into
+/// `out`, with `data` as the work space (forward_dynamics_derivatives, then
+/// forward_dynamics_contact_derivative). Allocates nothing once `out` has the sizes.
+void forward_dynamics_first_order(const Model<double>& model, Data<double>& data,
+                                  const ConstVectorRef<double>& q, const ConstVectorRef<double>& v,
+                                  const ConstVectorRef<double>& tau, ContactList contacts,
+                                  const ConstVectorRef<double>& lambda,
+                                  ForwardDynamicsFirstOrder& out);
+
 class SecondOrderDerivatives {
  public:
   /// Builds the dual-number copies of the model and its work space, once. Each Hessian is
