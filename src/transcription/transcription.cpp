@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <set>
 #include <sstream>
 
@@ -348,18 +347,26 @@ void Transcription::build_sparsity() {
   }
   jacobian_values_.setZero(static_cast<int>(jacobian_rows_.size()));
 
-  // Blocks add to shared entries of the Hessian; each entry is stored once.
-  std::map<std::pair<int, int>, int> entry_index;
+  // Blocks add to shared entries of the Hessian; each entry is stored once, in the order in
+  // which the blocks first name it. Per row, the (column, entry) pairs found so far: a row
+  // holds a few dozen, and a search down that list is cheaper than a tree node per entry
+  // (a std::map took a tenth of a second for the ANYmal jump's 241 200 entries).
+  std::vector<std::vector<std::pair<int, int>>> row_entries(num_variables());
   auto index_entries = [&](const std::vector<HessianBlock>& structure, std::vector<int>& index) {
     for (const HessianBlock& block : structure)
       for_each_hessian_entry(block, [&](int, int, int row, int column) {
-        const auto [it, inserted] =
-            entry_index.try_emplace({row, column}, static_cast<int>(hessian_rows_.size()));
-        if (inserted) {
-          hessian_rows_.push_back(row);
-          hessian_columns_.push_back(column);
+        std::vector<std::pair<int, int>>& entries = row_entries[row];
+        const auto found = std::find_if(entries.begin(), entries.end(),
+                                        [column](const auto& e) { return e.first == column; });
+        if (found != entries.end()) {
+          index.push_back(found->second);
+          return;
         }
-        index.push_back(it->second);
+        const int entry = static_cast<int>(hessian_rows_.size());
+        entries.emplace_back(column, entry);
+        hessian_rows_.push_back(row);
+        hessian_columns_.push_back(column);
+        index.push_back(entry);
       });
   };
   for (PlacedConstraint& placed : constraints_) {

@@ -154,6 +154,8 @@ class InteriorPointMethod {
   InteriorPointMethod(Transcription& transcription, const VectorX<double>& guess,
                       const InteriorPointOptions& options)
       : options_(options),
+        start_(std::chrono::steady_clock::now()),
+        cpu_start_(std::clock()),
         nlp_(transcription, guess, options.physical_scaling),
         system_(nlp_, options.elimination,
                 options.hessian == HessianApproximation::LimitedMemory
@@ -164,9 +166,7 @@ class InteriorPointMethod {
         m_c_(nlp_.num_equalities()),
         m_d_(nlp_.num_inequalities()),
         x_bounded_(nlp_.variable_lower(), nlp_.variable_upper()),
-        s_bounded_(nlp_.inequality_lower(), nlp_.inequality_upper()),
-        start_(std::chrono::steady_clock::now()),
-        cpu_start_(std::clock()) {
+        s_bounded_(nlp_.inequality_lower(), nlp_.inequality_upper()) {
     if (options.hessian == HessianApproximation::LimitedMemory)
       bfgs_ = std::make_unique<LimitedMemoryBfgs>(n_, options.limited_memory_history);
   }
@@ -282,6 +282,10 @@ class InteriorPointMethod {
   SolveResult finish(SolveStatus status, std::string message, int iterations);
 
   const InteriorPointOptions& options_;
+  // Started before the scaling and the KKT solver's analysis are made, so that the solve
+  // time counts them, as Ipopt's counts its own (the TNLP's structure, MUMPS's analysis).
+  std::chrono::steady_clock::time_point start_;
+  std::clock_t cpu_start_;
   InteriorPointNlp nlp_;
   NewtonSystem system_;
   // The limited-memory Hessian (unset: the exact one), and the point and derivatives before
@@ -290,8 +294,6 @@ class InteriorPointMethod {
   VectorX<double> previous_x_, previous_gradient_, previous_jacobian_, pair_step_, pair_change_;
   const int n_, m_, m_c_, m_d_;
   const Bounded x_bounded_, s_bounded_;
-  std::chrono::steady_clock::time_point start_;
-  std::clock_t cpu_start_;
 
   Iterate current_;
   Evaluation evaluation_;                // at the current iterate

@@ -42,6 +42,24 @@ constexpr int kMaxDelayedPerStage = 8;
 // 20, and at 0 it is not solved in 300 s.
 constexpr int kMaxDelayedPerStageEarly = 1;
 
+template <typename M>
+void ensure_size(M& m, int rows, int cols) {
+  if (m.rows() < rows || m.cols() < cols)
+    m.resize(std::max<int>(rows, m.rows()), std::max<int>(cols, m.cols()));
+}
+void ensure_size(VectorXd& v, int n) {
+  if (v.size() < n) v.resize(n);
+}
+// ensure_size with a quarter's headroom in each dimension that grows, for buffers whose size
+// changes from factorization to factorization (the fronts, with their delays), so that they
+// are not reallocated each time they grow by a few rows.
+void ensure_size_with_headroom(MatrixXd& m, int rows, int cols) {
+  if (m.rows() >= rows && m.cols() >= cols) return;
+  const auto grown = [](Eigen::Index have, int need) {
+    return need <= have ? have : std::max<Eigen::Index>(need, have + have / 4);
+  };
+  m.resize(grown(m.rows(), rows), grown(m.cols(), cols));
+}
 std::string entry_text(int row, int column) {
   return "entry (" + std::to_string(row) + ", " + std::to_string(column) + ")";
 }
@@ -62,14 +80,13 @@ struct KnotKktSolver::Impl {
     std::vector<int> inequality_rows;  // their multipliers
     std::vector<int> slacks;           // the slack of each inequality row
     int n_max = 0;                     // n plus one auxiliary column per link row
-    int deferred_capacity = 0;         // rows the next stage can defer to this one
 
     // --- the matrix's values, scattered by the analysis ---------------------------------
-    MatrixXd hessian;        // n_max x n_max (the auxiliary part set per factorization)
+    MatrixXd hessian;        // n x n (the auxiliary controls' is the identity)
     MatrixXd own_jacobian;   // own rows x n_max
     MatrixXd link_jacobian;  // link rows x n_max: in this stage's variables
     MatrixXd link_next;      // link rows x next stage's state: the block E
-    MatrixXd cross_hessian;  // n_max x next stage's state
+    MatrixXd cross_hessian;  // n x next stage's state
     bool has_cross_hessian = false;
     // The block of the cross Hessian that the pattern touches (rows and columns ranges):
     // the inverse-dynamics defect couples q_k with v_{k+1} only.
@@ -79,10 +96,11 @@ struct KnotKktSolver::Impl {
     VectorXd own_regularization, link_regularization;  // delta_c of each row (positive)
 
     // --- the factorization ----------------------------------------------------------------
+    // Sized for n_ext by reserve_factor_storage() before each factorization, and kept for
+    // the solves; what one stage's elimination needs only while it runs is in StageWork.
     int n_ext = 0;             // n plus the active auxiliary columns
-    MatrixXd cost_to_go;       // n_max x n_max, written by the next stage
     MatrixXd reduced_hessian;  // Hs, then permuted in place
-    MatrixXd rows;             // (own + deferred capacity) x n_max: [own; deferred in]
+    MatrixXd rows;             // (own + n_ext) x n_ext: [own; deferred in]
     int num_deferred_in = 0, num_rows = 0;
     VectorXd condensed;  // per inequality row: sigma / (c^2 + delta sigma)
     VectorXd row_tau;
@@ -93,23 +111,17 @@ struct KnotKktSolver::Impl {
     VectorXd range_tau, range_norms;
     std::vector<int> range_permutation;
     MatrixXd range_basis;          // Y = [Yr Z]: controls x controls, orthonormal
-    MatrixXd range_work;           // T^-T A1_S: rank x num_state
     MatrixXd state_map;            // Ms = -Yr T^-T A1_S: controls x num_state
-    MatrixXd null_map;             // Z: controls x nb
-    MatrixXd g_state, g_null;      // work: n_ext x num_state, n_ext x nb
+                                   // (Z, the null-space basis, is Y's last nb columns)
     MatrixXd null_hessian;         // Hbb: its Cholesky factor L, or its eigenvectors Q
     MatrixXd null_state;           // L^-1 Hbs, or Q^T Hbs: nb x num_state
-    MatrixXd null_copy;            // Hbb before the factorization
     bool null_indefinite = false;  // Hbb = Q diag(lambda) Q^T instead of L L^T
     VectorXd null_inverse_eigenvalues;
-    MatrixXd cross_work;  // X F: previous n_max x previous n_max
-    MatrixXd value;       // Vss: num_state x num_state
+    MatrixXd value;  // Vss: num_state x num_state
     // The incoming link rows (the previous stage's link rows), paired with the state.
     MatrixXd link_qr;  // link rows x num_state, Householder QR of E
     VectorXd link_tau;
-    MatrixXd link_rest;            // Q_E^T J: link rows x previous n_ext
     MatrixXd state_from_previous;  // F: num_state x previous n_ext
-    MatrixXd work_value_f;         // Vss F
     std::vector<int> link_permutation;
     VectorXd link_norms;
 
@@ -134,9 +146,29 @@ struct KnotKktSolver::Impl {
     MatrixXd inequality_gram;             // their Gram matrix
   };
 
+  // What one stage's elimination writes and reads while it runs, shared by the stages
+  // (the recursion eliminates one at a time), sized for the largest. Kept per stage, these
+  // held 63 of the 170 MB the solver allocated for the ANYmal jump at 100 Hz (which, with
+  // matrices sized for the auxiliary columns that regularized link rows rarely need, and
+  // the Riccati elimination's where only the pivoted one ran, are now 50 MB). Memory is
+  // time: on the machine this was measured on, first touching a 4 KB page costs 14-16 us,
+  // so the 170 MB took longer than the solve's first iterations.
+  struct StageWork {
+    // The cost-to-go of the stage eliminated next, written by the one eliminated before it:
+    // each stage reads it (into its reduced Hessian) before it writes the next.
+    MatrixXd cost_to_go;
+    MatrixXd range_work;       // T^-T A1_S: rank x num_state
+    MatrixXd g_state, g_null;  // n_ext x num_state, n_ext x nb
+    MatrixXd null_copy;        // Hbb before the factorization
+    MatrixXd link_rest;        // Q_E^T J: link rows x previous n_ext
+    MatrixXd value_f;          // Vss F: num_state x previous n_ext
+    MatrixXd cross_f;          // X F: previous n_ext x previous n_ext
+  };
+
   KktLayout layout;
   int dimension = 0, num_primal = 0, num_dual = 0;
   std::vector<Stage> stages;
+  StageWork work;
   std::vector<int> local;  // per KKT index: position in its stage's list of its kind
   // The pattern and the last values, for the residual of iterative refinement.
   std::vector<int> rows, columns;
@@ -162,6 +194,7 @@ struct KnotKktSolver::Impl {
   Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
        const std::vector<int>& columns_in, KktElimination elimination);
   void analyse();
+  void reserve_factor_storage();
   /// out += sign K x over the pattern, with the last values (sign 1 or -1, so that a
   /// residual b - K x is formed entry by entry).
   void accumulate_product(const double* x, double* out, double sign) const;
@@ -322,8 +355,7 @@ void KnotKktSolver::Impl::analyse() {
   for (int i = 0; i < dimension; ++i)
     (kind(i) == KktIndexKind::Primal || kind(i) == KktIndexKind::Slack ? num_primal : num_dual)++;
 
-  // Storage, sized once. Deferred rows never outnumber the variables they constrain (else
-  // they are dependent, and the matrix singular).
+  // The matrix's values and the solves' vectors, sized once.
   for (int k = 0; k < K; ++k) {
     Stage& s = stages[k];
     const int own = static_cast<int>(s.own_rows.size());
@@ -331,12 +363,11 @@ void KnotKktSolver::Impl::analyse() {
     const int inequalities = static_cast<int>(s.inequality_rows.size());
     const int next_state = k + 1 < K ? stages[k + 1].num_state : 0;
     s.n_max = s.n + links;
-    s.deferred_capacity = k + 1 < K ? s.n_max : 0;
-    s.hessian.setZero(s.n_max, s.n_max);
+    s.hessian.setZero(s.n, s.n);
     s.own_jacobian.setZero(own, s.n_max);
     s.link_jacobian.setZero(links, s.n_max);
     s.link_next.setZero(links, next_state);
-    s.cross_hessian.setZero(s.n_max, next_state);
+    s.cross_hessian.setZero(s.n, next_state);
     s.inequality_jacobian.setZero(inequalities, s.n);
     s.slack_diagonal.setZero(inequalities);
     s.slack_coupling.setZero(inequalities);
@@ -347,41 +378,25 @@ void KnotKktSolver::Impl::analyse() {
     s.condensed_rhs.setZero(own);
     s.link_regularization.setZero(links);
 
-    s.cost_to_go.setZero(s.n_max, s.n_max);
-    s.reduced_hessian.setZero(s.n_max, s.n_max);
-    s.rows.setZero(own + s.deferred_capacity, s.n_max);
+    // The factorization's matrices are sized by reserve_factor_storage(), for the
+    // elimination that uses them; the vectors here, for the largest n_ext.
     s.condensed.setZero(inequalities);
     const int controls_max = s.n_max - s.num_state;
     const int previous_max = k > 0 ? stages[k - 1].n_max : 0;
     s.row_tau.setZero(std::max(1, controls_max));
     s.permutation.assign(std::max(1, controls_max), 0);
     s.norms.setZero(std::max(1, controls_max));
-    s.range_qr.setZero(controls_max, controls_max);
     s.range_tau.setZero(std::max(1, controls_max));
     s.range_norms.setZero(std::max(1, controls_max));
     s.range_permutation.assign(std::max(1, controls_max), 0);
-    s.range_basis.setZero(controls_max, controls_max);
-    s.range_work.setZero(controls_max, s.num_state);
-    s.state_map.setZero(controls_max, s.num_state);
-    s.null_map.setZero(controls_max, controls_max);
-    s.g_state.setZero(s.n_max, s.num_state);
-    s.g_null.setZero(s.n_max, controls_max);
-    s.null_hessian.setZero(controls_max, controls_max);
-    s.null_state.setZero(controls_max, s.num_state);
-    s.null_copy.setZero(controls_max, controls_max);
     s.null_inverse_eigenvalues.setZero(controls_max);
-    s.cross_work.setZero(previous_max, previous_max);
-    s.value.setZero(s.num_state, s.num_state);
     const int in_links = k > 0 ? static_cast<int>(stages[k - 1].link_rows.size()) : 0;
-    s.link_qr.setZero(in_links, s.num_state);
     s.link_tau.setZero(std::max(1, s.num_state));
     s.link_permutation.assign(std::max(1, s.num_state), 0);
     s.link_norms.setZero(std::max(1, s.num_state));
-    s.link_rest.setZero(in_links, previous_max);
-    s.state_from_previous.setZero(s.num_state, previous_max);
-    s.work_value_f.setZero(s.num_state, previous_max);
 
-    const int rows_max = own + s.deferred_capacity;
+    // Rows deferred to a stage never outnumber its variables (else they are dependent).
+    const int rows_max = own + (k + 1 < K ? s.n_max : 0);
     s.g.setZero(s.n_max);
     s.b.setZero(rows_max);
     s.u0.setZero(std::max(controls_max, 1));
@@ -571,8 +586,6 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* values_
   }
   if (auxiliary_active)
     for (Stage& s : stages) {
-      s.hessian.rightCols(s.n_max - s.n).setZero();
-      s.hessian.bottomRows(s.n_max - s.n).setZero();
       s.link_jacobian.rightCols(s.n_max - s.n).setZero();
     }
   for (std::size_t e = 0; e < rows.size(); ++e) {
@@ -613,13 +626,13 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* values_
       }
       if (delta == 0) continue;
       auxiliary_active = true;
-      s.hessian(s.n_ext, s.n_ext) = 1.0;
       s.link_jacobian(r, s.n_ext) = std::sqrt(delta);
       ++s.n_ext;
     }
   }
+  reserve_factor_storage();
   // Every stage's cost-to-go is written by the next one; the last stage has none.
-  stages.back().cost_to_go.setZero();
+  work.cost_to_go.setZero();
   for (Stage& s : stages) s.num_deferred_in = s.nd_in = 0;
   recursion_stopped = false;
   for (int k = layout.num_stages - 1; k >= 0; --k) {
@@ -638,6 +651,39 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* values_
              : KktFactorizationStatus::WrongInertia;
 }
 
+// Sizes the matrices the factorization writes for the stages' n_ext (growing only): those of
+// the pivoted elimination and those of the Riccati elimination each when it first runs, so
+// that a solve holds no storage for an elimination it does not use.
+void KnotKktSolver::Impl::reserve_factor_storage() {
+  const int K = layout.num_stages;
+  for (int k = 0; k < K; ++k) {
+    Stage& s = stages[k];
+    const int n = s.n_ext, nS = s.num_state, nU = n - nS;
+    const int np = k > 0 ? stages[k - 1].n_ext : 0;
+    const int in_links = k > 0 ? static_cast<int>(stages[k - 1].link_rows.size()) : 0;
+    ensure_size(s.reduced_hessian, n, n);
+    ensure_size(s.link_qr, in_links, nS);
+    ensure_size(s.state_from_previous, nS, np);
+    ensure_size(work.cost_to_go, n, n);
+    ensure_size(work.link_rest, in_links, np);
+    ensure_size(work.value_f, nS, np);
+    ensure_size(work.cross_f, np, np);
+    if (pivoted) continue;
+    const int own = static_cast<int>(s.own_rows.size());
+    ensure_size(s.rows, own + (k + 1 < K ? n : 0), n);
+    ensure_size(s.range_qr, nU, nU);
+    ensure_size(s.range_basis, nU, nU);
+    ensure_size(s.state_map, nU, nS);
+    ensure_size(s.null_hessian, nU, nU);
+    ensure_size(s.null_state, nU, nS);
+    ensure_size(s.value, nS, nS);
+    ensure_size(work.range_work, nU, nS);
+    ensure_size(work.g_state, n, nS);
+    ensure_size(work.g_null, n, nU);
+    ensure_size(work.null_copy, nU, nU);
+  }
+}
+
 KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   Stage& s = stages[k];
   const int n = s.n_ext, nS = s.num_state, nU = n - nS;
@@ -647,7 +693,9 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   // 1. The stage Hessian with the cost-to-go of the later stages and the inequality rows
   //    condensed: each row with its slack is a 2 x 2 pivot [sigma c; c -delta].
   auto H = s.reduced_hessian.topLeftCorner(n, n);
-  H = s.hessian.topLeftCorner(n, n) + s.cost_to_go.topLeftCorner(n, n);
+  H = work.cost_to_go.topLeftCorner(n, n);
+  H.topLeftCorner(s.n, s.n) += s.hessian;
+  H.diagonal().tail(n - s.n).array() += 1.0;  // the auxiliary controls'
   if (condense_inequalities(k, H) == KktFactorizationStatus::Singular)
     return KktFactorizationStatus::Singular;
   for (int r : s.condensed_own) {
@@ -682,7 +730,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
 
   // 4. Permute the controls of H as the QR did: H <- P^T H P.
   {
-    auto Hu_rows = s.g_null.topLeftCorner(n, nU);  // work space for the permutation
+    auto Hu_rows = work.g_null.topLeftCorner(n, nU);  // work space for the permutation
     for (int j = 0; j < nU; ++j) Hu_rows.col(j) = H.col(nS + s.permutation[j]);
     H.rightCols(nU) = Hu_rows;
     for (int j = 0; j < nU; ++j) Hu_rows.col(j) = H.row(nS + s.permutation[j]).transpose();
@@ -707,18 +755,17 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   const auto T = s.range_qr.topLeftCorner(r, r).triangularView<Eigen::Upper>();
   const auto Yr = s.range_basis.topLeftCorner(nU, r);
   auto Ms = s.state_map.topLeftCorner(nU, nS);
-  auto Mb = s.null_map.topLeftCorner(nU, nb);
+  const auto Mb = s.range_basis.block(0, r, nU, nb);
   {
-    auto TA = s.range_work.topLeftCorner(r, nS);  // T^-T A1_S
+    auto TA = work.range_work.topLeftCorner(r, nS);  // T^-T A1_S
     TA = A.topLeftCorner(r, nS);
     T.transpose().solveInPlace(TA);
     Ms.noalias() = -Yr * TA;
   }
-  Mb = s.range_basis.block(0, r, nU, nb);
 
   // 6. The reduced Hessian over (s, z).
-  auto Gs = s.g_state.topLeftCorner(n, nS);
-  auto Gb = s.g_null.topLeftCorner(n, nb);
+  auto Gs = work.g_state.topLeftCorner(n, nS);
+  auto Gb = work.g_null.topLeftCorner(n, nb);
   Gs = H.leftCols(nS);
   Gs.noalias() += H.rightCols(nU) * Ms;
   Gb.noalias() = H.rightCols(nU) * Mb;
@@ -735,14 +782,14 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   //    that path is taken once per inertia correction, so it may allocate.
   s.null_indefinite = false;
   {
-    s.null_copy.topLeftCorner(nb, nb) = Hbb;
+    work.null_copy.topLeftCorner(nb, nb) = Hbb;
     Eigen::LLT<Eigen::Ref<MatrixXd>> llt(Hbb);
     if (llt.info() == Eigen::Success) {
       inertia.positive += nb;
       Hbb.triangularView<Eigen::Lower>().solveInPlace(Hbs);  // L^-1 Hbs
       V.noalias() -= Hbs.transpose() * Hbs;
     } else {
-      Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(s.null_copy.topLeftCorner(nb, nb));
+      Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(work.null_copy.topLeftCorner(nb, nb));
       const VectorXd& lambda = eigen.eigenvalues();
       const double scale = std::max(1e-300, lambda.cwiseAbs().maxCoeff());
       // An eigenvalue zero within the eigensolver's accuracy makes the reduced Hessian
@@ -796,13 +843,13 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   const int np = prev.n_ext;
   if (pair_links_with_state(k) == KktFactorizationStatus::Singular)
     return KktFactorizationStatus::Singular;
-  const auto QtJ = s.link_rest.topLeftCorner(mL, np);
+  const auto QtJ = work.link_rest.topLeftCorner(mL, np);
   const auto F = s.state_from_previous.topLeftCorner(nS, np);
 
   // 10. Rows deferred to the previous stage: the pure-state rows through s = F w + f, and the
   //     link rows beyond the state's count (e.g. v = 0 at the last knot).
   const int deferred = p + (mL - nS);
-  if (deferred > prev.deferred_capacity) {
+  if (deferred > np) {
     diagnosis = "stage " + std::to_string(k) + ": " + std::to_string(deferred) +
                 " rows deferred to a stage of " + std::to_string(np) + " variables";
     return KktFactorizationStatus::Singular;
@@ -814,7 +861,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   prev.num_deferred_in = deferred;
 
   // 11. The cost-to-go of the previous stage: F^T V F + X F + F^T X^T.
-  substitute_state(k, V, prev.cost_to_go.topLeftCorner(np, np));
+  substitute_state(k, V, work.cost_to_go.topLeftCorner(np, np));
   return status;
 }
 
@@ -889,7 +936,7 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     h = g;
     h.noalias() -= H.rightCols(nU) * u0;
     const auto Ms = s.state_map.topLeftCorner(nU, nS);
-    const auto Mb = s.null_map.topLeftCorner(nU, nb);
+    const auto Mb = s.range_basis.block(0, r, nU, nb);
     auto hb = s.null_rhs.head(nb);
     hb.noalias() = Mb.transpose() * h.tail(nU);
     auto vs = s.vs.head(nS);
@@ -961,7 +1008,7 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     auto u = w.tail(nU);
     u = s.u0.head(nU);
     u.noalias() += s.state_map.topLeftCorner(nU, nS) * w.head(nS);
-    u.noalias() += s.null_map.topLeftCorner(nU, nb) * zc;
+    u.noalias() += s.range_basis.block(0, r, nU, nb) * zc;
 
     // rho = g - H w - X_prev^T w_prev (permuted coordinates).
     const auto H = s.reduced_hessian.topLeftCorner(n, n);
@@ -1026,24 +1073,6 @@ namespace {
 // 1e-8; the knot order leaves fewer pivots to chance than a general ordering does.
 constexpr double kPivotThreshold = 1e-6;
 
-template <typename M>
-void ensure_size(M& m, int rows, int cols) {
-  if (m.rows() < rows || m.cols() < cols)
-    m.resize(std::max<int>(rows, m.rows()), std::max<int>(cols, m.cols()));
-}
-void ensure_size(VectorXd& v, int n) {
-  if (v.size() < n) v.resize(n);
-}
-// ensure_size with a quarter's headroom in each dimension that grows, for buffers whose size
-// changes from factorization to factorization (the fronts, with their delays), so that they
-// are not reallocated each time they grow by a few rows.
-void ensure_size_with_headroom(MatrixXd& m, int rows, int cols) {
-  if (m.rows() >= rows && m.cols() >= cols) return;
-  const auto grown = [](Eigen::Index have, int need) {
-    return need <= have ? have : std::max<Eigen::Index>(need, have + have / 4);
-  };
-  m.resize(grown(m.rows(), rows), grown(m.cols(), cols));
-}
 }  // namespace
 
 // Each inequality row with its slack is a 2 x 2 pivot [sigma c; c -delta]; condensed, it
@@ -1118,7 +1147,7 @@ KktFactorizationStatus KnotKktSolver::Impl::pair_links_with_state(int k) {
       return KktFactorizationStatus::Singular;
     }
   }
-  auto QtJ = s.link_rest.topLeftCorner(mL, np);
+  auto QtJ = work.link_rest.topLeftCorner(mL, np);
   QtJ = prev.link_jacobian.leftCols(np);
   detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ, reflector_work.data());
   auto F = s.state_from_previous.topLeftCorner(nS, np);
@@ -1138,12 +1167,12 @@ void KnotKktSolver::Impl::substitute_state(int k, const Eigen::Ref<const MatrixX
   const Stage& prev = stages[k - 1];
   const int nS = s.num_state, np = prev.n_ext;
   const auto F = s.state_from_previous.topLeftCorner(nS, np);
-  auto VF = s.work_value_f.topLeftCorner(nS, np);
+  auto VF = work.value_f.topLeftCorner(nS, np);
   VF.noalias() = V * F;
   out.noalias() = F.transpose() * VF;
   if (!prev.has_cross_hessian) return;
   const int r0 = prev.cross_row0, nr = prev.cross_rows, c0 = prev.cross_col0, nc = prev.cross_cols;
-  auto XFr = s.cross_work.topLeftCorner(nr, np);
+  auto XFr = work.cross_f.topLeftCorner(nr, np);
   XFr.noalias() = prev.cross_hessian.block(r0, c0, nr, nc) * F.middleRows(c0, nc);
   out.middleRows(r0, nr) += XFr;
   out.middleCols(r0, nr) += XFr.transpose();
@@ -1159,7 +1188,9 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   // 1. The stage Hessian with the next front's contribution and the inequality rows
   //    condensed (each row with its slack a 2 x 2 pivot [sigma c; c -delta]).
   auto H = s.reduced_hessian.topLeftCorner(n, n);
-  H = s.hessian.topLeftCorner(n, n) + s.cost_to_go.topLeftCorner(n, n);
+  H = work.cost_to_go.topLeftCorner(n, n);
+  H.topLeftCorner(s.n, s.n) += s.hessian;
+  H.diagonal().tail(n - s.n).array() += 1.0;  // the auxiliary controls'
   if (condense_inequalities(k, H) == KktFactorizationStatus::Singular)
     return KktFactorizationStatus::Singular;
 
@@ -1236,7 +1267,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   //    remaining variables with the link rows beyond the state's count, delayed.
   Stage& prev = stages[k - 1];
   const int extra = mL - nS, delayed = remaining + extra;
-  prev.cost_to_go.topLeftCorner(np, np) = A.bottomRightCorner(np, np);
+  work.cost_to_go.topLeftCorner(np, np) = A.bottomRightCorner(np, np);
   ensure_size_with_headroom(delayed_block, delayed, delayed);
   ensure_size_with_headroom(prev.delayed_coupling, delayed, prev.n_max);
   delayed_block.topLeftCorner(delayed, delayed).setZero();
@@ -1246,7 +1277,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   prev.delayed_coupling.block(0, np, delayed, prev.n_max - np).setZero();
   prev.delayed_coupling.topLeftCorner(remaining, np) =
       A.block(nf, eliminated, np, remaining).transpose();
-  prev.delayed_coupling.block(remaining, 0, extra, np) = s.link_rest.block(nS, 0, extra, np);
+  prev.delayed_coupling.block(remaining, 0, extra, np) = work.link_rest.block(nS, 0, extra, np);
   prev.nd_in = delayed;
   return status;
 }
