@@ -150,7 +150,7 @@ struct KnotKktSolver::Impl {
   // (the recursion eliminates one at a time), sized for the largest. Kept per stage, these
   // held 63 of the 170 MB the solver allocated for the ANYmal jump at 100 Hz (which, with
   // matrices sized for the auxiliary columns that regularized link rows rarely need, and
-  // the Riccati elimination's where only the pivoted one ran, are now 50 MB). Memory is
+  // the Riccati elimination's where only the pivoted one ran, are now 59 MB). Memory is
   // time: on the machine this was measured on, first touching a 4 KB page costs 14-16 us,
   // so the 170 MB took longer than the solve's first iterations.
   struct StageWork {
