@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -326,6 +327,63 @@ TEST_P(KnotKktElimination, ManyStages) {
   options.stages = 40;
   for (unsigned seed = 0; seed < 5; ++seed)
     EXPECT_EQ(check(seed, options, GetParam()), KktFactorizationStatus::Success) << "seed " << seed;
+}
+
+/// Ipopt's residual ratio against the residual relative to the right-hand side: with a
+/// tolerance between the two measures of the first solve, the ratio takes that solve as it
+/// is and the right-hand side's test refines it.
+TEST_P(KnotKktElimination, TheResidualRatioCountsTheSolutionsSize) {
+  for (unsigned seed = 0; seed < 10; ++seed) {
+    const RandomSystem system = random_system(seed, {});
+    KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
+    ASSERT_EQ(solver.factorize(system.values.data()), KktFactorizationStatus::Success);
+    std::mt19937 random(seed + 1000);
+    std::normal_distribution<double> normal(0, 1);
+    const VectorXd rhs = VectorXd::NullaryExpr(solver.dimension(), [&] { return normal(random); });
+    VectorXd unrefined = rhs;
+    const double relative = solver.solve(unrefined.data(), 0, 0);
+    VectorXd product(solver.dimension());
+    solver.multiply(unrefined.data(), product.data());
+    const double scale = rhs.cwiseAbs().maxCoeff();
+    const double ratio = (rhs - product).cwiseAbs().maxCoeff() /
+                         (std::min(unrefined.cwiseAbs().maxCoeff(), 1e6 * scale) + scale);
+    ASSERT_LT(ratio, relative) << "seed " << seed;
+    ASSERT_GT(ratio, 0) << "seed " << seed;
+    const double tolerance = std::sqrt(ratio * relative);
+    VectorXd by_ratio = rhs, by_rhs = rhs;
+    solver.solve(by_ratio.data(), tolerance, 10, KktResidualTest::SolutionAndRightHandSide);
+    solver.solve(by_rhs.data(), tolerance, 10, KktResidualTest::RightHandSide);
+    EXPECT_EQ(by_ratio, unrefined) << "seed " << seed;
+    EXPECT_NE(by_rhs, unrefined) << "seed " << seed;
+  }
+}
+
+/// Refinement ends where a step no longer reduces the residual, whatever the tolerance and
+/// the number of steps allowed: asked for a residual of zero with no limit on the steps, the
+/// solve returns (it would not without the stop), no less accurate than the factorization
+/// allows.
+TEST_P(KnotKktElimination, RefinementEndsWhereTheResidualStopsFalling) {
+  Options options;
+  options.stages = 40;
+  options.hessian_scale = 1e7;
+  for (unsigned seed = 0; seed < 5; ++seed) {
+    const RandomSystem system = random_system(seed, options);
+    KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
+    if (solver.factorize(system.values.data()) != KktFactorizationStatus::Success) continue;
+    std::mt19937 random(seed + 1000);
+    std::normal_distribution<double> normal(0, 1);
+    const VectorXd rhs = VectorXd::NullaryExpr(solver.dimension(), [&] { return normal(random); });
+    for (const KktResidualTest test :
+         {KktResidualTest::RightHandSide, KktResidualTest::SolutionAndRightHandSide}) {
+      VectorXd x = rhs;
+      solver.solve(x.data(), 0, std::numeric_limits<int>::max(), test);
+      const double residual = (system.dense * x - rhs).cwiseAbs().maxCoeff();
+      const double backward_error =
+          residual / (system.dense.cwiseAbs().rowwise().sum().maxCoeff() * x.cwiseAbs().maxCoeff() +
+                      rhs.cwiseAbs().maxCoeff());
+      EXPECT_LE(backward_error, 1e-14) << "seed " << seed;
+    }
+  }
 }
 
 // A NaN or an infinity in the matrix (a barrier term of a variable on its bound) makes it

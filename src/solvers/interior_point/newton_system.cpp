@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -35,7 +36,8 @@ KktLayout newton_layout(const InteriorPointNlp& nlp) {
 
 namespace {
 
-// The refinement of a solve: as the exact Hessian's solve refines. With a low-rank part the
+// The refinement of a solve (Ipopt's residual ratio below kSolveTolerance, as Ipopt's
+// residual_ratio_max): as the exact Hessian's solve refines. With a low-rank part the
 // refinement is against the whole matrix, and the K0 solves inside it are not refined on
 // their own: the outer residual corrects their error too, and refining both (up to 10 x 10
 // solves where the residual stays above the tolerance) made the iiwa circle's iterations at
@@ -59,6 +61,10 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
   // Jacobian, the slacks' -I, the row diagonal. A limited-memory Hessian has no entries in
   // it: its diagonal sigma I goes into the primal diagonal.
   std::vector<int> rows, columns;
+  const std::size_t entries = num_hessian_ + num_variables_ + num_inequalities_ + num_jacobian_ +
+                              num_inequalities_ + num_rows_;
+  rows.reserve(entries);
+  columns.reserve(entries);
   auto add = [&](int row, int column) {
     rows.push_back(row);
     columns.push_back(column);
@@ -72,7 +78,8 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
     add(first_row + nlp.num_equalities() + i, num_variables_ + i);
   for (int r = 0; r < num_rows_; ++r) add(first_row + r, first_row + r);
   values_.resize(static_cast<Eigen::Index>(rows.size()));
-  solver_ = std::make_unique<KnotKktSolver>(newton_layout(nlp), rows, columns, elimination);
+  solver_ = std::make_unique<KnotKktSolver>(newton_layout(nlp), std::move(rows), std::move(columns),
+                                            elimination);
   // The method answers a breakdown with its restoration phase, not a regularization.
   solver_->set_breakdown(KktBreakdown::Early);
   if (limited_memory_history > 0) {
@@ -193,16 +200,23 @@ void NewtonSystem::multiply(const VectorX<double>& x, VectorX<double>& out) cons
 }
 
 double NewtonSystem::solve(VectorX<double>& rhs) {
-  if (!low_rank_) return solver_->solve(rhs.data(), kSolveTolerance, kMostRefinements);
+  if (!low_rank_)
+    return solver_->solve(rhs.data(), kSolveTolerance, kMostRefinements,
+                          KktResidualTest::SolutionAndRightHandSide);
+  // The refinement as KnotKktSolver::solve's, against the whole matrix: Ipopt's residual
+  // ratio, no further once a step does not reduce it.
   work_->original_rhs = rhs;
   const double scale = std::max(work_->original_rhs.lpNorm<Eigen::Infinity>(), 1e-300);
   apply_inverse(rhs.data());
+  double previous = std::numeric_limits<double>::infinity();
   for (int step = 0;; ++step) {
     multiply(rhs, work_->residual);
     work_->residual = work_->original_rhs - work_->residual;
-    const double relative = work_->residual.lpNorm<Eigen::Infinity>() / scale;
-    if (relative <= kSolveTolerance || step >= kMostRefinements || !std::isfinite(relative))
-      return relative;
+    const double largest = work_->residual.lpNorm<Eigen::Infinity>();
+    const double ratio = largest / (std::min(rhs.lpNorm<Eigen::Infinity>(), 1e6 * scale) + scale);
+    if (ratio <= kSolveTolerance || step >= kMostRefinements || !(ratio < previous))
+      return largest / scale;
+    previous = ratio;
     apply_inverse(work_->residual.data());
     rhs += work_->residual;
   }

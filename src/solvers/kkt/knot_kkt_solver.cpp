@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "front_ldlt.hpp"
 #include "householder_qr.hpp"
@@ -191,8 +192,8 @@ struct KnotKktSolver::Impl {
   MatrixXd delayed_block;
   VectorXd residual, correction;
 
-  Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
-       const std::vector<int>& columns_in, KktElimination elimination);
+  Impl(const KktLayout& layout_in, std::vector<int> rows_in, std::vector<int> columns_in,
+       KktElimination elimination);
   void analyse();
   void reserve_factor_storage();
   /// out += sign K x over the pattern, with the last values (sign 1 or -1, so that a
@@ -220,11 +221,11 @@ struct KnotKktSolver::Impl {
   void solve_pivoted(double* rhs);
 };
 
-KnotKktSolver::Impl::Impl(const KktLayout& layout_in, const std::vector<int>& rows_in,
-                          const std::vector<int>& columns_in, KktElimination elimination)
+KnotKktSolver::Impl::Impl(const KktLayout& layout_in, std::vector<int> rows_in,
+                          std::vector<int> columns_in, KktElimination elimination)
     : layout(layout_in),
-      rows(rows_in),
-      columns(columns_in),
+      rows(std::move(rows_in)),
+      columns(std::move(columns_in)),
       elimination(elimination),
       pivoted(elimination != KktElimination::Riccati) {
   dimension = static_cast<int>(layout.stage.size());
@@ -1440,9 +1441,9 @@ const char* kkt_elimination_name(KktElimination elimination) {
   return "unknown";
 }
 
-KnotKktSolver::KnotKktSolver(const KktLayout& layout, const std::vector<int>& rows,
-                             const std::vector<int>& columns, KktElimination elimination)
-    : impl_(std::make_unique<Impl>(layout, rows, columns, elimination)) {}
+KnotKktSolver::KnotKktSolver(const KktLayout& layout, std::vector<int> rows,
+                             std::vector<int> columns, KktElimination elimination)
+    : impl_(std::make_unique<Impl>(layout, std::move(rows), std::move(columns), elimination)) {}
 
 KnotKktSolver::~KnotKktSolver() = default;
 
@@ -1475,7 +1476,8 @@ void KnotKktSolver::multiply(const double* x, double* out) const {
   impl_->accumulate_product(x, out, 1);
 }
 
-double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements) {
+double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements,
+                            KktResidualTest test) {
   Impl& d = *impl_;
   if (!d.factorized) throw std::logic_error("KnotKktSolver::solve before a factorization");
   const int N = d.dimension;
@@ -1484,12 +1486,20 @@ double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements) 
   b = x;
   const double scale = std::max(b.cwiseAbs().maxCoeff(), 1e-300);
   d.pivoted ? d.solve_pivoted(rhs) : d.solve_once(rhs);
-  double relative = 0;
+  double relative = 0, previous = std::numeric_limits<double>::infinity();
   for (int step = 0;; ++step) {
     d.residual = b;
     d.accumulate_product(rhs, d.residual.data(), -1);
-    relative = d.residual.cwiseAbs().maxCoeff() / scale;
-    if (relative <= tolerance || step >= max_refinements) break;
+    const double largest = d.residual.cwiseAbs().maxCoeff();
+    relative = largest / scale;
+    const double measure = test == KktResidualTest::RightHandSide
+                               ? relative
+                               : largest / (std::min(x.cwiseAbs().maxCoeff(), 1e6 * scale) + scale);
+    // A step that does not reduce the residual has reached what the factorization's
+    // accuracy allows: on the ANYmal jump's first iterates the residual stays at 2-3e-9
+    // over ten steps.
+    if (measure <= tolerance || step >= max_refinements || !(measure < previous)) break;
+    previous = measure;
     d.pivoted ? d.solve_pivoted(d.residual.data()) : d.solve_once(d.residual.data());
     x += d.residual;
   }

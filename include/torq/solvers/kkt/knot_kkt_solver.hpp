@@ -101,6 +101,13 @@ enum class KktElimination { Pivoted, Riccati, Automatic };
 /// growing the fronts.
 enum class KktBreakdown { Late, Early };
 
+/// What a solve's iterative refinement drives below its tolerance.
+/// RightHandSide: max |b - K x| / max |b|. SolutionAndRightHandSide: Ipopt's residual ratio,
+/// max |b - K x| / (min(max |x|, 1e6 max |b|) + max |b|), which counts a long step with a
+/// small error as accurate (an interior-point method's steps are often much longer than
+/// their right-hand sides).
+enum class KktResidualTest { RightHandSide, SolutionAndRightHandSide };
+
 /// The elimination a torq linear solver name (solver_settings.hpp) selects.
 inline KktElimination torq_elimination(const std::string& name) {
   return name == kTorqPivotedLinearSolver   ? KktElimination::Pivoted
@@ -116,8 +123,8 @@ class KnotKktSolver {
   /// Analyses the pattern: `rows[e], columns[e]` (0-based; either triangle, duplicates are
   /// summed) of a matrix of dimension layout.stage.size(). Throws std::invalid_argument,
   /// naming the entry, if the pattern does not have the structure described above.
-  KnotKktSolver(const KktLayout& layout, const std::vector<int>& rows,
-                const std::vector<int>& columns,
+  /// The pattern is taken by value: a caller done with its own copy moves it in.
+  KnotKktSolver(const KktLayout& layout, std::vector<int> rows, std::vector<int> columns,
                 KktElimination elimination = KktElimination::Automatic);
   ~KnotKktSolver();
   KnotKktSolver(const KnotKktSolver&) = delete;
@@ -141,9 +148,11 @@ class KnotKktSolver {
   const std::string& diagnosis() const;
 
   /// Solves in place with the last successful factorization, refining iteratively against
-  /// the residual of the full matrix until it is below `tolerance` relative to the
-  /// right-hand side (or `max_refinements` steps). Returns the final relative residual.
-  double solve(double* rhs, double tolerance = 1e-12, int max_refinements = 3);
+  /// the residual of the full matrix until the `test` is below `tolerance`, for at most
+  /// `max_refinements` steps, and no longer once a step does not reduce it (as Ipopt's
+  /// refinement stops). Returns the final residual relative to the right-hand side.
+  double solve(double* rhs, double tolerance = 1e-12, int max_refinements = 3,
+               KktResidualTest test = KktResidualTest::RightHandSide);
   /// out = K x with the values of the last factorize() call (the product that iterative
   /// refinement takes the residual of), both of dimension().
   void multiply(const double* x, double* out) const;
