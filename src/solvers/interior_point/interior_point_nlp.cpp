@@ -122,6 +122,23 @@ VectorX<double> InteriorPointNlp::free_part(const VectorX<double>& full) const {
   return free;
 }
 
+int InteriorPointNlp::move_bounds_away(const VectorX<double>& x, const VectorX<double>& s,
+                                       double smallest, double move) {
+  int moved = 0;
+  auto away = [&](VectorX<double>& bounds, const VectorX<double>& point, double side) {
+    for (Eigen::Index i = 0; i < bounds.size(); ++i) {
+      if (!std::isfinite(bounds[i]) || side * (point[i] - bounds[i]) >= smallest) continue;
+      bounds[i] = point[i] - side * move * std::max(1.0, std::abs(bounds[i]));
+      ++moved;
+    }
+  };
+  away(variable_lower_, x, 1);
+  away(variable_upper_, x, -1);
+  away(inequality_lower_, s, 1);
+  away(inequality_upper_, s, -1);
+  return moved;
+}
+
 VectorX<double> InteriorPointNlp::full_point(const VectorX<double>& free) const {
   VectorX<double> full = full_;
   for (int i = 0; i < num_variables(); ++i)

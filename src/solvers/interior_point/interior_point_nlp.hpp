@@ -37,6 +37,13 @@ class InteriorPointNlp {
   const VectorX<double>& inequality_lower() const { return inequality_lower_; }
   const VectorX<double>& inequality_upper() const { return inequality_upper_; }
 
+  /// Moves each bound that lies closer than `smallest` to the point (x, s) out, to
+  /// `move` max(1, |bound|) from it (Ipopt's slack_move): the step to the boundary's
+  /// fraction tau = 1 - mu leaves a distance that rounding can make zero once mu is small,
+  /// and the barrier's terms infinite. Returns how many bounds moved.
+  int move_bounds_away(const VectorX<double>& x, const VectorX<double>& s, double smallest,
+                       double move);
+
   double objective_scale() const { return objective_scale_; }
   /// The scale of each row of g.
   const VectorX<double>& row_scales() const { return row_scales_; }

@@ -74,6 +74,9 @@ constexpr double kDualRegularization = 1e-8, kDualRegularizationPower = 0.25;
 // A solve whose residual ratio after refinement exceeds this is treated as singular (Ipopt's
 // residual_ratio_singular), and the matrix regularized more, up to a number of times.
 constexpr double kLargestSolveResidual = 1e-5;
+// How far a bound that the point has come too close to is moved out, relative to
+// max(1, |bound|): Ipopt's slack_move, machine epsilon to the power 3/4.
+const double kSlackMove = std::pow(std::numeric_limits<double>::epsilon(), 0.75);
 constexpr int kInaccurateSolveRetries = 8;
 // Where the restoration cannot reduce the violation, a violation above this (Ipopt's
 // constr_viol_tol) makes the problem infeasible there; below it, the restoration failed.
@@ -631,6 +634,11 @@ void InteriorPointMethod::take_step(double mu, const ComplementarityShift& shift
   alpha_primal_ = alpha;
   alpha_dual_ = alpha_dual;
   step_norm_ = alpha * direction.head(n_ + m_d_).lpNorm<Eigen::Infinity>();
+  // Ipopt's slack_move, with its threshold machine epsilon times min(1, mu): the coarse
+  // ANYmal jump minimizing effort reached mu = 1.6e-10 with a variable at a distance of 0
+  // from its bound, and every factorization after had an infinite barrier term.
+  nlp_.move_bounds_away(current_.x, current_.s,
+                        std::numeric_limits<double>::epsilon() * std::min(1.0, mu), kSlackMove);
 }
 
 bool InteriorPointMethod::evaluate_derivatives() {
