@@ -23,6 +23,7 @@
 
 #include "support/kkt_capture.hpp"
 #include "support/mumps_factorization.hpp"
+#include "torq/common/heap_pages.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/solvers/kkt/knot_kkt_solver.hpp"
 #include "torq/tasks/task.hpp"
@@ -184,6 +185,7 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
 int main(int argc, char** argv) {
   using namespace torq;
   retain_freed_memory();
+  back_heap_with_huge_pages(1L << 30);  // as the torq command line does
   Settings settings;
   std::vector<std::string> tasks;
   for (int i = 1; i < argc; ++i) {

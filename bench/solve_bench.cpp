@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "torq/common/heap_pages.hpp"
 #include "torq/common/worker_pool.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "torq/tasks/option_words.hpp"
@@ -256,7 +257,8 @@ void print_table(const std::vector<CaseResult>& results, const Settings& setting
 
 int main(int argc, char** argv) {
   using namespace torq;
-  retain_freed_memory();  // as the torq command line does
+  retain_freed_memory();                // as the torq command line does
+  back_heap_with_huge_pages(1L << 30);  // as the torq command line does
   const Settings settings = parse_arguments(argc, argv);
   std::vector<CaseResult> results;
   try {

@@ -12,6 +12,7 @@
 #include "simulate_command.hpp"
 #include "solve_command.hpp"
 #include "torq/common/error.hpp"
+#include "torq/common/heap_pages.hpp"
 #include "torq/solvers/ipopt/ipopt_solver.hpp"
 #include "view_command.hpp"
 
@@ -78,6 +79,10 @@ int check_standard_output(int exit_code) {
 
 int main(int argc, char** argv) {
   torq::retain_freed_memory();  // see there: each factorization reuses the memory of the last
+  // Memory touched for the first time is a large part of a solve where page faults are dear
+  // (14-16 us per 4 KB page on the virtual machines torq was measured on); 2 MB pages for
+  // the first gigabyte of the heap (virtual until touched).
+  torq::back_heap_with_huge_pages(1L << 30);
   try {
     return check_standard_output(run(std::vector<std::string>(argv + 1, argv + argc)));
   } catch (const torq::cli::UsageError& e) {
