@@ -44,8 +44,12 @@ TEST(InteriorPointNlp, MovesOnlyTheBoundsThePointIsTooCloseTo) {
   EXPECT_NEAR(x[at_lower] - nlp.variable_lower()[at_lower], to_lower, 1e-3 * to_lower);
   EXPECT_NEAR(nlp.variable_upper()[at_upper] - x[at_upper], to_upper, 1e-3 * to_upper);
   for (int i = 0; i < x.size(); ++i) {
-    if (i != at_lower) EXPECT_EQ(nlp.variable_lower()[i], lower[i]) << i;
-    if (i != at_upper) EXPECT_EQ(nlp.variable_upper()[i], upper[i]) << i;
+    if (i != at_lower) {
+      EXPECT_EQ(nlp.variable_lower()[i], lower[i]) << i;
+    }
+    if (i != at_upper) {
+      EXPECT_EQ(nlp.variable_upper()[i], upper[i]) << i;
+    }
   }
   // Now far enough from every bound: nothing moves again.
   EXPECT_EQ(nlp.move_bounds_away(x, s, smallest, move), 0);
