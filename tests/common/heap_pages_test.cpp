@@ -19,7 +19,8 @@ namespace torq {
 namespace {
 
 /// The kernel's policy: "always", "madvise" or "never" (the bracketed word).
-std::string transparent_huge_page_policy() {
+/// (Unused where the test is skipped at compile time: sanitized builds.)
+[[maybe_unused]] std::string transparent_huge_page_policy() {
   std::ifstream file("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string line;
   std::getline(file, line);
@@ -30,7 +31,7 @@ std::string transparent_huge_page_policy() {
 }
 
 /// AnonHugePages of the [heap] mappings (the advice splits the heap into several), kB.
-long heap_huge_page_kilobytes() {
+[[maybe_unused]] long heap_huge_page_kilobytes() {
   std::ifstream smaps("/proc/self/smaps");
   std::string line;
   bool in_heap = false;
