@@ -71,5 +71,31 @@ TEST(SpatialAlgebra, CrossProductsAreTheDerivativesOfTransforms) {
   EXPECT_NEAR(v.cross(m).dot(f), -m.dot(v.cross(f)), 1e-13);
 }
 
+TEST(SpatialAlgebra, RotationsAboutCoordinateAxesMatchTheGeneralFormula) {
+  // The coordinate-axis shortcut (both signs) and the general axis, against Eigen's
+  // angle-axis rotation.
+  Rng rng;
+  const Vector3<double> general = rng.vec().normalized();
+  const Vector3<double> axes[] = {Vector3<double>::UnitX(),
+                                  Vector3<double>::UnitY(),
+                                  Vector3<double>::UnitZ(),
+                                  -Vector3<double>::UnitX(),
+                                  -Vector3<double>::UnitY(),
+                                  -Vector3<double>::UnitZ(),
+                                  general};
+  const int expected_index[] = {0, 1, 2, 0, 1, 2, -1};
+  for (int a = 0; a < 7; ++a) {
+    const Vector3<double>& axis = axes[a];
+    EXPECT_EQ(coordinate_axis(axis), expected_index[a]);
+    const Matrix3<double> P = rng.se3().rotation;
+    const double angle = 3 * rng();
+    const Matrix3<double> expected = P * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    Matrix3<double> out;
+    multiply_by_rotation_about_axis(P, axis, angle, out);
+    EXPECT_LT((out - expected).norm(), 1e-14) << "axis " << axis.transpose();
+    EXPECT_LT((rotate_axis(P, axis) - P * axis).norm(), 1e-15) << "axis " << axis.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace torq

@@ -35,7 +35,7 @@ void joint_jacobian_columns(const Model<S>& model, Data<S>& data, int i) {
   }
   // oMi.act(S) for S = [0; axis] (revolute) or [axis; 0] (prismatic), written in place.
   const SE3<S>& oMi = data.oMi[i];
-  const Vector3<S> axis = oMi.rotation * model.joint_axes[i];
+  const Vector3<S> axis = rotate_axis(oMi.rotation, model.joint_axes[i]);
   auto column = data.joint_jacobian_world.col(model.idx_v[i]);
   if (model.joint_types[i] == JointType::Revolute) {
     column.template head<3>() = oMi.translation.cross(axis);

@@ -14,7 +14,7 @@ void set_joint_local_placement(const Model<S>& model, int i, const ConstVectorRe
   const int iq = model.idx_q[i];
   switch (model.joint_types[i]) {
     case JointType::Revolute:
-      out.rotation.noalias() = P.rotation * rotation_about_axis(model.joint_axes[i], q[iq]);
+      multiply_by_rotation_about_axis(P.rotation, model.joint_axes[i], q[iq], out.rotation);
       out.translation = P.translation;
       return;
     case JointType::Prismatic:

@@ -79,6 +79,46 @@ Matrix3<S> rotation_about_axis(const Vector3<S>& axis, const S& angle) {
   return R;
 }
 
+/// k if `axis` is +e_k or -e_k, -1 for any other axis.
+template <typename S>
+int coordinate_axis(const Vector3<S>& axis) {
+  const bool zero_x = axis.x() == S(0), zero_y = axis.y() == S(0), zero_z = axis.z() == S(0);
+  if (zero_x && zero_y) return 2;
+  if (zero_y && zero_z) return 0;
+  if (zero_z && zero_x) return 1;
+  return -1;
+}
+
+/// out = P * rotation_about_axis(axis, angle), for out another matrix than P. Most URDF
+/// joints turn about a coordinate axis e_k of their frame, and a rotation about one only
+/// turns P's two other columns into each other: 12 multiplications, where forming the
+/// rotation and the general product take 40.
+template <typename S>
+void multiply_by_rotation_about_axis(const Matrix3<S>& P, const Vector3<S>& axis, const S& angle,
+                                     Matrix3<S>& out) {
+  const int k = coordinate_axis(axis);
+  if (k < 0) {
+    out.noalias() = P * rotation_about_axis(axis, angle);
+    return;
+  }
+  using std::cos;
+  using std::sin;
+  // About -e_k the same rotation turns the other way.
+  const S c = cos(angle), s = axis[k] * sin(angle);
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  out.col(i).noalias() = c * P.col(i) + s * P.col(j);
+  out.col(j).noalias() = c * P.col(j) - s * P.col(i);
+  out.col(k) = P.col(k);
+}
+
+/// R * axis, a selected column of R when the axis is a coordinate axis.
+template <typename S>
+Vector3<S> rotate_axis(const Matrix3<S>& R, const Vector3<S>& axis) {
+  const int k = coordinate_axis(axis);
+  if (k < 0) return R * axis;
+  return axis[k] * R.col(k);
+}
+
 /// URDF roll-pitch-yaw: R = Rz(yaw) * Ry(pitch) * Rx(roll).
 inline Matrix3<double> rotation_from_rpy(double roll, double pitch, double yaw) {
   return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
