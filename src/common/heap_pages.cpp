@@ -2,6 +2,11 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #if defined(__GLIBC__) && defined(__linux__)
 #include <sys/mman.h>
@@ -9,6 +14,13 @@
 #endif
 
 namespace torq {
+
+void retain_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
+}
 
 long back_heap_with_huge_pages(long bytes) {
 #if defined(__GLIBC__) && defined(__linux__) && defined(MADV_HUGEPAGE)

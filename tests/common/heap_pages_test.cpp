@@ -3,6 +3,7 @@
 #include "torq/common/heap_pages.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cctype>
 #include <cstdlib>
@@ -10,10 +11,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 namespace torq {
 namespace {
@@ -52,6 +49,40 @@ namespace {
   return kilobytes;
 }
 
+[[maybe_unused]] long minor_page_faults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt;
+}
+
+/// Page faults of allocating, touching and freeing `bytes`, twice over.
+[[maybe_unused]] long faults_of_two_workspaces(std::size_t bytes) {
+  const long before = minor_page_faults();
+  for (int round = 0; round < 2; ++round) {
+    // volatile: the compiler may not elide the allocation or the writes.
+    char* volatile block = static_cast<char*>(std::malloc(bytes));
+    if (block == nullptr) return -1;
+    for (std::size_t byte = 0; byte < bytes; byte += 4096) block[byte] = static_cast<char>(round);
+    std::free(block);
+  }
+  return minor_page_faults() - before;
+}
+
+TEST(HeapPages, RetainedFreedMemoryIsReusedWithoutPageFaults) {
+  // (AddressSanitizer's allocator quarantines freed memory instead of reusing it.)
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+  constexpr std::size_t kBytes = 64 << 20;  // a MUMPS workspace of the TALOS jump's size
+  constexpr long kPages = kBytes / 4096;
+  retain_freed_memory();
+  const long faults = faults_of_two_workspaces(kBytes);
+  ASSERT_GE(faults, 0) << "allocation failed";
+  // The first round faults its pages in; the second reuses them.
+  EXPECT_LT(faults, kPages + kPages / 4) << faults << " faults for " << kPages << " pages";
+#else
+  GTEST_SKIP() << "retain_freed_memory acts on glibc's malloc only";
+#endif
+}
+
 TEST(HeapPages, FreshHeapMemoryComesInHugePages) {
 #if !defined(__GLIBC__) || defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "the heap policy acts on glibc's malloc only";
@@ -59,9 +90,7 @@ TEST(HeapPages, FreshHeapMemoryComesInHugePages) {
   const std::string policy = transparent_huge_page_policy();
   if (policy != "madvise" && policy != "always")
     GTEST_SKIP() << "transparent huge pages: '" << policy << "'";
-  // As retain_freed_memory() (the Ipopt library's) sets it for the programs.
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  retain_freed_memory();  // as the programs call it first
   constexpr long kBytes = 256L << 20;
   const long advised = back_heap_with_huge_pages(kBytes);
   EXPECT_GE(advised, kBytes - (4L << 20));

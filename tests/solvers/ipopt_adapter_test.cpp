@@ -2,7 +2,6 @@
 // solvers this build has, statuses for limits and evaluation errors, the per-iteration log,
 // and Ipopt's own derivative checker on small transcriptions.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -95,39 +94,6 @@ TEST(IpoptAdapter, PassedThroughOptionsReachIpopt) {
   const SolveResult result = solve_with_ipopt(swing_up.transcription, swing_up.guess, options);
   EXPECT_EQ(result.status, SolveStatus::IterationLimit);
   EXPECT_EQ(result.iterations, 3);
-}
-
-long minor_page_faults() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_minflt;
-}
-
-/// Page faults of allocating, touching and freeing `bytes`, twice over.
-long faults_of_two_workspaces(std::size_t bytes) {
-  const long before = minor_page_faults();
-  for (int round = 0; round < 2; ++round) {
-    // volatile: the compiler may not elide the allocation or the writes.
-    char* volatile block = static_cast<char*>(std::malloc(bytes));
-    if (block == nullptr) return -1;
-    for (std::size_t byte = 0; byte < bytes; byte += 4096) block[byte] = static_cast<char>(round);
-    std::free(block);
-  }
-  return minor_page_faults() - before;
-}
-
-TEST(IpoptAdapter, RetainedFreedMemoryIsReusedWithoutPageFaults) {
-#if defined(__GLIBC__)
-  constexpr std::size_t kBytes = 64 << 20;  // a MUMPS workspace of the TALOS jump's size
-  constexpr long kPages = kBytes / 4096;
-  retain_freed_memory();
-  const long faults = faults_of_two_workspaces(kBytes);
-  ASSERT_GE(faults, 0) << "allocation failed";
-  // The first round faults its pages in; the second reuses them.
-  EXPECT_LT(faults, kPages + kPages / 4) << faults << " faults for " << kPages << " pages";
-#else
-  GTEST_SKIP() << "retain_freed_memory acts on glibc only";
-#endif
 }
 
 TEST(IpoptAdapter, IterationAndTimeLimitsAreStatuses) {

@@ -213,7 +213,7 @@ double NewtonSystem::solve(VectorX<double>& rhs) {
     multiply(rhs, work_->residual);
     work_->residual = work_->original_rhs - work_->residual;
     const double largest = work_->residual.lpNorm<Eigen::Infinity>();
-    const double ratio = largest / (std::min(rhs.lpNorm<Eigen::Infinity>(), 1e6 * scale) + scale);
+    const double ratio = kkt_residual_ratio(largest, rhs.lpNorm<Eigen::Infinity>(), scale);
     if (ratio <= kSolveTolerance || step >= kMostRefinements || !(ratio < previous))
       return largest / scale;
     previous = ratio;

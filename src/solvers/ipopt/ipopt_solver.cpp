@@ -10,10 +10,6 @@
 #include <optional>
 #include <regex>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include "capture_journal.hpp"
 #include "knot_linear_solver.hpp"
 #include "torq/algorithms/check.hpp"
@@ -179,13 +175,6 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> configured_application(const SolverSett
 }
 
 }  // namespace
-
-void retain_freed_memory() {
-#if defined(__GLIBC__)
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
-#endif
-}
 
 void add_ipopt_option_from_text(IpoptSettings& options, const std::string& name,
                                 std::string_view text) {

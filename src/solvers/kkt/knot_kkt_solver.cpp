@@ -1494,7 +1494,7 @@ double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements,
     relative = largest / scale;
     const double measure = test == KktResidualTest::RightHandSide
                                ? relative
-                               : largest / (std::min(x.cwiseAbs().maxCoeff(), 1e6 * scale) + scale);
+                               : kkt_residual_ratio(largest, x.cwiseAbs().maxCoeff(), scale);
     // A step that does not reduce the residual has reached what the factorization's
     // accuracy allows: on the ANYmal jump's first iterates the residual stays at 2-3e-9
     // over ten steps.

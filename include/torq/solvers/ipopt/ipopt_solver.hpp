@@ -29,15 +29,6 @@ struct KktMatrixView {
 /// each on a one-variable problem (HSL and Pardiso solvers are loaded at run time, if at all).
 const std::vector<std::string>& available_linear_solvers();
 
-/// Makes the C library keep freed memory for reuse rather than give it back to the system
-/// (glibc: no separate mappings for large blocks, no trimming of the heap). MUMPS allocates
-/// its workspace, ten times its estimate by Ipopt's default, for every factorization; given
-/// back each time, it is faulted in afresh by the next one, which cost the ANYmal jump a
-/// quarter of its solve time (490 000 page faults). A smaller workspace avoids that too but
-/// makes MUMPS compact and refactorize more often. The setting is process-wide, so the
-/// library never makes it by itself: `torq` and `torq_solve_bench` call this once at start.
-void retain_freed_memory();
-
 /// Adds the pass-through Ipopt option `name`, typed by how its value is written (a task
 /// file's solver.options, `torq solve --ipopt-option`): a whole number in the range of int is
 /// an integer option, any other finite number a numeric one, anything else a word. Ipopt

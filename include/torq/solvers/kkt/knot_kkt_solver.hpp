@@ -48,6 +48,7 @@
 // Rows that remain at the first stage are dependent: the matrix is singular. Every step is a
 // congruence with an invertible pivot block, so the inertia is the sum of the pivots'.
 #include <Eigen/Core>
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -107,6 +108,12 @@ enum class KktBreakdown { Late, Early };
 /// small error as accurate (an interior-point method's steps are often much longer than
 /// their right-hand sides).
 enum class KktResidualTest { RightHandSide, SolutionAndRightHandSide };
+
+/// Ipopt's residual ratio of a solve: the largest residual entry against the solution's and
+/// the right-hand side's largest entries (KktResidualTest::SolutionAndRightHandSide).
+inline double kkt_residual_ratio(double largest_residual, double solution_norm, double rhs_norm) {
+  return largest_residual / std::max(std::min(solution_norm, 1e6 * rhs_norm) + rhs_norm, 1e-300);
+}
 
 /// The elimination a torq linear solver name (solver_settings.hpp) selects.
 inline KktElimination torq_elimination(const std::string& name) {
