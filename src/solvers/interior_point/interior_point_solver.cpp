@@ -552,8 +552,7 @@ bool InteriorPointMethod::solve_newton_system(VectorX<double>& rhs) {
   // Ipopt's residual ratio: the residual against the solution's size as well as the
   // right-hand side's, so that a long step with a small relative error counts as accurate.
   const double solution_norm = rhs.size() ? rhs.lpNorm<Eigen::Infinity>() : 0;
-  const double ratio =
-      relative * rhs_norm / std::max(std::min(solution_norm, 1e6 * rhs_norm) + rhs_norm, 1e-300);
+  const double ratio = kkt_residual_ratio(relative * rhs_norm, solution_norm, rhs_norm);
   if (options_.print_level >= 2)
     std::printf("  solve: relative residual %.2e, residual ratio %.2e\n", relative, ratio);
   return std::isfinite(ratio) && ratio <= kLargestSolveResidual;
@@ -891,7 +890,7 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
     VectorX<double> direction, best_direction;
     double alpha = 0, best_alpha = 0;
     Evaluation trial, best_trial;
-    bool decreased = false;
+    bool decreased = false, factorized = false;
     for (const bool centered : {true, false}) {
       const VectorX<double> sigma =
           proximity + (centered ? barrier_hessian(barrier) : barrier_diagonal());
@@ -901,7 +900,12 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
            delta_c *= 100)
         status = system_.factorize(no_hessian, jacobian_, sigma,
                                    VectorX<double>::Constant(m_, -delta_c));
+      if (options_.print_level >= 2)
+        std::printf("  restoration step %d (%s): factorization %d %s\n", step,
+                    centered ? "centered" : "minimum norm", static_cast<int>(status),
+                    system_.solver().diagnosis().c_str());
       if (status != KktFactorizationStatus::Success) continue;
+      factorized = true;
       const VectorX<double> gradient =
           centered ? VectorX<double>(barrier_gradient(barrier) - objective_gradient +
                                      proximity.cwiseProduct(point - reference))
@@ -925,7 +929,10 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
     direction = best_direction;
     alpha = best_alpha;
     trial = best_trial;
-    if (!decreased) return Restoration::Stationary;
+    // A point is stationary for the violation only where a step was computed: with no
+    // factorization at all nothing is known of it (the paper's ANYmal jump minimizing effort,
+    // 20 Hz, inverse, was called infeasible at a violation of 4e-4 so).
+    if (!decreased) return factorized ? Restoration::Stationary : Restoration::Failed;
     take_step(mu, {}, direction, alpha);
     evaluation_ = trial;
     reset_bound_multipliers(mu);
