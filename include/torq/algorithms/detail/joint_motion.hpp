@@ -54,8 +54,7 @@ void propagate_kinematics(const Model<S>& model, Data<S>& data, const ConstVecto
   check_size(v.size(), model.nv, "v");
   for (int i = 1; i < model.num_bodies(); ++i) {
     const int p = model.parents[i];
-    data.liMi[i] = joint_local_placement(model, i, q);
-    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+    place_body(model, data, q, i);
     const int iv = model.idx_v[i];
     Motion<S> joint_twist;
     if (model.joint_types[i] == JointType::FloatingBaseMRP) {
