@@ -444,6 +444,50 @@ TEST(AutomaticElimination, AnEarlyBreakdownHandsTheMatrixToTheRiccatiElimination
   }
 }
 
+// A congruence D K D with D spread over 1e-10 to 1e10 (an interior-point method's barrier
+// diagonal near its solution spreads so) has K's inertia; factorized as it stands, most of
+// these come out with another inertia or none, and with equilibration each has K's, with
+// the solution D^-1 K^-1 D^-1 b of the scaled system (against a dense solve of K).
+TEST_P(KnotKktElimination, EquilibrationKeepsTheInertiaOfABadlyScaledMatrix) {
+  int wrong_without = 0;
+  for (unsigned seed = 0; seed < 10; ++seed) {
+    const RandomSystem system = random_system(seed, {});
+    std::mt19937 random(seed + 77);
+    std::uniform_real_distribution<double> exponent(-10, 10);
+    const VectorXd D = VectorXd::NullaryExpr(system.dense.rows(),
+                                             [&] { return std::pow(10.0, exponent(random)); });
+    std::vector<double> scaled = system.values;
+    for (std::size_t e = 0; e < scaled.size(); ++e)
+      scaled[e] *= D[system.rows[e]] * D[system.columns[e]];
+    const KktInertia expected = dense_inertia(system.dense);
+    for (const bool equilibrate : {false, true}) {
+      KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
+      solver.set_equilibration(equilibrate);
+      const KktFactorizationStatus status = solver.factorize(scaled.data());
+      const KktInertia inertia = solver.inertia();
+      const bool right = status == KktFactorizationStatus::Success &&
+                         inertia.positive == expected.positive &&
+                         inertia.negative == expected.negative;
+      if (!equilibrate) {
+        wrong_without += !right;
+        continue;
+      }
+      ASSERT_TRUE(right) << "seed " << seed << ": " << solver.diagnosis();
+      std::normal_distribution<double> normal(0, 1);
+      const VectorXd b = VectorXd::NullaryExpr(solver.dimension(), [&] { return normal(random); });
+      VectorXd x = b;
+      solver.solve(x.data(), 1e-14, 3);
+      // D K D x = b: D x = K^-1 (D^-1 b), compared normwise (the entries of x itself
+      // spread over twenty orders of magnitude).
+      const VectorXd reference = system.dense.fullPivLu().solve(b.cwiseQuotient(D));
+      EXPECT_LE((D.cwiseProduct(x) - reference).cwiseAbs().maxCoeff(),
+                1e-8 * reference.cwiseAbs().maxCoeff())
+          << "seed " << seed;
+    }
+  }
+  EXPECT_GT(wrong_without, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryElimination, KnotKktElimination,
                          ::testing::Values(KktElimination::Pivoted, KktElimination::Riccati,
                                            KktElimination::Automatic),

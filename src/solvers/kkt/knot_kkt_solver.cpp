@@ -200,7 +200,7 @@ struct KnotKktSolver::Impl {
   /// residual b - K x is formed entry by entry).
   void accumulate_product(const double* x, double* out, double sign) const;
   KktFactorizationStatus factorize(const double* values_in);
-  KktFactorizationStatus factorize_once(const double* values_in);
+  KktFactorizationStatus factorize_once(const double* matrix_values);
   KktElimination elimination = KktElimination::Automatic;
   bool pivoted = true;          // the elimination of the last factorization: pivoted, or Riccati
   bool prefer_riccati = false;  // Automatic: try the Riccati elimination first (factorize)
@@ -208,6 +208,15 @@ struct KnotKktSolver::Impl {
   // pivoted fronts, until a factorization succeeds (factorize).
   bool trust_riccati_inertia = false;
   KktBreakdown breakdown = KktBreakdown::Late;
+  // Symmetric equilibration (set_equilibration): the eliminations factorize D K D, with D
+  // the diagonal that brings every row's largest entry near 1 (Ruiz's iteration), whose
+  // inertia is K's (a congruence); `values` keep K for the refinement's residuals.
+  bool equilibrate = false;
+  VectorXd equilibration;
+  std::vector<double> scaled_values;
+  void equilibrate_values();
+  /// rhs = K^-1 rhs with the last factorization (D (D K D)^-1 D with equilibration).
+  void apply_inverse(double* rhs);
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   KktFactorizationStatus pair_links_with_state(int k);
   void substitute_state(int k, const Eigen::Ref<const MatrixXd>& V, Eigen::Ref<MatrixXd> out);
@@ -528,6 +537,13 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
       diagnosis = entry_text(rows[e], columns[e]) + " is not finite";
       return KktFactorizationStatus::Singular;
     }
+  std::copy(values_in, values_in + rows.size(), values.begin());
+  if (equilibrate) {
+    equilibrate_values();
+    values_in = scaled_values.data();
+  } else {
+    values_in = values.data();
+  }
   if (elimination != KktElimination::Automatic) return factorize_once(values_in);
   if (prefer_riccati) {
     pivoted = false;
@@ -573,11 +589,45 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   return status;
 }
 
-KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* values_in) {
+void KnotKktSolver::Impl::equilibrate_values() {
+  // Passes until every row's largest entry is within a factor of 2 of 1 (a few, on the
+  // legged robots' matrices with barrier diagonals of 1e-9 to 1e24), at most 10.
+  constexpr int kMostPasses = 10;
+  constexpr double kSpread = 2;
+  equilibration.setOnes(dimension);
+  scaled_values = values;
+  VectorXd factor(dimension);
+  for (int pass = 0; pass < kMostPasses; ++pass) {
+    factor.setZero();
+    for (std::size_t e = 0; e < rows.size(); ++e) {
+      const double magnitude = std::abs(scaled_values[e]);
+      factor[rows[e]] = std::max(factor[rows[e]], magnitude);
+      factor[columns[e]] = std::max(factor[columns[e]], magnitude);
+    }
+    bool balanced = true;
+    for (int i = 0; i < dimension; ++i) {
+      const double largest = factor[i];
+      if (largest > 0 && (largest > kSpread || largest < 1 / kSpread)) balanced = false;
+      factor[i] = largest > 0 ? 1 / std::sqrt(largest) : 1;
+    }
+    if (balanced) break;
+    for (std::size_t e = 0; e < rows.size(); ++e)
+      scaled_values[e] *= factor[rows[e]] * factor[columns[e]];
+    equilibration.array() *= factor.array();
+  }
+}
+
+void KnotKktSolver::Impl::apply_inverse(double* rhs) {
+  Eigen::Map<VectorXd> r(rhs, dimension);
+  if (equilibrate) r.array() *= equilibration.array();
+  pivoted ? solve_pivoted(rhs) : solve_once(rhs);
+  if (equilibrate) r.array() *= equilibration.array();
+}
+
+KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* matrix_values) {
   factorized = false;
   diagnosis.clear();
   inertia = {};
-  std::copy(values_in, values_in + rows.size(), values.begin());
   // Only the pattern's entries are ever written: zero them, then sum the values (entries
   // outside the pattern stay zero from the analysis). The auxiliary columns of regularized
   // link rows are rewritten below; clear those of the last factorization first.
@@ -590,8 +640,8 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* values_
       s.link_jacobian.rightCols(s.n_max - s.n).setZero();
     }
   for (std::size_t e = 0; e < rows.size(); ++e) {
-    *target[e] += values[e];
-    if (twin[e]) *twin[e] += values[e];
+    *target[e] += matrix_values[e];
+    if (twin[e]) *twin[e] += matrix_values[e];
   }
   // The matrix stores -delta on the multipliers' diagonal: Ipopt's dual regularization
   // delta_c, or in its restoration phase a different value on every row (its condensed n and
@@ -1457,6 +1507,7 @@ KktFactorizationStatus KnotKktSolver::factorize(const double* values) {
 
 KktInertia KnotKktSolver::inertia() const { return impl_->inertia; }
 void KnotKktSolver::set_breakdown(KktBreakdown breakdown) { impl_->breakdown = breakdown; }
+void KnotKktSolver::set_equilibration(bool equilibrate) { impl_->equilibrate = equilibrate; }
 KktElimination KnotKktSolver::last_elimination() const {
   return impl_->pivoted ? KktElimination::Pivoted : KktElimination::Riccati;
 }
@@ -1485,7 +1536,7 @@ double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements,
   VectorXd& b = d.correction;  // the original right-hand side
   b = x;
   const double scale = std::max(b.cwiseAbs().maxCoeff(), 1e-300);
-  d.pivoted ? d.solve_pivoted(rhs) : d.solve_once(rhs);
+  d.apply_inverse(rhs);
   double relative = 0, previous = std::numeric_limits<double>::infinity();
   for (int step = 0;; ++step) {
     d.residual = b;
@@ -1500,7 +1551,7 @@ double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements,
     // over ten steps.
     if (measure <= tolerance || step >= max_refinements || !(measure < previous)) break;
     previous = measure;
-    d.pivoted ? d.solve_pivoted(d.residual.data()) : d.solve_once(d.residual.data());
+    d.apply_inverse(d.residual.data());
     x += d.residual;
   }
   return relative;

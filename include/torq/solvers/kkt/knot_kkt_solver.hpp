@@ -146,6 +146,13 @@ class KnotKktSolver {
   KktFactorizationStatus factorize(const double* values);
   /// KktBreakdown::Late unless set.
   void set_breakdown(KktBreakdown breakdown);
+  /// With equilibration the eliminations factorize D K D, D the diagonal that brings every
+  /// row's largest entry near 1, instead of K: the same inertia (a congruence), and
+  /// threshold pivots that mean something where an interior-point method's barrier terms
+  /// spread the diagonal over 30 orders of magnitude (the paper's ANYmal jump minimizing
+  /// effort: 1e-9 to 1e24, where K's computed inertia was wrong and D K D's is exact).
+  /// Off unless set; it applies from the next factorize().
+  void set_equilibration(bool equilibrate);
   /// The elimination of the last factorization: Pivoted or Riccati (the automatic one tries
   /// both).
   KktElimination last_elimination() const;
