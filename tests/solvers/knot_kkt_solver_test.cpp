@@ -445,7 +445,7 @@ TEST(AutomaticElimination, AnEarlyBreakdownHandsTheMatrixToTheRiccatiElimination
 }
 
 // A congruence D K D with D spread over 1e-10 to 1e10 (an interior-point method's barrier
-// diagonal near its solution spreads so) has K's inertia; factorized as it stands, most of
+// diagonal near its solution spreads so) has K's inertia; factorized as it stands, some of
 // these come out with another inertia or none, and with equilibration each has K's, with
 // the solution D^-1 K^-1 D^-1 b of the scaled system (against a dense solve of K).
 TEST_P(KnotKktElimination, EquilibrationKeepsTheInertiaOfABadlyScaledMatrix) {
