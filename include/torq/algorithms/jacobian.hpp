@@ -65,8 +65,15 @@ void compute_supporting_joint_jacobians(const Model<S>& model, Data<S>& data,
                                         const ConstVectorRef<S>& q, int body) {
   check_size(q.size(), model.nq, "q");
   // Bodies are numbered depth first: i supports body when body is in [i, subtree_end[i]].
+  using std::cos;
+  using std::sin;
   for (int i = 1; i <= body; ++i) {
     if (body > data.subtree_end[i]) continue;
+    // The path's joints alone, one by one (compute_joint_sin_cos would take every joint).
+    if (model.joint_types[i] == JointType::Revolute) {
+      data.joint_cos[i] = cos(q[model.idx_q[i]]);
+      data.joint_sin[i] = sin(q[model.idx_q[i]]);
+    }
     place_body(model, data, q, i);
     detail::joint_jacobian_columns(model, data, i);
   }

@@ -1,20 +1,53 @@
 #pragma once
 // Forward kinematics: placements of every body (and, on request, every frame) in the world.
+#include <type_traits>
+
 #include "torq/algorithms/check.hpp"
+#include "torq/common/sin_cos.hpp"
 #include "torq/model/data.hpp"
 
 namespace torq {
 
-/// Sets out to parentMbody of body i at configuration q. In place: a returned placement is
-/// copied through memory, and the next product's loads of it wait for the stores.
+/// data.joint_cos[i] and data.joint_sin[i] of every revolute joint i at q, which place_body
+/// reads: in doubles all at once (sin_cos, a fraction of libm's time per angle).
 template <typename S>
-void set_joint_local_placement(const Model<S>& model, int i, const ConstVectorRef<S>& q,
-                               SE3<S>& out) {
+void compute_joint_sin_cos(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q) {
+  const int count = static_cast<int>(data.revolute_bodies.size());
+  if constexpr (std::is_same_v<S, double>) {
+    for (int j = 0; j < count; ++j)
+      data.revolute_angles[j] = q[model.idx_q[data.revolute_bodies[j]]];
+    sin_cos(data.revolute_angles.data(), static_cast<int>(data.revolute_angles.size()),
+            data.revolute_sines.data(), data.revolute_cosines.data());
+    for (int j = 0; j < count; ++j) {
+      const int i = data.revolute_bodies[j];
+      data.joint_cos[i] = data.revolute_cosines[j];
+      data.joint_sin[i] = data.revolute_sines[j];
+    }
+  } else {
+    using std::cos;
+    using std::sin;
+    for (int j = 0; j < count; ++j) {
+      const int i = data.revolute_bodies[j];
+      const S& angle = q[model.idx_q[i]];
+      data.joint_cos[i] = cos(angle);
+      data.joint_sin[i] = sin(angle);
+    }
+  }
+}
+
+/// Sets out to parentMbody of body i at configuration q, a revolute joint's angle given by
+/// data.joint_cos[i] and data.joint_sin[i] (compute_joint_sin_cos). In place: a returned
+/// placement is copied through memory, and the next product's loads of it wait for the
+/// stores.
+template <typename S>
+void set_joint_local_placement(const Model<S>& model, const Data<S>& data, int i,
+                               const ConstVectorRef<S>& q, SE3<S>& out) {
   const SE3<S>& P = model.joint_placements[i];
   const int iq = model.idx_q[i];
   switch (model.joint_types[i]) {
     case JointType::Revolute:
-      multiply_by_rotation_about_axis(P.rotation, model.joint_axes[i], q[iq], out.rotation);
+      multiply_by_rotation_about_axis(P.rotation, model.joint_axes[i], data.joint_cos[i],
+                                      data.joint_sin[i], out.rotation);
       out.translation = P.translation;
       return;
     case JointType::Prismatic:
@@ -27,20 +60,13 @@ void set_joint_local_placement(const Model<S>& model, int i, const ConstVectorRe
   }
 }
 
-/// parentMbody of body i at configuration q.
-template <typename S>
-SE3<S> joint_local_placement(const Model<S>& model, int i, const ConstVectorRef<S>& q) {
-  SE3<S> placement;
-  set_joint_local_placement(model, i, q, placement);
-  return placement;
-}
-
-/// data.liMi[i] and data.oMi[i] at q, the parent's data.oMi already placed; written in
-/// place (set_joint_local_placement says why).
+/// data.liMi[i] and data.oMi[i] at q, the parent's data.oMi already placed and the joint's
+/// cos and sin computed (compute_joint_sin_cos); written in place (set_joint_local_placement
+/// says why).
 template <typename S>
 void place_body(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q, int i) {
   SE3<S>& liMi = data.liMi[i];
-  set_joint_local_placement(model, i, q, liMi);
+  set_joint_local_placement(model, data, i, q, liMi);
   const int p = model.parents[i];
   SE3<S>& oMi = data.oMi[i];
   if (p > 0) {
@@ -57,6 +83,7 @@ void place_body(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q
 template <typename S>
 void forward_kinematics(const Model<S>& model, Data<S>& data, const ConstVectorRef<S>& q) {
   check_size(q.size(), model.nq, "q");
+  compute_joint_sin_cos(model, data, q);
   for (int i = 1; i < model.num_bodies(); ++i) place_body(model, data, q, i);
 }
 

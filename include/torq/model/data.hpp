@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "torq/common/sin_cos.hpp"
 #include "torq/model/model.hpp"
 #include "torq/spatial/inertial_parameters.hpp"
 
@@ -14,6 +15,9 @@ struct Data {
   explicit Data(const Model<S>& model);
 
   // Kinematics (per body; index 0 = world).
+  // cos and sin of each revolute joint's angle at the current q (compute_joint_sin_cos),
+  // which place_body reads.
+  std::vector<S> joint_cos, joint_sin;
   std::vector<SE3<S>> liMi;  // parentMbody at the current q
   std::vector<SE3<S>> oMi;   // worldMbody
   std::vector<SE3<S>> oMf;   // worldMframe, per frame
@@ -61,6 +65,10 @@ struct Data {
   std::vector<int> subtree_end;
   std::vector<int> dof_body;    // the body each velocity coordinate moves
   std::vector<int> dof_parent;  // the coordinate that supports it directly, or -1
+  // The bodies of the revolute joints, and their angles' work space for sin_cos (zero
+  // padded to whole blocks of its vector width).
+  std::vector<int> revolute_bodies;
+  std::vector<S> revolute_angles, revolute_sines, revolute_cosines;
 
   // Inverse-dynamics derivatives (inverse_dynamics_derivatives.hpp): world-frame work space
   // and results with respect to (q, v), q with MRP for a floating base.
@@ -83,7 +91,9 @@ struct Data {
 
 template <typename S>
 Data<S>::Data(const Model<S>& model)
-    : liMi(model.num_bodies()),
+    : joint_cos(model.num_bodies(), S(1)),
+      joint_sin(model.num_bodies(), S(0)),
+      liMi(model.num_bodies()),
       oMi(model.num_bodies()),
       oMf(model.frames.size()),
       v(model.num_bodies()),
@@ -140,6 +150,13 @@ Data<S>::Data(const Model<S>& model)
   }
   for (auto& work : column_work) work = Matrix6X<S>::Zero(6, model.nv);
   contact_jacobian = Matrix6X<S>::Zero(6, model.nv);
+  for (int i = 1; i < model.num_bodies(); ++i)
+    if (model.joint_types[i] == JointType::Revolute) revolute_bodies.push_back(i);
+  const std::size_t padded =
+      (revolute_bodies.size() + kSinCosBlock - 1) / kSinCosBlock * kSinCosBlock;
+  revolute_angles.assign(padded, S(0));
+  revolute_sines.assign(padded, S(0));
+  revolute_cosines.assign(padded, S(0));
 }
 
 extern template struct Data<double>;

@@ -62,12 +62,10 @@ struct SE3 {
   }
 };
 
-/// Rotation by `angle` about the unit vector `axis` (Rodrigues' formula).
+/// Rotation about the unit vector `axis` by the angle of cosine c and sine s (Rodrigues'
+/// formula).
 template <typename S>
-Matrix3<S> rotation_about_axis(const Vector3<S>& axis, const S& angle) {
-  using std::cos;
-  using std::sin;
-  const S c = cos(angle), s = sin(angle);
+Matrix3<S> rotation_about_axis(const Vector3<S>& axis, const S& c, const S& s) {
   Matrix3<S> R = (S(1) - c) * axis * axis.transpose();
   R.diagonal().array() += c;
   R(0, 1) -= s * axis.z();
@@ -77,6 +75,14 @@ Matrix3<S> rotation_about_axis(const Vector3<S>& axis, const S& angle) {
   R(1, 2) -= s * axis.x();
   R(2, 1) += s * axis.x();
   return R;
+}
+
+/// Rotation by `angle` about the unit vector `axis`.
+template <typename S>
+Matrix3<S> rotation_about_axis(const Vector3<S>& axis, const S& angle) {
+  using std::cos;
+  using std::sin;
+  return rotation_about_axis(axis, S(cos(angle)), S(sin(angle)));
 }
 
 /// k if `axis` is +e_k or -e_k, -1 for any other axis.
@@ -89,26 +95,33 @@ int coordinate_axis(const Vector3<S>& axis) {
   return -1;
 }
 
-/// out = P * rotation_about_axis(axis, angle), for out another matrix than P. Most URDF
+/// out = P * rotation_about_axis(axis, c, s), for out another matrix than P. Most URDF
 /// joints turn about a coordinate axis e_k of their frame, and a rotation about one only
 /// turns P's two other columns into each other: 12 multiplications, where forming the
 /// rotation and the general product take 40.
 template <typename S>
-void multiply_by_rotation_about_axis(const Matrix3<S>& P, const Vector3<S>& axis, const S& angle,
-                                     Matrix3<S>& out) {
+void multiply_by_rotation_about_axis(const Matrix3<S>& P, const Vector3<S>& axis, const S& c,
+                                     const S& sin_angle, Matrix3<S>& out) {
   const int k = coordinate_axis(axis);
   if (k < 0) {
-    out.noalias() = P * rotation_about_axis(axis, angle);
+    out.noalias() = P * rotation_about_axis(axis, c, sin_angle);
     return;
   }
-  using std::cos;
-  using std::sin;
   // About -e_k the same rotation turns the other way.
-  const S c = cos(angle), s = axis[k] * sin(angle);
+  const S s = axis[k] * sin_angle;
   const int i = (k + 1) % 3, j = (k + 2) % 3;
   out.col(i).noalias() = c * P.col(i) + s * P.col(j);
   out.col(j).noalias() = c * P.col(j) - s * P.col(i);
   out.col(k) = P.col(k);
+}
+
+/// out = P * rotation_about_axis(axis, angle), for out another matrix than P.
+template <typename S>
+void multiply_by_rotation_about_axis(const Matrix3<S>& P, const Vector3<S>& axis, const S& angle,
+                                     Matrix3<S>& out) {
+  using std::cos;
+  using std::sin;
+  multiply_by_rotation_about_axis(P, axis, S(cos(angle)), S(sin(angle)), out);
 }
 
 /// R * axis, a selected column of R when the axis is a coordinate axis.

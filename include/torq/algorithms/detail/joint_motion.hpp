@@ -52,6 +52,7 @@ void propagate_kinematics(const Model<S>& model, Data<S>& data, const ConstVecto
                           const ConstVectorRef<S>& v) {
   check_size(q.size(), model.nq, "q");
   check_size(v.size(), model.nv, "v");
+  compute_joint_sin_cos(model, data, q);
   for (int i = 1; i < model.num_bodies(); ++i) {
     const int p = model.parents[i];
     place_body(model, data, q, i);
