@@ -13,6 +13,8 @@
 #include <limits>
 #include <random>
 
+#include "support/allocation_count.hpp"
+
 namespace torq {
 namespace {
 
@@ -486,6 +488,80 @@ TEST_P(KnotKktElimination, EquilibrationKeepsTheInertiaOfABadlyScaledMatrix) {
     }
   }
   EXPECT_GT(wrong_without, 0);
+}
+
+// The link rows' pairing runs on several threads before the recursion: the same inertia,
+// diagnosis and solution bit for bit as on one, with more threads than stages too (and
+// with a singular link block, reported at its stage whatever thread paired it).
+TEST_P(KnotKktElimination, ThreadsGiveTheSameFactorsBitForBit) {
+  for (unsigned seed = 0; seed < 10; ++seed) {
+    Options options;
+    options.stages = seed < 8 ? 12 : 2;
+    options.indefinite = seed % 3 == 1;
+    options.dependent_rows = seed % 4 == 3;
+    const RandomSystem system = random_system(seed, options);
+    std::vector<double> values = system.values;
+    if (seed == 5) {  // a zero link block: the state of some stage is not determined
+      for (std::size_t e = 0; e < values.size(); ++e) {
+        const bool across_stages =
+            system.layout.stage[system.rows[e]] != system.layout.stage[system.columns[e]];
+        if (across_stages && system.layout.kind[system.columns[e]] == KktIndexKind::Primal)
+          values[e] = 0;
+      }
+    }
+    std::vector<VectorXd> solutions;
+    std::vector<std::string> diagnoses;
+    std::vector<KktFactorizationStatus> statuses;
+    std::vector<KktInertia> inertias;
+    for (const int threads : {1, 2, 3, 16}) {
+      KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
+      solver.set_threads(threads);
+      statuses.push_back(solver.factorize(values.data()));
+      diagnoses.push_back(solver.diagnosis());
+      std::mt19937 random(seed);
+      std::normal_distribution<double> normal(0, 1);
+      VectorXd x = VectorXd::NullaryExpr(solver.dimension(), [&] { return normal(random); });
+      if (statuses.back() == KktFactorizationStatus::Success ||
+          statuses.back() == KktFactorizationStatus::WrongInertia)
+        solver.solve(x.data(), 1e-14, 3);
+      solutions.push_back(x);
+      inertias.push_back(solver.inertia());
+    }
+    for (std::size_t t = 1; t < solutions.size(); ++t) {
+      EXPECT_EQ(statuses[t], statuses[0]) << "seed " << seed;
+      EXPECT_EQ(inertias[t].positive, inertias[0].positive) << "seed " << seed;
+      EXPECT_EQ(inertias[t].negative, inertias[0].negative) << "seed " << seed;
+      EXPECT_EQ(diagnoses[t], diagnoses[0]) << "seed " << seed;
+      EXPECT_TRUE(solutions[t] == solutions[0]) << "seed " << seed;  // exactly
+    }
+    if (seed == 5) {
+      EXPECT_EQ(statuses[0], KktFactorizationStatus::Singular);
+      EXPECT_NE(diagnoses[0].find("do not determine its state"), std::string::npos) << diagnoses[0];
+    }
+  }
+}
+
+// Once sized by a first factorization, factorizations and solves allocate nothing, on one
+// thread or several (the pairing's task fits std::function's own storage).
+TEST_P(KnotKktElimination, FactorizesAndSolvesWithoutAllocating) {
+  if (!test::allocations_counted()) GTEST_SKIP() << "allocations are not counted here";
+  Options options;
+  options.stages = 20;
+  const RandomSystem system = random_system(3, options);
+  for (const int threads : {1, 2}) {
+    KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
+    solver.set_threads(threads);
+    VectorXd x = VectorXd::Ones(solver.dimension());
+    ASSERT_EQ(solver.factorize(system.values.data()), KktFactorizationStatus::Success);
+    solver.solve(x.data(), 1e-14, 3);
+    const long before = test::allocation_count();
+    for (int repeat = 0; repeat < 3; ++repeat) {
+      solver.factorize(system.values.data());
+      x.setOnes();
+      solver.solve(x.data(), 1e-14, 3);
+    }
+    EXPECT_EQ(test::allocation_count() - before, 0) << threads << " threads";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryElimination, KnotKktElimination,

@@ -21,6 +21,9 @@ class InteriorPointNlp {
 
   Transcription& transcription() { return transcription_; }
   const KnotLayout& knot_layout() const { return transcription_.knot_layout(); }
+  /// The threads the transcription evaluates on, which the KKT solver's per-knot work
+  /// shares.
+  int threads() const { return transcription_.threads(); }
   int num_variables() const { return static_cast<int>(free_variables_.size()); }
   int num_equalities() const { return num_equalities_; }
   int num_rows() const { return static_cast<int>(rows_.size()); }

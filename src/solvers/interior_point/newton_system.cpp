@@ -82,6 +82,7 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
                                             elimination);
   // The method answers a breakdown with its restoration phase, not a regularization.
   solver_->set_breakdown(KktBreakdown::Early);
+  solver_->set_threads(nlp.threads());
   if (limited_memory_history > 0) {
     if (limited_memory_history > kMostLimitedMemoryPairs)
       throw InternalError("NewtonSystem: a history of " + std::to_string(limited_memory_history) +

@@ -10,6 +10,7 @@
 
 #include "front_ldlt.hpp"
 #include "householder_qr.hpp"
+#include "torq/common/worker_pool.hpp"
 
 namespace torq {
 
@@ -123,6 +124,11 @@ struct KnotKktSolver::Impl {
     MatrixXd link_qr;  // link rows x num_state, Householder QR of E
     VectorXd link_tau;
     MatrixXd state_from_previous;  // F: num_state x previous n_ext
+    // (Q_E^T J)'s rows beyond the state's count (link rows - num_state) x previous n_ext,
+    // which go on to the previous stage, and whether E has full column rank: both written
+    // by pair_links_with_state before the recursion.
+    MatrixXd link_rest;
+    bool links_determine_state = true;
     std::vector<int> link_permutation;
     VectorXd link_norms;
 
@@ -161,7 +167,6 @@ struct KnotKktSolver::Impl {
     MatrixXd range_work;       // T^-T A1_S: rank x num_state
     MatrixXd g_state, g_null;  // n_ext x num_state, n_ext x nb
     MatrixXd null_copy;        // Hbb before the factorization
-    MatrixXd link_rest;        // Q_E^T J: link rows x previous n_ext
     MatrixXd value_f;          // Vss F: num_state x previous n_ext
     MatrixXd cross_f;          // X F: previous n_ext x previous n_ext
   };
@@ -182,6 +187,17 @@ struct KnotKktSolver::Impl {
   bool auxiliary_active = false;
   bool recursion_stopped = false;      // a stage could not be eliminated: inertia incomplete
   std::vector<double> reflector_work;  // one row of the widest block a reflector acts on
+  // The pairing of each stage's incoming link rows with its state depends on the matrix
+  // alone, not on the recursion's cost-to-go: it is done for every stage before the
+  // recursion, split over the threads (set_threads), each with its own work space.
+  struct LinkWork {
+    MatrixXd qtj;  // Q_E^T J: link rows x previous n_ext
+    std::vector<double> reflector;
+  };
+  std::vector<LinkWork> link_work;
+  std::unique_ptr<WorkerPool> pool;
+  bool links_paired = false;  // for the values of this factorize() call
+  void pair_all_links();
   // The front being factorized, shared by the stages: each keeps only its factor's columns
   // (Stage::front). A front is mostly the variables delayed through it (hundreds, against
   // the few dozen it eliminates), so a whole front per stage held the ANYmal's forward jump
@@ -218,7 +234,8 @@ struct KnotKktSolver::Impl {
   /// rhs = K^-1 rhs with the last factorization (D (D K D)^-1 D with equilibration).
   void apply_inverse(double* rhs);
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
-  KktFactorizationStatus pair_links_with_state(int k);
+  bool pair_links_with_state(int k, LinkWork& w);
+  KktFactorizationStatus take_link_pairing(int k);
   void substitute_state(int k, const Eigen::Ref<const MatrixXd>& V, Eigen::Ref<MatrixXd> out);
   static void recover_inequalities(Stage& s, const Eigen::Ref<const VectorXd>& w, double* rhs);
   // KktElimination::Riccati
@@ -500,6 +517,8 @@ void KnotKktSolver::Impl::analyse() {
   int widest = 1;
   for (const Stage& s : stages) widest = std::max(widest, s.n_max);
   reflector_work.assign(widest + 1, 0.0);
+  link_work.resize(1);
+  link_work[0].reflector.assign(widest + 1, 0.0);
   residual.setZero(dimension);
   correction.setZero(dimension);
 }
@@ -538,6 +557,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
       return KktFactorizationStatus::Singular;
     }
   std::copy(values_in, values_in + rows.size(), values.begin());
+  links_paired = false;
   if (equilibrate) {
     equilibrate_values();
     values_in = scaled_values.data();
@@ -682,6 +702,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* matrix_
     }
   }
   reserve_factor_storage();
+  if (!links_paired) pair_all_links();
   // Every stage's cost-to-go is written by the next one; the last stage has none.
   work.cost_to_go.setZero();
   for (Stage& s : stages) s.num_deferred_in = s.nd_in = 0;
@@ -715,8 +736,9 @@ void KnotKktSolver::Impl::reserve_factor_storage() {
     ensure_size(s.reduced_hessian, n, n);
     ensure_size(s.link_qr, in_links, nS);
     ensure_size(s.state_from_previous, nS, np);
+    ensure_size(s.link_rest, std::max(in_links - nS, 0), np);
+    for (LinkWork& w : link_work) ensure_size(w.qtj, in_links, np);
     ensure_size(work.cost_to_go, n, n);
-    ensure_size(work.link_rest, in_links, np);
     ensure_size(work.value_f, nS, np);
     ensure_size(work.cross_f, np, np);
     if (pivoted) continue;
@@ -892,9 +914,8 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   Stage& prev = stages[k - 1];
   const int mL = static_cast<int>(prev.link_rows.size());
   const int np = prev.n_ext;
-  if (pair_links_with_state(k) == KktFactorizationStatus::Singular)
+  if (take_link_pairing(k) == KktFactorizationStatus::Singular)
     return KktFactorizationStatus::Singular;
-  const auto QtJ = work.link_rest.topLeftCorner(mL, np);
   const auto F = s.state_from_previous.topLeftCorner(nS, np);
 
   // 10. Rows deferred to the previous stage: the pure-state rows through s = F w + f, and the
@@ -908,7 +929,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   const int prev_own = static_cast<int>(prev.active_own.size());
   auto D = prev.rows.block(prev_own, 0, deferred, np);
   D.topRows(p).noalias() = A.block(r, 0, p, nS) * F;
-  D.bottomRows(mL - nS) = QtJ.bottomRows(mL - nS);
+  D.bottomRows(mL - nS) = s.link_rest.topLeftCorner(mL - nS, np);
   prev.num_deferred_in = deferred;
 
   // 11. The cost-to-go of the previous stage: F^T V F + X F + F^T X^T.
@@ -1180,9 +1201,10 @@ KktFactorizationStatus KnotKktSolver::Impl::condense_inequalities(int k, Eigen::
 
 // The incoming link rows pair with stage k's state S: with their block E = Q [R; 0] in S
 // (Householder QR) and J in the previous stage's variables w, S = F w + f with
-// F = -R^-1 (Q^T J)_top; the pairs are nS positive and nS negative pivots. Q^T J stays in
-// link_rest: its bottom rows (more link rows than state) go on to the previous stage.
-KktFactorizationStatus KnotKktSolver::Impl::pair_links_with_state(int k) {
+// F = -R^-1 (Q^T J)_top; the pairs are nS positive and nS negative pivots (counted where the
+// recursion reaches the stage). The bottom rows of Q^T J (more link rows than state) go on
+// to the previous stage (Stage::link_rest). False if E does not have full column rank.
+bool KnotKktSolver::Impl::pair_links_with_state(int k, LinkWork& w) {
   Stage& s = stages[k];
   const Stage& prev = stages[k - 1];
   const int nS = s.num_state, mL = static_cast<int>(prev.link_rows.size()), np = prev.n_ext;
@@ -1192,20 +1214,48 @@ KktFactorizationStatus KnotKktSolver::Impl::pair_links_with_state(int k) {
     detail::householder_qr(QE, s.link_tau.data(), s.link_permutation.data(), s.link_norms.data(),
                            false, 0);
     const double largest = QE.diagonal().cwiseAbs().maxCoeff();
-    if (!(QE.diagonal().cwiseAbs().minCoeff() > kLinkTolerance * largest)) {
-      diagnosis = "stage " + std::to_string(k) +
-                  ": the link rows from the previous stage do not determine its state";
-      return KktFactorizationStatus::Singular;
-    }
+    if (!(QE.diagonal().cwiseAbs().minCoeff() > kLinkTolerance * largest)) return false;
   }
-  auto QtJ = work.link_rest.topLeftCorner(mL, np);
+  auto QtJ = w.qtj.topLeftCorner(mL, np);
   QtJ = prev.link_jacobian.leftCols(np);
-  detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ, reflector_work.data());
+  detail::apply_qr_transpose(QE, s.link_tau.data(), nS, QtJ, w.reflector.data());
   auto F = s.state_from_previous.topLeftCorner(nS, np);
   F = -QtJ.topRows(nS);
   QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(F);
-  inertia.positive += nS;
-  inertia.negative += nS;
+  s.link_rest.topLeftCorner(mL - nS, np) = QtJ.bottomRows(mL - nS);
+  return true;
+}
+
+// Every stage's pairing (pair_links_with_state), the stages split into contiguous ranges,
+// one per thread: each stage's result depends on its own entries alone, so the factors are
+// the same bit for bit for any number of threads.
+void KnotKktSolver::Impl::pair_all_links() {
+  // Capturing `this` alone keeps the task within std::function's own storage: a
+  // factorization allocates nothing, on any number of threads.
+  const auto pair_range = [this](int part) {
+    const long K = layout.num_stages, parts = static_cast<long>(link_work.size());
+    const int first = 1 + static_cast<int>((K - 1) * part / parts);
+    const int last = 1 + static_cast<int>((K - 1) * (part + 1) / parts);
+    for (int k = first; k < last; ++k)
+      stages[k].links_determine_state = pair_links_with_state(k, link_work[part]);
+  };
+  if (pool)
+    pool->run(pair_range);
+  else
+    pair_range(0);
+  links_paired = true;
+}
+
+// Stage k's pairing as the recursion reaches it: its pivots' inertia, or the diagnosis of
+// a link block without full column rank.
+KktFactorizationStatus KnotKktSolver::Impl::take_link_pairing(int k) {
+  if (!stages[k].links_determine_state) {
+    diagnosis = "stage " + std::to_string(k) +
+                ": the link rows from the previous stage do not determine its state";
+    return KktFactorizationStatus::Singular;
+  }
+  inertia.positive += stages[k].num_state;
+  inertia.negative += stages[k].num_state;
   return KktFactorizationStatus::Success;
 }
 
@@ -1253,7 +1303,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
     Stage& prev = stages[k - 1];
     mL = static_cast<int>(prev.link_rows.size());
     np = prev.n_ext;
-    if (pair_links_with_state(k) == KktFactorizationStatus::Singular)
+    if (take_link_pairing(k) == KktFactorizationStatus::Singular)
       return KktFactorizationStatus::Singular;
   }
 
@@ -1328,7 +1378,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   prev.delayed_coupling.block(0, np, delayed, prev.n_max - np).setZero();
   prev.delayed_coupling.topLeftCorner(remaining, np) =
       A.block(nf, eliminated, np, remaining).transpose();
-  prev.delayed_coupling.block(remaining, 0, extra, np) = work.link_rest.block(nS, 0, extra, np);
+  prev.delayed_coupling.block(remaining, 0, extra, np) = s.link_rest.topLeftCorner(extra, np);
   prev.nd_in = delayed;
   return status;
 }
@@ -1506,6 +1556,17 @@ KktFactorizationStatus KnotKktSolver::factorize(const double* values) {
 }
 
 KktInertia KnotKktSolver::inertia() const { return impl_->inertia; }
+void KnotKktSolver::set_threads(int threads) {
+  Impl& d = *impl_;
+  threads = std::max(threads, 1);
+  if (threads == static_cast<int>(d.link_work.size())) return;
+  d.pool = threads > 1 ? std::make_unique<WorkerPool>(threads) : nullptr;
+  const std::size_t widest = d.link_work[0].reflector.size();
+  d.link_work.resize(static_cast<std::size_t>(threads));
+  for (Impl::LinkWork& w : d.link_work) w.reflector.assign(widest, 0.0);
+  d.links_paired = false;
+}
+
 void KnotKktSolver::set_breakdown(KktBreakdown breakdown) { impl_->breakdown = breakdown; }
 void KnotKktSolver::set_equilibration(bool equilibrate) { impl_->equilibrate = equilibrate; }
 KktElimination KnotKktSolver::last_elimination() const {

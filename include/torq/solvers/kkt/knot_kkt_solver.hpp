@@ -146,6 +146,11 @@ class KnotKktSolver {
   KktFactorizationStatus factorize(const double* values);
   /// KktBreakdown::Late unless set.
   void set_breakdown(KktBreakdown breakdown);
+  /// Threads for the per-knot work of a factorization that does not depend on the
+  /// recursion (each knot's incoming link rows paired with its state), split over the
+  /// knots; the recursion itself runs knot after knot. The factors are the same bit for bit
+  /// for any number. 1 (the calling thread alone) unless set.
+  void set_threads(int threads);
   /// With equilibration the eliminations factorize D K D, D the diagonal that brings every
   /// row's largest entry near 1, instead of K: the same inertia (a congruence), and
   /// threshold pivots that mean something where an interior-point method's barrier terms
