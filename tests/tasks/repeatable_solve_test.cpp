@@ -1,15 +1,16 @@
 // The same task solved twice in one process gives the same iterates, bit for bit: every
 // logged objective and infeasibility, the iteration count, the status and the final point,
-// with Ipopt (MUMPS) and with torq's interior-point method. Nothing in a solve may depend on
-// leftover state (caches of a transcription, static buffers, the order of a hash map).
-// The same holds for any number of evaluation threads. Coarse shipped tasks: the iiwa circle
-// (solved to the end by Ipopt, its first 12 iterations by torq's method) and the ANYmal jump's
-// first 5 iterations at 10 Hz.
+// with Ipopt (MUMPS, and torq's KKT solver as its linear solver) and with torq's
+// interior-point method. Nothing in a solve may depend on leftover state (caches of a
+// transcription, static buffers, the order of a hash map). The same holds for any number of
+// threads. Coarse shipped tasks: the iiwa circle (solved to the end by Ipopt, its first 12
+// iterations by torq's method) and the ANYmal jump's first 5 iterations at 10 Hz.
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "tasks/coarse_task.hpp"
+#include "torq/solvers/solver_settings.hpp"
 #include "torq/tasks/solve_task.hpp"
 #include "torq/tasks/task.hpp"
 #include "torq/transcription/transcription.hpp"
@@ -47,14 +48,22 @@ struct RepeatCase {
   int rate;
   int max_iterations;  // enough iterations to leave the start far behind
   SolverBackend solver;
+  const char* linear_solver = nullptr;  // unset: the backend's own
 };
+
+/// The case's task at its rate, solved by its backend and linear solver.
+Task case_task(const RepeatCase& c) {
+  Task task = coarse_task(c.task, c.rate);
+  task.solver.backend = c.solver;
+  task.solver.max_iterations = c.max_iterations;
+  if (c.linear_solver) task.solver.linear_solver = c.linear_solver;
+  return task;
+}
 
 class RepeatedSolve : public ::testing::TestWithParam<RepeatCase> {};
 
 TEST_P(RepeatedSolve, GivesIdenticalIteratesAndSolution) {
-  Task task = coarse_task(GetParam().task, GetParam().rate);
-  task.solver.backend = GetParam().solver;
-  task.solver.max_iterations = GetParam().max_iterations;
+  const Task task = case_task(GetParam());
   const SolveResult first = solve_fresh(task);
   ASSERT_GE(first.iterations, 5) << first.message;
   // Again on one transcription solved twice, as a caller that solves again would: the
@@ -68,11 +77,11 @@ TEST_P(RepeatedSolve, GivesIdenticalIteratesAndSolution) {
 }
 
 // The evaluations split over threads (Transcription::set_threads) sum every Hessian entry
-// in one thread's order, so the thread count changes nothing either.
+// in one thread's order, and torq's KKT solver pairs each knot's link rows with its state
+// the same way on any thread (under both backends), so the thread count changes nothing
+// either.
 TEST_P(RepeatedSolve, GivesIdenticalIteratesOnAnyNumberOfThreads) {
-  Task task = coarse_task(GetParam().task, GetParam().rate);
-  task.solver.backend = GetParam().solver;
-  task.solver.max_iterations = GetParam().max_iterations;
+  Task task = case_task(GetParam());
   task.threads = 1;
   const SolveResult one = solve_fresh(task);
   ASSERT_GE(one.iterations, 5) << one.message;
@@ -80,16 +89,19 @@ TEST_P(RepeatedSolve, GivesIdenticalIteratesOnAnyNumberOfThreads) {
   expect_identical(one, solve_fresh(task));
 }
 
-INSTANTIATE_TEST_SUITE_P(CoarseTasks, RepeatedSolve,
-                         ::testing::Values(RepeatCase{"iiwa_circle", 30, 3000,
-                                                      SolverBackend::Ipopt},
-                                           RepeatCase{"iiwa_circle", 30, 3000, SolverBackend::Torq},
-                                           RepeatCase{"anymal_jump", 10, 5, SolverBackend::Ipopt},
-                                           RepeatCase{"anymal_jump", 10, 5, SolverBackend::Torq}),
-                         [](const ::testing::TestParamInfo<RepeatCase>& info) {
-                           return std::string(info.param.task) +
-                                  (info.param.solver == SolverBackend::Ipopt ? "_ipopt" : "_torq");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    CoarseTasks, RepeatedSolve,
+    ::testing::Values(RepeatCase{"iiwa_circle", 30, 3000, SolverBackend::Ipopt},
+                      RepeatCase{"iiwa_circle", 30, 3000, SolverBackend::Torq},
+                      RepeatCase{"anymal_jump", 10, 5, SolverBackend::Ipopt},
+                      RepeatCase{"anymal_jump", 10, 5, SolverBackend::Torq},
+                      RepeatCase{"anymal_jump", 10, 5, SolverBackend::Ipopt, kTorqLinearSolver}),
+    [](const ::testing::TestParamInfo<RepeatCase>& info) {
+      return std::string(info.param.task) +
+             (info.param.solver == SolverBackend::Ipopt ? "_ipopt" : "_torq") +
+             (info.param.linear_solver ? std::string("_") + info.param.linear_solver
+                                       : std::string());
+    });
 
 }  // namespace
 }  // namespace torq

@@ -46,6 +46,7 @@ struct KnotLinearSolverScope::Context {
   std::vector<int> rows, columns;     // its pattern, 0-based
   std::function<void(const KktMatrixView&)> on_factorization;
   KktElimination elimination = KktElimination::Automatic;
+  int threads = 1;  // the transcription's: the solver pairs the knots' link rows on them
   std::unique_ptr<KnotKktSolver> solver;
   std::string error;
   int factorizations = 0;
@@ -101,6 +102,7 @@ void analyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint
   context->layout = layout;
   try {
     context->solver = std::make_unique<KnotKktSolver>(*layout, rows, columns, context->elimination);
+    context->solver->set_threads(context->threads);
   } catch (const std::exception& error) {
     context->error = std::string("torq linear solver: ") + error.what();
     info[kFlag] = -1;
@@ -158,6 +160,7 @@ KnotLinearSolverScope::KnotLinearSolverScope(
     : context_(std::make_unique<Context>()) {
   context_->on_factorization = std::move(on_factorization);
   context_->elimination = elimination;
+  context_->threads = transcription.threads();
   context_->main_layout = ipopt_kkt_layout(transcription, false);
   context_->restoration_layout = ipopt_kkt_layout(transcription, true);
   current = context_.get();

@@ -1564,7 +1564,6 @@ void KnotKktSolver::set_threads(int threads) {
   const std::size_t widest = d.link_work[0].reflector.size();
   d.link_work.resize(static_cast<std::size_t>(threads));
   for (Impl::LinkWork& w : d.link_work) w.reflector.assign(widest, 0.0);
-  d.links_paired = false;
 }
 
 void KnotKktSolver::set_breakdown(KktBreakdown breakdown) { impl_->breakdown = breakdown; }
