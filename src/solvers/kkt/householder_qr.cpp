@@ -27,11 +27,15 @@ int householder_qr(MatrixRef a, double* tau, int* permutation, double* norms, bo
       if (norm == 0 || norm <= tolerance) return k;
     }
     auto x = a.col(k).tail(m - k);
-    const double alpha = x.norm();
-    if (alpha == 0) {
+    // A column already zero below its diagonal takes no reflector (H = I, tau = 0, LAPACK's
+    // convention): R keeps its entry with its sign. The link blocks' state columns are such
+    // columns (-I's in both formulations' position defects, and in the forward one's velocity
+    // defects), so their QR costs nothing there, nor does applying it.
+    if (x.tail(m - k - 1).isZero(0)) {
       tau[k] = 0;
       continue;
     }
+    const double alpha = x.norm();
     const double x0 = x[0];
     const double beta = x0 > 0 ? -alpha : alpha;
     // v = x - beta e1, scaled so that v[0] = 1; H = I - tau v v^T maps x to beta e1.

@@ -20,17 +20,20 @@ int householder_qr(MatrixRef a, double* tau, int* permutation, double* norms, bo
                    double tolerance);
 
 /// B <- H_k B for one Householder reflector H_k = I - tau v v^T, v = [1; a(k+1:, k)], acting
-/// on rows k.. of B: one matrix-vector product and one rank-1 update (a reflector whose
-/// vector is e_k, as every column of the forward dynamics' link block -I gives, only
-/// scales row k).
+/// on rows k.. of B: one matrix-vector product and one rank-1 update, or for a vector B
+/// (the solves') one dot product and one update; nothing where tau = 0 (H_k = I).
 template <typename Derived>
 void apply_reflector(const MatrixRef& a, double tau, int k, Eigen::MatrixBase<Derived>& b,
                      double* work) {
   if (tau == 0) return;
   const int m = static_cast<int>(a.rows());
   const auto v_tail = a.col(k).tail(m - k - 1);
-  if (v_tail.isZero(0)) {
-    b.row(k) *= (1 - tau);
+  if constexpr (Derived::ColsAtCompileTime == 1) {
+    // Eigen's general matrix-vector product costs more than the arithmetic at these sizes.
+    auto b_tail = b.tail(m - k - 1);
+    const double w = tau * (b[k] + v_tail.dot(b_tail));
+    b[k] -= w;
+    b_tail -= w * v_tail;
     return;
   }
   Eigen::Map<Eigen::RowVectorXd> w(work, b.cols());
