@@ -179,8 +179,10 @@ struct KnotKktSolver::Impl {
   // The pattern and the last values, for the residual of iterative refinement.
   std::vector<int> rows, columns;
   std::vector<double> values;
-  // Where each entry's value goes (and its symmetric twin, or null).
-  std::vector<double*> target, twin;
+  // Where each entry's value goes: a stage Hessian's entries go to its lower triangle, which
+  // each factorization mirrors (a pointer per entry to the upper one too held 8 bytes per
+  // entry more, 13 MB for the TALOS jump, and doubled the scatter's writes).
+  std::vector<double*> target;
   KktInertia inertia;
   std::string diagnosis;
   bool factorized = false;
@@ -444,7 +446,6 @@ void KnotKktSolver::Impl::analyse() {
 
   // Second pass: where each entry's value goes.
   target.assign(rows.size(), nullptr);
-  twin.assign(rows.size(), nullptr);
   for (std::size_t e = 0; e < rows.size(); ++e) {
     int a = rows[e], b = columns[e];
     if (kind(a) == KktIndexKind::Primal && kind(b) != KktIndexKind::Primal) std::swap(a, b);
@@ -471,8 +472,8 @@ void KnotKktSolver::Impl::analyse() {
     if (ka == KktIndexKind::Primal) {  // both primal
       if (stage(a) > stage(b)) std::swap(a, b);
       if (stage(a) == stage(b)) {
-        target[e] = &stages[stage(a)].hessian(local[a], local[b]);
-        twin[e] = &stages[stage(a)].hessian(local[b], local[a]);
+        target[e] =
+            &stages[stage(a)].hessian(std::max(local[a], local[b]), std::min(local[a], local[b]));
       } else {
         if (!is_state[b])
           throw std::invalid_argument("KKT pattern: " + entry_text(rows[e], columns[e]) +
@@ -651,18 +652,15 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* matrix_
   // Only the pattern's entries are ever written: zero them, then sum the values (entries
   // outside the pattern stay zero from the analysis). The auxiliary columns of regularized
   // link rows are rewritten below; clear those of the last factorization first.
-  for (std::size_t e = 0; e < rows.size(); ++e) {
-    *target[e] = 0;
-    if (twin[e]) *twin[e] = 0;
-  }
+  for (std::size_t e = 0; e < rows.size(); ++e) *target[e] = 0;
   if (auxiliary_active)
     for (Stage& s : stages) {
       s.link_jacobian.rightCols(s.n_max - s.n).setZero();
     }
-  for (std::size_t e = 0; e < rows.size(); ++e) {
-    *target[e] += matrix_values[e];
-    if (twin[e]) *twin[e] += matrix_values[e];
-  }
+  for (std::size_t e = 0; e < rows.size(); ++e) *target[e] += matrix_values[e];
+  for (Stage& s : stages)  // the stage Hessians' upper triangles, from their lower ones
+    for (int j = 0; j < s.n; ++j)
+      for (int i = j + 1; i < s.n; ++i) s.hessian(j, i) = s.hessian(i, j);
   // The matrix stores -delta on the multipliers' diagonal: Ipopt's dual regularization
   // delta_c, or in its restoration phase a different value on every row (its condensed n and
   // p variables).
