@@ -98,18 +98,22 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only, bool pivote
   for (int i = 0; i < n; ++i) b[i] = std::sin(1.0 + i);  // a fixed, dense right-hand side
   Timing t;
   Eigen::VectorXd x;
+  // --torq-only: MUMPS neither factorizes nor solves (a solve without a factorization would
+  // time nothing), and its columns print nan.
+  if (torq_only) t.mumps_ms = t.mumps_residual = NAN;
   for (int r = 0; r < repetitions; ++r) {
-    auto start = std::chrono::steady_clock::now();
-    if (!torq_only) mumps.factorize(m.values.data());
-    x = b;
-    mumps.solve(x.data());
-    t.mumps_ms =
-        std::min(t.mumps_ms,
-                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                     .count());
-    t.mumps_negative = mumps.negative_eigenvalues();
-    t.mumps_factor_entries = mumps.factor_entries();
-    t.mumps_residual = test::relative_residual(m, x, b);
+    if (!torq_only) {
+      const auto start = std::chrono::steady_clock::now();
+      mumps.factorize(m.values.data());
+      x = b;
+      mumps.solve(x.data());
+      t.mumps_ms = std::min(t.mumps_ms, std::chrono::duration<double, std::milli>(
+                                            std::chrono::steady_clock::now() - start)
+                                            .count());
+      t.mumps_negative = mumps.negative_eigenvalues();
+      t.mumps_factor_entries = mumps.factor_entries();
+      t.mumps_residual = test::relative_residual(m, x, b);
+    }
     if (pivoted_too) time_torq(pivoted, m, b, t.pivoted);
     time_torq(riccati, m, b, t.riccati);
   }
