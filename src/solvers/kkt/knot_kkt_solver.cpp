@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -183,6 +184,10 @@ struct KnotKktSolver::Impl {
   // each factorization mirrors (a pointer per entry to the upper one too held 8 bytes per
   // entry more, 13 MB for the TALOS jump, and doubled the scatter's writes).
   std::vector<double*> target;
+  // Per entry: whether an earlier entry has its target (the barrier diagonal beside the
+  // Hessian's, duplicates in Ipopt's triplets), so that it adds to it where the others
+  // assign, and the matrix is written in one pass, not cleared first.
+  std::vector<std::uint8_t> accumulates;
   KktInertia inertia;
   std::string diagnosis;
   bool factorized = false;
@@ -514,6 +519,13 @@ void KnotKktSolver::Impl::analyse() {
     const int row = kind(a) == KktIndexKind::Slack ? b : a;
     target[e] = &stages[stage(row)].slack_coupling[local[row]];
   }
+  accumulates.assign(rows.size(), 0);
+  for (double* t : target) *t = 0;
+  for (std::size_t e = 0; e < rows.size(); ++e) {
+    accumulates[e] = *target[e] != 0;
+    *target[e] = 1;
+  }
+  for (double* t : target) *t = 0;
   values.assign(rows.size(), 0.0);
   int widest = 1;
   for (const Stage& s : stages) widest = std::max(widest, s.n_max);
@@ -649,15 +661,16 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* matrix_
   factorized = false;
   diagnosis.clear();
   inertia = {};
-  // Only the pattern's entries are ever written: zero them, then sum the values (entries
-  // outside the pattern stay zero from the analysis). The auxiliary columns of regularized
-  // link rows are rewritten below; clear those of the last factorization first.
-  for (std::size_t e = 0; e < rows.size(); ++e) *target[e] = 0;
+  // Only the pattern's entries are ever written: each by its first entry, summed with the
+  // later ones of the same target in the pattern's order (entries outside the pattern stay
+  // zero from the analysis). The auxiliary columns of regularized link rows are rewritten
+  // below; clear those of the last factorization first.
   if (auxiliary_active)
     for (Stage& s : stages) {
       s.link_jacobian.rightCols(s.n_max - s.n).setZero();
     }
-  for (std::size_t e = 0; e < rows.size(); ++e) *target[e] += matrix_values[e];
+  for (std::size_t e = 0; e < rows.size(); ++e)
+    *target[e] = accumulates[e] ? *target[e] + matrix_values[e] : matrix_values[e];
   for (Stage& s : stages)  // the stage Hessians' upper triangles, from their lower ones
     for (int j = 0; j < s.n; ++j)
       for (int i = j + 1; i < s.n; ++i) s.hessian(j, i) = s.hessian(i, j);
