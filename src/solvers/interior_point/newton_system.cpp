@@ -77,12 +77,13 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
   for (int i = 0; i < num_inequalities_; ++i)
     add(first_row + nlp.num_equalities() + i, num_variables_ + i);
   for (int r = 0; r < num_rows_; ++r) add(first_row + r, first_row + r);
-  values_.resize(static_cast<Eigen::Index>(rows.size()));
+  const auto entries_made = static_cast<Eigen::Index>(rows.size());
   solver_ = std::make_unique<KnotKktSolver>(newton_layout(nlp), std::move(rows), std::move(columns),
                                             elimination);
   // The method answers a breakdown with its restoration phase, not a regularization.
   solver_->set_breakdown(KktBreakdown::Early);
   solver_->set_threads(nlp.threads());
+  new (&values_) Eigen::Map<VectorX<double>>(solver_->value_buffer(), entries_made);
   if (limited_memory_history > 0) {
     if (limited_memory_history > kMostLimitedMemoryPairs)
       throw InternalError("NewtonSystem: a history of " + std::to_string(limited_memory_history) +

@@ -80,7 +80,8 @@ class NewtonSystem {
   int num_variables_ = 0, num_inequalities_ = 0, num_rows_ = 0, dimension_ = 0;
   int num_hessian_ = 0, num_jacobian_ = 0;
   std::unique_ptr<KnotKktSolver> solver_;
-  VectorX<double> values_;
+  // The matrix's values, in torq's KKT solver's own buffer (KnotKktSolver::value_buffer).
+  Eigen::Map<VectorX<double>> values_{nullptr, 0};
   // The low-rank part of the last factorization (null: none), and its work space, all
   // allocated by the constructor: Z, T and its decomposition, the right-hand side and
   // residual of the refinement.

@@ -569,7 +569,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
       diagnosis = entry_text(rows[e], columns[e]) + " is not finite";
       return KktFactorizationStatus::Singular;
     }
-  std::copy(values_in, values_in + rows.size(), values.begin());
+  if (values_in != values.data()) std::copy(values_in, values_in + rows.size(), values.begin());
   links_paired = false;
   if (equilibrate) {
     equilibrate_values();
@@ -1565,6 +1565,7 @@ int KnotKktSolver::num_dual() const { return impl_->num_dual; }
 KktFactorizationStatus KnotKktSolver::factorize(const double* values) {
   return impl_->factorize(values);
 }
+double* KnotKktSolver::value_buffer() { return impl_->values.data(); }
 
 KktInertia KnotKktSolver::inertia() const { return impl_->inertia; }
 void KnotKktSolver::set_threads(int threads) {

@@ -144,6 +144,10 @@ class KnotKktSolver {
   /// Factorizes the matrix with `values` in the order of the pattern. A value that is not
   /// finite makes it Singular, with the entry in the diagnosis.
   KktFactorizationStatus factorize(const double* values);
+  /// The solver's own copy of the values (one per pattern entry), which the refinement's
+  /// residuals read: a caller that writes the matrix there and passes it to factorize() saves
+  /// the copy (and the memory of its own).
+  double* value_buffer();
   /// KktBreakdown::Late unless set.
   void set_breakdown(KktBreakdown breakdown);
   /// Threads for the per-knot work of a factorization that does not depend on the
