@@ -248,8 +248,9 @@ std::string report_preamble(const ExperimentContext& context, const std::string&
       << "`: " << context.trials << (context.trials == 1 ? " trial" : " trials")
       << " per timed run (the minimum time counts, as in the paper), " << context.scheduler.jobs
       << (context.scheduler.jobs == 1 ? " run" : " runs") << " at a time; " << cpu_model() << ", "
-      << std::thread::hardware_concurrency() << " hardware threads; commit "
-      << (commit.empty() ? "unknown" : commit) << "; " << date << ". "
+      << std::thread::hardware_concurrency() << " hardware threads; the tasks' checkout at commit "
+      << (commit.empty() ? "unknown" : commit) << " when this report was written (a resumed "
+      << "sweep's runs may come from earlier ones); " << date << ". "
       << "The paper's numbers are in brackets (Knitro with HSL solvers on an i7-6700K at 4 GHz; "
          "torq runs Ipopt).\n\n";
   return out.str();
