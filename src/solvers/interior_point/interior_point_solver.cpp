@@ -858,10 +858,13 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
   const double phi_start = evaluation_.objective + mu * barrier_terms(current_.x, current_.s);
   filter_.add((1 - kThetaDecrease) * theta_start, phi_start - kPhiDecrease * theta_start);
   // The restoration has no other step to take where its matrix breaks down: there the
-  // pivoted fronts are let grow (KktBreakdown::Late). With the early stop, torq's method
-  // took the paper's TALOS inverse jump (gradient-based scaling) to a false `infeasible`
-  // after 7 iterations, where it solves it in 18.
-  system_.set_breakdown(KktBreakdown::Late);
+  // pivoted fronts are let grow (KktBreakdown::Late). With the early stop alone, torq's
+  // method took the paper's TALOS inverse jump (gradient-based scaling) to a false
+  // `infeasible` after 7 iterations, where it solves it in 18. But its matrices have no
+  // Hessian and a positive primal diagonal, where the early stop's Riccati elimination
+  // mostly certifies a minimizer's inertia at a fraction of the grown fronts' cost (the
+  // paper's ANYmal jump, inverse: each of its three restorations' factorizations), so each
+  // step tries the early stop first, and the late one where it fails or solves inaccurately.
   struct EarlyAgain {
     NewtonSystem& system;
     ~EarlyAgain() { system.set_breakdown(KktBreakdown::Early); }
@@ -894,24 +897,35 @@ InteriorPointMethod::Restoration InteriorPointMethod::restore(double mu) {
     for (const bool centered : {true, false}) {
       const VectorX<double> sigma =
           proximity + (centered ? barrier_hessian(barrier) : barrier_diagonal());
+      const VectorX<double> gradient =
+          centered ? VectorX<double>(barrier_gradient(barrier) - objective_gradient +
+                                     proximity.cwiseProduct(point - reference))
+                   : VectorX<double>::Zero(n_ + m_d_);
+      system_.set_breakdown(KktBreakdown::Early);
       KktFactorizationStatus status =
           system_.factorize(no_hessian, jacobian_, sigma, VectorX<double>::Zero(m_));
-      for (double delta_c = 1e-8; status != KktFactorizationStatus::Success && delta_c <= 1e2;
-           delta_c *= 100)
-        status = system_.factorize(no_hessian, jacobian_, sigma,
-                                   VectorX<double>::Constant(m_, -delta_c));
+      if (status == KktFactorizationStatus::Success) {
+        direction = newton_rhs(gradient, evaluation_.residual);
+        if (!solve_newton_system(direction)) status = KktFactorizationStatus::Breakdown;
+      }
+      if (status != KktFactorizationStatus::Success) {
+        system_.set_breakdown(KktBreakdown::Late);
+        status = system_.factorize(no_hessian, jacobian_, sigma, VectorX<double>::Zero(m_));
+        for (double delta_c = 1e-8; status != KktFactorizationStatus::Success && delta_c <= 1e2;
+             delta_c *= 100)
+          status = system_.factorize(no_hessian, jacobian_, sigma,
+                                     VectorX<double>::Constant(m_, -delta_c));
+        if (status == KktFactorizationStatus::Success) {
+          direction = newton_rhs(gradient, evaluation_.residual);
+          system_.solve(direction);
+        }
+      }
       if (options_.print_level >= 2)
         std::printf("  restoration step %d (%s): factorization %d %s\n", step,
                     centered ? "centered" : "minimum norm", static_cast<int>(status),
                     system_.solver().diagnosis().c_str());
       if (status != KktFactorizationStatus::Success) continue;
       factorized = true;
-      const VectorX<double> gradient =
-          centered ? VectorX<double>(barrier_gradient(barrier) - objective_gradient +
-                                     proximity.cwiseProduct(point - reference))
-                   : VectorX<double>::Zero(n_ + m_d_);
-      direction = newton_rhs(gradient, evaluation_.residual);
-      system_.solve(direction);
       direction.tail(m_).setZero();  // the multipliers restart from zero when it ends
       const VectorX<double> dx = direction.head(n_), ds = direction.segment(n_, m_d_);
       for (alpha = primal_step_limit(dx, ds, tau_); alpha > 1e-12; alpha *= 0.5)
