@@ -121,9 +121,21 @@ TEST(FrontLdlt, ForcedFactorizationEliminatesEveryFullySummedVariable) {
   }
 }
 
+// Fronts of several blocks of pivots (front_ldlt.cpp's kBlock is 32): the columns updated
+// once per block and each candidate's brought up to date when examined give the same
+// factorization as updates after every pivot would, delays and 2 x 2 pivots included.
+TEST(FrontLdlt, FrontsOfManyBlocksRebuildTheMatrixAndKeepItsInertia) {
+  for (unsigned seed = 0; seed < 6; ++seed) {
+    expect_factorization(random_symmetric(150, seed, false), 110, 0.1, false, seed);
+    expect_factorization(random_symmetric(150, seed, true), 110, 0.1, false, seed);
+    expect_factorization(random_symmetric(150, seed, true), 150, 0.1, true, seed);
+    expect_factorization(random_symmetric(120, seed, false), 75, 0.1, true, seed);
+  }
+}
+
 TEST(FrontLdlt, FullFactorizationSolvesTheSystem) {
   for (unsigned seed = 0; seed < 20; ++seed) {
-    const int n = 16;
+    const int n = seed < 10 ? 16 : 100;  // one block of pivots, and several
     const MatrixXd a = random_symmetric(n, seed, seed % 2 == 1);
     MatrixXd front = a;
     FrontFactorization f;

@@ -12,31 +12,77 @@ void FrontFactorization::reserve(int dimension) {
   size.resize(dimension);
   inverse_diagonal.resize(dimension);
   inverse_off.resize(dimension);
-  work.resize(dimension, 2);
 }
 
 namespace {
 
 constexpr double kNegligible = 1e-13;
 constexpr double kCancellation = 1e-12;
+// Pivots per block: the fully summed columns are updated once per this many.
+constexpr int kBlock = 32;
+
+}  // namespace
+
+void FrontWork::reserve(int dimension) {
+  if (pending.rows() < dimension) pending.resize(dimension, kBlock);
+  if (candidate.size() < dimension) candidate.resize(dimension);
+  if (partner.size() < dimension) partner.resize(dimension);
+  if (pair.rows() < dimension) pair.resize(dimension, 2);
+  if (static_cast<int>(rejected.size()) < dimension) rejected.resize(dimension);
+}
+
+namespace {
+
+// The pivots of the current block, [first, first + count), whose updates the fully summed
+// columns have not received yet: L's columns are in `a`, their unscaled columns (L D) in
+// `work.pending` by row.
+struct PendingBlock {
+  int first = 0, count = 0;
+};
 
 // Swaps positions i and j of the symmetric matrix: rows over every column (the eliminated
-// columns carry L's rows along) and columns over the trailing rows.
-void swap_positions(Eigen::Ref<Eigen::MatrixXd> a, int i, int j, int from, FrontFactorization& f) {
+// columns carry L's rows along, the pending block's unscaled columns too) and columns over
+// the trailing rows.
+void swap_positions(Eigen::Ref<Eigen::MatrixXd> a, int i, int j, int from, FrontFactorization& f,
+                    FrontWork& work, const PendingBlock& block) {
   if (i == j) return;
   a.row(i).swap(a.row(j));
   const int n = static_cast<int>(a.rows());
   a.col(i).tail(n - from).swap(a.col(j).tail(n - from));
+  work.pending.row(i).head(block.count).swap(work.pending.row(j).head(block.count));
+  std::swap(work.rejected[i], work.rejected[j]);
   std::swap(f.order[i], f.order[j]);
 }
 
-// Largest |a(i, c)| over rows i in [from, n) other than those in `skip`.
-double column_max(const Eigen::Ref<Eigen::MatrixXd>& a, int c, int from, int skip0, int skip1) {
-  const int n = static_cast<int>(a.rows());
+// Column c over rows [p, n) as the block's pending pivots leave it: a(p:, c) - L W(c, :)^T.
+void current_column(const Eigen::Ref<Eigen::MatrixXd>& a, const FrontWork& work,
+                    const PendingBlock& block, int p, int c, Eigen::Ref<Eigen::VectorXd> out) {
+  const int m = static_cast<int>(a.rows()) - p;
+  out = a.col(c).tail(m);
+  if (block.count > 0)
+    out.noalias() -=
+        a.block(p, block.first, m, block.count) * work.pending.row(c).head(block.count).transpose();
+}
+
+// The block's updates of the fully summed columns [p, fully_summed) over rows [p, n), as
+// one matrix product; a new block starts at p, with no candidate rejected yet.
+void apply_block(Eigen::Ref<Eigen::MatrixXd> a, FrontWork& work, PendingBlock& block, int p,
+                 int fully_summed) {
+  const int m = static_cast<int>(a.rows()) - p, width = fully_summed - p;
+  if (block.count > 0 && width > 0)
+    a.block(p, p, m, width).noalias() -= a.block(p, block.first, m, block.count) *
+                                         work.pending.block(p, 0, width, block.count).transpose();
+  block.first = p;
+  block.count = 0;
+  std::fill(work.rejected.begin() + p, work.rejected.begin() + std::max(p, fully_summed), 0);
+}
+
+// Largest |v(i - p)| over rows i of [p, p + v.size()) other than skip0 and skip1.
+double column_max(const Eigen::Ref<const Eigen::VectorXd>& v, int p, int skip0, int skip1) {
   double largest = 0;
-  const double* column = a.col(c).data();
-  for (int i = from; i < n; ++i)
-    if (i != skip0 && i != skip1) largest = std::max(largest, std::abs(column[i]));
+  const int m = static_cast<int>(v.size());
+  for (int i = 0; i < m; ++i)
+    if (i + p != skip0 && i + p != skip1) largest = std::max(largest, std::abs(v[i]));
   return largest;
 }
 
@@ -45,13 +91,15 @@ double column_max(const Eigen::Ref<Eigen::MatrixXd>& a, int c, int from, int ski
 // T -= L_T D L_T^T as one matrix product (BLAS-3) instead of one rank-1 or rank-2 update per
 // pivot; then the rows of the delayed positions over the trailing columns, left as they
 // were, are made the transpose of their columns again.
-void update_trailing(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, FrontFactorization& f) {
+void update_trailing(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, FrontFactorization& f,
+                     FrontWork& work) {
   const int n = static_cast<int>(a.rows()), e = f.eliminated, t = n - fully_summed;
   if (t > 0 && e > 0) {
     const auto l = a.block(fully_summed, 0, t, e);
-    if (f.scaled.rows() < t || f.scaled.cols() < e)
-      f.scaled.resize(std::max<int>(t, f.scaled.rows()), std::max<int>(e, f.scaled.cols()));
-    auto c = f.scaled.topLeftCorner(t, e);  // L_T D: the columns before their scaling
+    if (work.scaled.rows() < t || work.scaled.cols() < e)
+      work.scaled.resize(std::max<int>(t, work.scaled.rows()),
+                         std::max<int>(e, work.scaled.cols()));
+    auto c = work.scaled.topLeftCorner(t, e);  // L_T D: the columns before their scaling
     for (int p = 0; p < e;) {
       if (f.size[p] == 1) {
         c.col(p) = l.col(p) / f.inverse_diagonal[p];
@@ -75,7 +123,15 @@ void update_trailing(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, FrontFacto
 
 void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double threshold, bool force,
                   FrontFactorization& f) {
+  FrontWork work;
+  partial_ldlt(a, fully_summed, threshold, force, f, work);
+}
+
+void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double threshold, bool force,
+                  FrontFactorization& f, FrontWork& work) {
   const int n = static_cast<int>(a.rows());
+  if (static_cast<int>(f.order.size()) < n) f.reserve(n);
+  work.reserve(n);
   for (int i = 0; i < n; ++i) f.order[i] = i;
   f.eliminated = 0;
   f.positive = f.negative = 0;
@@ -84,14 +140,23 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
   // dependent row eliminated against its twin): never pivots.
   const double negligible = kNegligible * scale;
   f.smallest_pivot = 1;
+  PendingBlock block;
+  std::fill(work.rejected.begin(), work.rejected.begin() + n, 0);
   int p = 0;
   while (p < fully_summed) {
+    if (block.count + 2 > kBlock) apply_block(a, work, block, p, fully_summed);
+    const int m = n - p;
+    auto vc = work.candidate.head(m), vr = work.partner.head(m);
     // The first candidate that passes the threshold test (a 1 x 1 pivot, or a 2 x 2 with the
-    // largest entry of its column among the fully summed positions).
+    // largest entry of its column among the fully summed positions), each examined on its
+    // up-to-date column.
     int chosen = -1, partner = -1;
     for (int c = p; c < fully_summed && chosen < 0; ++c) {
-      const double diagonal = std::abs(a(c, c));
-      const double gamma = column_max(a, c, p, c, -1);
+      if (work.rejected[c]) continue;
+      work.rejected[c] = 1;  // unless chosen below
+      current_column(a, work, block, p, c, vc);
+      const double diagonal = std::abs(vc[c - p]);
+      const double gamma = column_max(vc, p, c, -1);
       if (diagonal > negligible && diagonal >= threshold * gamma) {
         chosen = c;
         break;
@@ -99,18 +164,19 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
       int r = -1;
       double best = 0;
       for (int i = p; i < fully_summed; ++i)
-        if (i != c && std::abs(a(i, c)) > best) {
-          best = std::abs(a(i, c));
+        if (i != c && std::abs(vc[i - p]) > best) {
+          best = std::abs(vc[i - p]);
           r = i;
         }
       if (r < 0 || !(best > negligible)) continue;
-      const double acc = a(c, c), arr = a(r, r), acr = a(r, c);
+      current_column(a, work, block, p, r, vr);
+      const double acc = vc[c - p], arr = vr[r - p], acr = vc[r - p];
       const double det = acc * arr - acr * acr;
       // A determinant lost to cancellation (relative to its two products) is no pivot; its
       // size against the front's largest entry is not the test: a pure-state row couples to
       // the controls by h^2 M^-1 while a bound's barrier term puts 1e8 on the diagonal.
       if (!(std::abs(det) > kCancellation * (std::abs(acc * arr) + acr * acr))) continue;
-      const double gc = column_max(a, c, p, c, r), gr = column_max(a, r, p, c, r);
+      const double gc = column_max(vc, p, c, r), gr = column_max(vr, p, c, r);
       const double bound = std::abs(det) / threshold;
       if (std::abs(arr) * gc + std::abs(acr) * gr <= bound &&
           std::abs(acr) * gc + std::abs(acc) * gr <= bound) {
@@ -118,9 +184,19 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
         partner = r;
       }
     }
+    if (chosen >= 0) work.rejected[chosen] = 0;
+    // Nothing passed since the block began: with the block's updates applied, every
+    // candidate is examined again before the search ends.
+    if (chosen < 0 && block.count > 0) {
+      apply_block(a, work, block, p, fully_summed);
+      continue;
+    }
+    bool current = partner < 0 && chosen >= 0;  // vc is the chosen 1 x 1 pivot's column
     if (chosen < 0) {
       if (!force) break;
-      // Nothing to delay to: the largest diagonal entry, else the largest off-diagonal pair.
+      // Nothing to delay to: the largest diagonal entry, else the largest off-diagonal pair,
+      // over the columns brought up to date.
+      apply_block(a, work, block, p, fully_summed);
       double best = 0;
       for (int c = p; c < fully_summed; ++c)
         if (std::abs(a(c, c)) > best) {
@@ -139,25 +215,37 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
         if (pair <= negligible) break;  // nothing but rounding errors left: singular
       }
       if (chosen < 0) break;  // no entry compares with the scale (a NaN): singular
+      current = false;
     }
-    const int m = n - p;
     if (partner < 0) {
-      swap_positions(a, p, chosen, p, f);
+      swap_positions(a, p, chosen, p, f, work, block);
+      // The chosen column's rows p and chosen swapped with the positions.
+      if (current) {
+        std::swap(vc[0], vc[chosen - p]);
+      } else {
+        current_column(a, work, block, p, p, vc);
+      }
+      a.col(p).tail(m) = vc;
+      work.pending.col(block.count).segment(p, m) = vc;
+      ++block.count;
       const double d = a(p, p);
       f.smallest_pivot = std::min(f.smallest_pivot, std::abs(d) / scale);
       (d > 0 ? f.positive : f.negative)++;
       f.size[p] = 1;
       f.inverse_diagonal[p] = 1 / d;
-      auto column = a.col(p).tail(m - 1);
-      // Update of the fully summed columns with the unscaled column, then L = C / d.
-      a.block(p + 1, p + 1, m - 1, fully_summed - p - 1).noalias() -=
-          (column / d) * column.head(fully_summed - p - 1).transpose();
-      column /= d;
+      a.col(p).tail(m - 1) /= d;
       ++p;
     } else {
-      swap_positions(a, p, chosen, p, f);
+      swap_positions(a, p, chosen, p, f, work, block);
       if (partner == p) partner = chosen;  // the partner was at p and moved to chosen
-      swap_positions(a, p + 1, partner, p, f);
+      swap_positions(a, p + 1, partner, p, f, work, block);
+      current_column(a, work, block, p, p, vc);
+      current_column(a, work, block, p, p + 1, vr);
+      a.col(p).tail(m) = vc;
+      a.col(p + 1).tail(m) = vr;
+      work.pending.col(block.count).segment(p, m) = vc;
+      work.pending.col(block.count + 1).segment(p, m) = vr;
+      block.count += 2;
       const double x = a(p, p), y = a(p + 1, p), z = a(p + 1, p + 1);
       const double det = x * z - y * y;
       f.smallest_pivot = std::min(
@@ -176,16 +264,15 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
       auto c2 = a.block(p + 2, p, m - 2, 2);
       Eigen::Matrix2d dinv;
       dinv << z / det, -y / det, -y / det, x / det;
-      auto l2 = f.work.topRows(m - 2);
+      auto l2 = work.pair.topRows(m - 2);
       l2.noalias() = c2 * dinv;
-      a.block(p + 2, p + 2, m - 2, fully_summed - p - 2).noalias() -=
-          l2 * c2.topRows(fully_summed - p - 2).transpose();
       c2 = l2;
       p += 2;
     }
   }
+  apply_block(a, work, block, p, fully_summed);
   f.eliminated = p;
-  update_trailing(a, fully_summed, f);
+  update_trailing(a, fully_summed, f, work);
 }
 
 void front_forward(const Eigen::Ref<const Eigen::MatrixXd>& a, const FrontFactorization& f,

@@ -10,6 +10,15 @@
 // its own curvature (TALOS's iterates: couplings of 1e8 against reduced curvatures of 0.07);
 // the threshold test refuses exactly those pivots.
 //
+// The pivots are taken in blocks: a candidate's column is brought up to date with the
+// block's earlier pivots when the search examines it (a matrix-vector product), and the
+// remaining fully summed columns once per block (a matrix product), as LAPACK's blocked
+// Bunch-Kaufman (dsytrf) does; a rank-1 update per pivot over the whole front was most of
+// the factorization's time where the fronts grow to hundreds of variables. A candidate
+// that fails the test is examined again only in the next block (as a front that delays
+// hundreds of variables would otherwise bring each up to date at every pivot), and the
+// search ends only where a block's first scan finds nothing.
+//
 // Works in place on views of buffers sized once: a factorization allocates nothing once the
 // buffers have grown to the largest front.
 #include <Eigen/Core>
@@ -25,7 +34,18 @@ struct FrontFactorization {
   Eigen::VectorXd inverse_off;       // the off-diagonal b of a 2 x 2 inverse at its first
   int positive = 0, negative = 0;    // inertia of D
   double smallest_pivot = 0;         // |pivot| relative to the front's largest entry
-  Eigen::Matrix<double, Eigen::Dynamic, 2> work;  // L's two columns of a 2 x 2 pivot
+
+  void reserve(int dimension);
+};
+
+/// What a factorization works in while it runs, and no solve needs: one for all the fronts
+/// that are factorized one after the other (a front per knot kept these as its own held
+/// megabytes that only one front at a time used).
+struct FrontWork {
+  Eigen::MatrixXd pending;  // the block's pivot columns before their scaling (L D), by row
+  Eigen::VectorXd candidate, partner;  // up-to-date columns of the candidates examined
+  std::vector<char> rejected;          // per position: failed the test since the block began
+  Eigen::Matrix<double, Eigen::Dynamic, 2> pair;  // L's two columns of a 2 x 2 pivot
   Eigen::MatrixXd scaled;  // L D over the trailing rows, for their one update at the end
 
   void reserve(int dimension);
@@ -36,6 +56,9 @@ struct FrontFactorization {
 /// (then the best available pivot is taken; an exactly zero one stops it). On return, with
 /// P the permutation of `f.order`: columns [0, eliminated) below the pivots hold L = C D^-1,
 /// and a(eliminated:, eliminated:) the Schur complement of the rest, both in permuted order.
+void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double threshold, bool force,
+                  FrontFactorization& f, FrontWork& work);
+/// The same with a work space of its own (which it allocates).
 void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double threshold, bool force,
                   FrontFactorization& f);
 

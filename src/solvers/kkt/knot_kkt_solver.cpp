@@ -210,6 +210,7 @@ struct KnotKktSolver::Impl {
   // the few dozen it eliminates), so a whole front per stage held the ANYmal's forward jump
   // at 2 GB, and first touching those pages took more time than the factorizations' work.
   MatrixXd front_work;
+  detail::FrontWork front_ldlt_work;  // what a front's partial LDL^T works in, shared
   // The variables a front delays to the previous one, among themselves (nd_in x nd_in): read
   // by that front only, before it writes the next.
   MatrixXd delayed_block;
@@ -1359,7 +1360,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
 
   // 4. Eliminate what the threshold allows; at the first stage, everything.
-  detail::partial_ldlt(A, nf, kPivotThreshold, k == 0, s.pivots);
+  detail::partial_ldlt(A, nf, kPivotThreshold, k == 0, s.pivots, front_ldlt_work);
   inertia.positive += s.pivots.positive;
   inertia.negative += s.pivots.negative;
   const int eliminated = s.pivots.eliminated, remaining = nf - eliminated;
