@@ -121,7 +121,7 @@ TEST(FrontLdlt, ForcedFactorizationEliminatesEveryFullySummedVariable) {
   }
 }
 
-// Fronts of several blocks of pivots (front_ldlt.cpp's kBlock is 32): the columns updated
+// Fronts of several blocks of pivots (front_ldlt.cpp's kBlock is 16): the columns updated
 // once per block and each candidate's brought up to date when examined give the same
 // factorization as updates after every pivot would, delays and 2 x 2 pivots included.
 TEST(FrontLdlt, FrontsOfManyBlocksRebuildTheMatrixAndKeepItsInertia) {
