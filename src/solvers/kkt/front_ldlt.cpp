@@ -20,7 +20,7 @@ constexpr double kNegligible = 1e-13;
 constexpr double kCancellation = 1e-12;
 // Pivots per block: the fully summed columns are updated once per this many. 16 against 8,
 // 12, 32 and 64 in torq_kkt_bench's pivoted fronts (the ANYmal and TALOS jumps): the
-// fastest or within the noise of it on each; 32 and 64 took 25-60 % longer on the fronts
+// fastest or within the noise of it on each; 32 and 64 took 26-98 % longer on the fronts
 // that delay hundreds of variables (each block's end examines every rejected candidate
 // again).
 constexpr int kBlock = 16;
