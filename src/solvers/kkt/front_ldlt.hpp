@@ -56,6 +56,7 @@ struct FrontWork {
 /// (then the best available pivot is taken; an exactly zero one stops it). On return, with
 /// P the permutation of `f.order`: columns [0, eliminated) below the pivots hold L = C D^-1,
 /// and a(eliminated:, eliminated:) the Schur complement of the rest, both in permuted order.
+/// `f` and `work` grow to a's dimension where they are smaller.
 void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double threshold, bool force,
                   FrontFactorization& f, FrontWork& work);
 /// The same with a work space of its own (which it allocates).

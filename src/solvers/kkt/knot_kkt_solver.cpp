@@ -1337,7 +1337,6 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   }
   s.nf = nf;
   ensure_size_with_headroom(front_work, N, N);
-  if (static_cast<int>(s.pivots.order.size()) < N) s.pivots.reserve(N);
   auto A = front_work.topLeftCorner(N, N);
   // Every block of the lower triangle is written below but the own rows' columns, which
   // are zero but for their diagonal; the upper triangle is the lower's transpose.
