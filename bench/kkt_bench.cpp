@@ -59,6 +59,9 @@ struct TorqTiming {
   bool certified = false;
   double residual = 0;
   std::string diagnosis;  // why the factorization stopped, when it did
+  // Two right-hand sides (an interior-point step with and without its corrector): solved one
+  // after the other, and together in one pass over the factors (solve_columns).
+  double two_solves_ms = 1e300, paired_ms = 1e300;
 };
 
 struct Timing {
@@ -87,6 +90,24 @@ void time_torq(KnotKktSolver& torq, const Matrix& m, const Eigen::VectorXd& b, T
   t.negative = t.certified ? torq.num_dual() : torq.inertia().negative;
   t.residual = solvable ? test::relative_residual(m, x, b) : -1;
   t.diagnosis = torq.diagnosis();
+  if (!solvable) return;
+  Eigen::MatrixXd pair(b.size(), 2);
+  pair.col(0) = b;
+  pair.col(1) = b.reverse();
+  auto since = [](auto start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+  };
+  Eigen::MatrixXd one = pair;
+  const auto singles = std::chrono::steady_clock::now();
+  torq.solve(one.col(0).data());
+  torq.solve(one.col(1).data());
+  t.two_solves_ms = std::min(t.two_solves_ms, since(singles));
+  one = pair;
+  double relative[2];
+  const auto paired = std::chrono::steady_clock::now();
+  torq.solve_columns(one.data(), 2, relative);
+  t.paired_ms = std::min(t.paired_ms, since(paired));
 }
 
 Timing time_matrix(const Matrix& m, int repetitions, bool torq_only, bool pivoted_too) {
@@ -168,13 +189,14 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
     const int knots = task.problem.num_knots;
     std::printf(
         "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %7.1f %8.1f %7d %7d%s %9.1e %9.1e %6.1f  "
-        "%9.2f %7d%s %9.1e\n",
+        "%9.2f %7d%s %9.1e  %7.2f %7.2f\n",
         name.c_str(), dynamics_formulation_name(dynamics).data(), knots, i, m.layout.stage.size(),
         t.mumps_ms, t.riccati.factor_ms, t.riccati.ms, t.mumps_ms / t.riccati.ms,
         1000 * t.riccati.ms / knots, t.mumps_negative, t.riccati.negative,
         t.riccati.certified ? " " : "*", t.mumps_residual, t.riccati.residual,
         t.mumps_factor_entries / 1e6, pivoted_too ? t.pivoted.ms : NAN, t.pivoted.negative,
-        t.pivoted.certified ? " " : "*", t.pivoted.residual);
+        t.pivoted.certified ? " " : "*", t.pivoted.residual, t.riccati.two_solves_ms,
+        t.riccati.paired_ms);
     for (const auto& [elimination, timing] :
          {std::pair{"Riccati", &t.riccati}, {"pivoted", &t.pivoted}})
       if (timing->residual < 0 && !timing->diagnosis.empty())
@@ -234,10 +256,12 @@ int main(int argc, char** argv) {
       "inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where the matrix has "
       "not a minimizer's inertia)\ntorq:     the Riccati elimination; pivoted: "
       "the pivoted elimination, factorization + solve (nan: not timed, over 250 knots); res -1: "
-      "singular\n\n");
-  std::printf("%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s\n",
-              "task", "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio",
-              "us/knot", "neg M", "neg T", "res M", "res T", "fill M", "pivoted", "neg P", "res P");
+      "singular\n2 rhs:    the Riccati elimination's solves of two right-hand sides, ms: one after "
+      "the other (2 x 1), and together (1 x 2)\n\n");
+  std::printf(
+      "%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s  %7s %7s\n",
+      "task", "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio", "us/knot",
+      "neg M", "neg T", "res M", "res T", "fill M", "pivoted", "neg P", "res P", "2 x 1", "1 x 2");
   for (const std::string& name : settings.tasks)
     for (DynamicsFormulation dynamics :
          {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})

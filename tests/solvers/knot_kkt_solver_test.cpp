@@ -541,6 +541,43 @@ TEST_P(KnotKktElimination, ThreadsGiveTheSameFactorsBitForBit) {
   }
 }
 
+// Several right-hand sides solved at once: each column as it is solved alone, to rounding,
+// with its own residual reported; on indefinite stages too (the eigen-decomposed reduced
+// Hessians) and with rows condensed by their regularization.
+TEST_P(KnotKktElimination, SeveralRightHandSidesAreSolvedAsEachAlone) {
+  for (const bool indefinite : {false, true})
+    for (unsigned seed = 0; seed < 12; ++seed) {
+      Options options;
+      options.indefinite = indefinite;
+      options.regularization = seed % 3 == 0 ? 1e-4 : 0;
+      const RandomSystem system = random_system(seed, options);
+      KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
+      if (solver.factorize(system.values.data()) == KktFactorizationStatus::Singular) continue;
+      const int N = solver.dimension(), C = 3;
+      std::mt19937 random(seed + 2000);
+      std::normal_distribution<double> normal(0, 1);
+      const MatrixXd rhs = MatrixXd::NullaryExpr(N, C, [&] { return normal(random); });
+      MatrixXd together = rhs;
+      double relative[C] = {-1, -1, -1};
+      solver.solve_columns(together.data(), C, relative, 1e-14, 3);
+      for (int c = 0; c < C; ++c) {
+        VectorXd alone = rhs.col(c);
+        const double alone_relative = solver.solve(alone.data(), 1e-14, 3);
+        const double scale = std::max(1.0, alone.cwiseAbs().maxCoeff());
+        EXPECT_LE((together.col(c) - alone).cwiseAbs().maxCoeff(), 1e-9 * scale)
+            << "seed " << seed << ", column " << c;
+        const double residual =
+            (system.dense * together.col(c) - rhs.col(c)).cwiseAbs().maxCoeff() /
+            rhs.col(c).cwiseAbs().maxCoeff();
+        // Reported for each column (at these residuals the dense product's own rounding
+        // is as large as they are).
+        EXPECT_GE(relative[c], 0) << "seed " << seed;
+        EXPECT_NEAR(relative[c], residual, 1e-12) << "seed " << seed;
+        EXPECT_LE(relative[c], std::max(100 * alone_relative, 1e-13)) << "seed " << seed;
+      }
+    }
+}
+
 // Once sized by a first factorization, factorizations and solves allocate nothing, on one
 // thread or several (the pairing's task fits std::function's own storage).
 TEST_P(KnotKktElimination, FactorizesAndSolvesWithoutAllocating) {
@@ -552,13 +589,19 @@ TEST_P(KnotKktElimination, FactorizesAndSolvesWithoutAllocating) {
     KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
     solver.set_threads(threads);
     VectorXd x = VectorXd::Ones(solver.dimension());
+    MatrixXd pair = MatrixXd::Ones(solver.dimension(), 2);
+    double relative[2];
     ASSERT_EQ(solver.factorize(system.values.data()), KktFactorizationStatus::Success);
     solver.solve(x.data(), 1e-14, 3);
+    solver.solve_columns(pair.data(), 2, relative, 1e-14, 3);
     const long before = test::allocation_count();
     for (int repeat = 0; repeat < 3; ++repeat) {
       solver.factorize(system.values.data());
       x.setOnes();
       solver.solve(x.data(), 1e-14, 3);
+      pair.setOnes();
+      pair.col(1) *= -2;
+      solver.solve_columns(pair.data(), 2, relative, 1e-14, 3);
     }
     EXPECT_EQ(test::allocation_count() - before, 0) << threads << " threads";
   }

@@ -238,6 +238,10 @@ class InteriorPointMethod {
   /// solved inaccurately, so regularize more.
   bool factorize_newton_system(double mu, bool inaccurate);
   bool solve_newton_system(VectorX<double>& rhs);
+  // Each column of rhs, in one pass over the factors: whether each solve is accurate.
+  void solve_newton_systems(MatrixX<double>& rhs, bool* accurate);
+  bool accurate_solve(double relative, double rhs_norm,
+                      const Eigen::Ref<const VectorX<double>>& solution) const;
   /// The bound multipliers' steps of the primal step (dx, ds), aiming at mu plus `shift`.
   void bound_multiplier_steps(double mu, const ComplementarityShift& shift,
                               const VectorX<double>& dx, const VectorX<double>& ds,
@@ -549,9 +553,23 @@ bool InteriorPointMethod::factorize_newton_system(double mu, bool inaccurate) {
 bool InteriorPointMethod::solve_newton_system(VectorX<double>& rhs) {
   const double rhs_norm = rhs.size() ? rhs.lpNorm<Eigen::Infinity>() : 0;
   const double relative = system_.solve(rhs);
+  return accurate_solve(relative, rhs_norm, rhs);
+}
+
+void InteriorPointMethod::solve_newton_systems(MatrixX<double>& rhs, bool* accurate) {
+  VectorX<double> rhs_norms(rhs.cols()), relative;
+  for (Eigen::Index c = 0; c < rhs.cols(); ++c)
+    rhs_norms[c] = rhs.rows() ? rhs.col(c).lpNorm<Eigen::Infinity>() : 0;
+  system_.solve(rhs, relative);
+  for (Eigen::Index c = 0; c < rhs.cols(); ++c)
+    accurate[c] = accurate_solve(relative[c], rhs_norms[c], rhs.col(c));
+}
+
+bool InteriorPointMethod::accurate_solve(double relative, double rhs_norm,
+                                         const Eigen::Ref<const VectorX<double>>& solution) const {
   // Ipopt's residual ratio: the residual against the solution's size as well as the
   // right-hand side's, so that a long step with a small relative error counts as accurate.
-  const double solution_norm = rhs.size() ? rhs.lpNorm<Eigen::Infinity>() : 0;
+  const double solution_norm = solution.size() ? solution.lpNorm<Eigen::Infinity>() : 0;
   const double ratio = kkt_residual_ratio(relative * rhs_norm, solution_norm, rhs_norm);
   if (options_.print_level >= 2)
     std::printf("  solve: relative residual %.2e, residual ratio %.2e\n", relative, ratio);
@@ -1219,11 +1237,21 @@ SolveResult InteriorPointMethod::solve(const VectorX<double>& guess) {
       }
       step_dual = dual_mu;
       direction = newton_rhs(dual_mu, evaluation_.residual);
-      accurate = solve_newton_system(direction);
-      if (accurate && !shift.empty()) {
+      if (shift.empty()) {
+        accurate = solve_newton_system(direction);
+      } else {
+        // The step with the corrector and the one without, solved together: a pass over the
+        // factors costs about as much for two right-hand sides as for one.
         VectorX<double> corrected_dual = dual_mu + shift_gradient(shift);
-        VectorX<double> corrected = newton_rhs(corrected_dual, evaluation_.residual);
-        if (solve_newton_system(corrected) &&
+        MatrixX<double> steps(direction.size(), 2);
+        steps.col(0) = direction;
+        steps.col(1) = newton_rhs(corrected_dual, evaluation_.residual);
+        bool steps_accurate[2];
+        solve_newton_systems(steps, steps_accurate);
+        direction = steps.col(0);
+        accurate = steps_accurate[0];
+        VectorX<double> corrected = steps.col(1);
+        if (accurate && steps_accurate[1] &&
             step_lengths(mu, shift, corrected) >= step_lengths(mu, {}, direction)) {
           plain = std::move(direction);
           direction = std::move(corrected);

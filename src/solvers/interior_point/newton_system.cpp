@@ -224,4 +224,20 @@ double NewtonSystem::solve(VectorX<double>& rhs) {
   }
 }
 
+void NewtonSystem::solve(MatrixX<double>& rhs, VectorX<double>& relative) {
+  const auto columns = static_cast<int>(rhs.cols());
+  relative.resize(columns);
+  if (!low_rank_) {
+    solver_->solve_columns(rhs.data(), columns, relative.data(), kSolveTolerance, kMostRefinements,
+                           KktResidualTest::SolutionAndRightHandSide);
+    return;
+  }
+  VectorX<double> column;
+  for (int c = 0; c < columns; ++c) {
+    column = rhs.col(c);
+    relative[c] = solve(column);
+    rhs.col(c) = column;
+  }
+}
+
 }  // namespace torq::detail

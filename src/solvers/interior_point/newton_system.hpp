@@ -70,6 +70,10 @@ class NewtonSystem {
   /// Solves with the last factorization in place, refining iteratively against the residual
   /// of the whole matrix (the low-rank part included); returns the relative residual.
   double solve(VectorX<double>& rhs);
+  /// solve() of each column of `rhs`, in one pass over the factors for all of them
+  /// (KnotKktSolver's several right-hand sides; with a low-rank part, column by column);
+  /// their relative residuals into `relative`.
+  void solve(MatrixX<double>& rhs, VectorX<double>& relative);
   /// out = K x, the matrix of the last factorization (the low-rank part included).
   void multiply(const VectorX<double>& x, VectorX<double>& out) const;
 

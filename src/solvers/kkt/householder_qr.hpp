@@ -9,6 +9,8 @@
 namespace torq::detail {
 
 using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
+/// Up to this many columns, a reflector acts on a block column by column (apply_reflector).
+constexpr Eigen::Index kFewColumns = 4;
 
 /// Factorizes A (m x n) as Q R with A's columns permuted by `permutation` (when pivoting:
 /// the column of largest remaining norm first). On return the upper triangle of A holds R,
@@ -20,20 +22,28 @@ int householder_qr(MatrixRef a, double* tau, int* permutation, double* norms, bo
                    double tolerance);
 
 /// B <- H_k B for one Householder reflector H_k = I - tau v v^T, v = [1; a(k+1:, k)], acting
-/// on rows k.. of B: one matrix-vector product and one rank-1 update, or for a vector B
-/// (the solves') one dot product and one update; nothing where tau = 0 (H_k = I).
+/// on rows k.. of B: one matrix-vector product and one rank-1 update, or for a vector B or
+/// one of up to kFewColumns columns (the solves') a dot product and an update per column;
+/// nothing where tau = 0 (H_k = I).
 template <typename Derived>
 void apply_reflector(const MatrixRef& a, double tau, int k, Eigen::MatrixBase<Derived>& b,
                      double* work) {
   if (tau == 0) return;
   const int m = static_cast<int>(a.rows());
   const auto v_tail = a.col(k).tail(m - k - 1);
+  // Eigen's general matrix-vector product costs more than the arithmetic at these sizes, for
+  // a vector and for the few columns of a solve with several right-hand sides.
+  const auto reflect_column = [&](auto&& column) {
+    auto tail = column.tail(m - k - 1);
+    const double w = tau * (column[k] + v_tail.dot(tail));
+    column[k] -= w;
+    tail -= w * v_tail;
+  };
   if constexpr (Derived::ColsAtCompileTime == 1) {
-    // Eigen's general matrix-vector product costs more than the arithmetic at these sizes.
-    auto b_tail = b.tail(m - k - 1);
-    const double w = tau * (b[k] + v_tail.dot(b_tail));
-    b[k] -= w;
-    b_tail -= w * v_tail;
+    reflect_column(b);
+    return;
+  } else if (b.cols() <= kFewColumns) {
+    for (Eigen::Index c = 0; c < b.cols(); ++c) reflect_column(b.col(c));
     return;
   }
   Eigen::Map<Eigen::RowVectorXd> w(work, b.cols());

@@ -63,6 +63,36 @@ void ensure_size_with_headroom(MatrixXd& m, int rows, int cols) {
   };
   m.resize(grown(m.rows(), rows), grown(m.cols(), cols));
 }
+// The products and triangular solves of a solve with several right-hand sides, a column
+// at a time: Eigen's matrix kernels pack their operands first, which for the few columns of
+// a solve costs more than the arithmetic, while the vector kernel finds the matrix in cache
+// from the second column on. A pass over the factors for several columns so reads them from
+// memory once.
+enum class Product { Set, Add, Subtract };
+template <typename Result, typename Matrix, typename Columns>
+void product(Result&& result, const Matrix& a, const Columns& x, Product how) {
+  for (Eigen::Index c = 0; c < x.cols(); ++c) {
+    auto out = result.col(c);
+    switch (how) {
+      case Product::Set:
+        out.noalias() = a * x.col(c);
+        break;
+      case Product::Add:
+        out.noalias() += a * x.col(c);
+        break;
+      case Product::Subtract:
+        out.noalias() -= a * x.col(c);
+        break;
+    }
+  }
+}
+template <typename Triangular, typename Columns>
+void solve_in_place(const Triangular& triangular, Columns& b) {
+  for (Eigen::Index c = 0; c < b.cols(); ++c) {
+    auto column = b.col(c);
+    triangular.solveInPlace(column);
+  }
+}
 std::string entry_text(int row, int column) {
   return "entry (" + std::to_string(row) + ", " + std::to_string(column) + ")";
 }
@@ -78,7 +108,7 @@ struct KnotKktSolver::Impl {
     std::vector<int> own_rows;         // equality rows of this stage only
     std::vector<int> active_own;       // per factorization: the unregularized ones (kept as rows)
     std::vector<int> condensed_own;    // and the regularized ones (condensed into the Hessian)
-    Eigen::VectorXd condensed_rhs;     // their right-hand side, kept for the multipliers
+    MatrixXd condensed_rhs;            // their right-hand sides, kept for the multipliers
     std::vector<int> link_rows;        // equality rows coupling this stage with the next
     std::vector<int> inequality_rows;  // their multipliers
     std::vector<int> slacks;           // the slack of each inequality row
@@ -133,10 +163,10 @@ struct KnotKktSolver::Impl {
     std::vector<int> link_permutation;
     VectorXd link_norms;
 
-    // --- solve work ---------------------------------------------------------------------
-    VectorXd g, b, u0, null_rhs, vs, f, c_link, w, rho, y_rows, deferred_dual, ytmp, link_dual;
-    VectorXd inequality_rhs, slack_rhs;
-    VectorXd inequality_work;  // per inequality row: its share of g, or J w
+    // --- solve work: a column per right-hand side solved at once (the pivoted solve: one) ---
+    MatrixXd g, b, u0, null_rhs, vs, f, c_link, w, rho, y_rows, deferred_dual, ytmp, link_dual;
+    MatrixXd inequality_rhs, slack_rhs;
+    MatrixXd inequality_work;  // per inequality row: its share of g, or J w
 
     // --- the pivoted factorization (a front per stage) ---------------------------------------
     // The front's variables: the controls, the stage's own rows and the variables delayed
@@ -214,7 +244,13 @@ struct KnotKktSolver::Impl {
   // The variables a front delays to the previous one, among themselves (nd_in x nd_in): read
   // by that front only, before it writes the next.
   MatrixXd delayed_block;
-  VectorXd residual, correction;
+  // The refinement's right-hand sides and residuals (dimension x columns), and per column
+  // its scale and last residual measure; the columns still being refined.
+  MatrixXd residual, original_rhs;
+  std::vector<double> rhs_scale, last_measure;
+  std::vector<int> refining;
+  int solve_work_columns = 1;  // the columns the solve work is sized for
+  void reserve_solve_columns(int columns);
 
   Impl(const KktLayout& layout_in, std::vector<int> rows_in, std::vector<int> columns_in,
        KktElimination elimination);
@@ -222,7 +258,8 @@ struct KnotKktSolver::Impl {
   void reserve_factor_storage();
   /// out += sign K x over the pattern, with the last values (sign 1 or -1, so that a
   /// residual b - K x is formed entry by entry).
-  void accumulate_product(const double* x, double* out, double sign) const;
+  /// For `vectors` x stored one after another, into as many out.
+  void accumulate_product(const double* x, double* out, double sign, int vectors) const;
   KktFactorizationStatus factorize(const double* values_in);
   KktFactorizationStatus factorize_once(const double* matrix_values);
   KktElimination elimination = KktElimination::Automatic;
@@ -239,20 +276,22 @@ struct KnotKktSolver::Impl {
   VectorXd equilibration;
   std::vector<double> scaled_values;
   void equilibrate_values();
-  /// rhs = K^-1 rhs with the last factorization (D (D K D)^-1 D with equilibration).
-  void apply_inverse(double* rhs);
+  /// rhs = K^-1 rhs with the last factorization (D (D K D)^-1 D with equilibration), for
+  /// `columns` right-hand sides stored one after another.
+  void apply_inverse(double* rhs, int columns);
   KktFactorizationStatus condense_inequalities(int k, Eigen::Ref<MatrixXd> H);
   bool pair_links_with_state(int k, LinkWork& w);
   KktFactorizationStatus take_link_pairing(int k);
   void substitute_state(int k, const Eigen::Ref<const MatrixXd>& V, Eigen::Ref<MatrixXd> out);
-  static void recover_inequalities(Stage& s, const Eigen::Ref<const VectorXd>& w, double* rhs);
+  // From the stage's primal solution in column `column` of its w, into that column's x.
+  static void recover_inequalities(Stage& s, int column, double* x);
   // KktElimination::Riccati
   KktFactorizationStatus factorize_stage(int k);
-  void solve_once(double* rhs);
-  void gather(const double* rhs);  // both eliminations
+  void solve_once(double* rhs, int columns);
+  void gather(const double* rhs, int columns);  // both eliminations
   // KktElimination::Pivoted
   KktFactorizationStatus factorize_front(int k);
-  void solve_pivoted(double* rhs);
+  void solve_pivoted(double* rhs);  // one right-hand side
 };
 
 KnotKktSolver::Impl::Impl(const KktLayout& layout_in, std::vector<int> rows_in,
@@ -410,7 +449,7 @@ void KnotKktSolver::Impl::analyse() {
     s.own_regularization.setZero(own);
     s.active_own.reserve(own);
     s.condensed_own.reserve(own);
-    s.condensed_rhs.setZero(own);
+    s.condensed_rhs.setZero(own, 1);
     s.link_regularization.setZero(links);
 
     // The factorization's matrices are sized by reserve_factor_storage(), for the
@@ -432,22 +471,22 @@ void KnotKktSolver::Impl::analyse() {
 
     // Rows deferred to a stage never outnumber its variables (else they are dependent).
     const int rows_max = own + (k + 1 < K ? s.n_max : 0);
-    s.g.setZero(s.n_max);
-    s.b.setZero(rows_max);
-    s.u0.setZero(std::max(controls_max, 1));
-    s.null_rhs.setZero(std::max(controls_max, 1));
-    s.vs.setZero(s.num_state);
-    s.f.setZero(s.num_state);
-    s.c_link.setZero(in_links);
-    s.w.setZero(s.n_max);
-    s.rho.setZero(s.n_max);
-    s.y_rows.setZero(rows_max);
-    s.deferred_dual.setZero(previous_max + 1);
-    s.ytmp.setZero(std::max({rows_max, s.n_max, 1}));
-    s.link_dual.setZero(in_links);
-    s.inequality_rhs.setZero(inequalities);
-    s.slack_rhs.setZero(inequalities);
-    s.inequality_work.setZero(inequalities);
+    s.g.setZero(s.n_max, 1);
+    s.b.setZero(rows_max, 1);
+    s.u0.setZero(std::max(controls_max, 1), 1);
+    s.null_rhs.setZero(std::max(controls_max, 1), 1);
+    s.vs.setZero(s.num_state, 1);
+    s.f.setZero(s.num_state, 1);
+    s.c_link.setZero(in_links, 1);
+    s.w.setZero(s.n_max, 1);
+    s.rho.setZero(s.n_max, 1);
+    s.y_rows.setZero(rows_max, 1);
+    s.deferred_dual.setZero(previous_max + 1, 1);
+    s.ytmp.setZero(std::max({rows_max, s.n_max, 1}), 1);
+    s.link_dual.setZero(in_links, 1);
+    s.inequality_rhs.setZero(inequalities, 1);
+    s.slack_rhs.setZero(inequalities, 1);
+    s.inequality_work.setZero(inequalities, 1);
   }
 
   // Second pass: where each entry's value goes.
@@ -533,8 +572,8 @@ void KnotKktSolver::Impl::analyse() {
   reflector_work.assign(widest + 1, 0.0);
   link_work.resize(1);
   link_work[0].reflector.assign(widest + 1, 0.0);
-  residual.setZero(dimension);
-  correction.setZero(dimension);
+  residual.setZero(dimension, 1);
+  original_rhs.setZero(dimension, 1);
 }
 
 // Automatic: the pivoted elimination, whose threshold pivots keep the inertia and the
@@ -651,11 +690,28 @@ void KnotKktSolver::Impl::equilibrate_values() {
   }
 }
 
-void KnotKktSolver::Impl::apply_inverse(double* rhs) {
-  Eigen::Map<VectorXd> r(rhs, dimension);
-  if (equilibrate) r.array() *= equilibration.array();
-  pivoted ? solve_pivoted(rhs) : solve_once(rhs);
-  if (equilibrate) r.array() *= equilibration.array();
+void KnotKktSolver::Impl::apply_inverse(double* rhs, int columns) {
+  reserve_solve_columns(columns);
+  Eigen::Map<MatrixXd> r(rhs, dimension, columns);
+  if (equilibrate) r.array().colwise() *= equilibration.array();
+  if (pivoted) {
+    for (int c = 0; c < columns; ++c) solve_pivoted(r.col(c).data());
+  } else {
+    solve_once(rhs, columns);
+  }
+  if (equilibrate) r.array().colwise() *= equilibration.array();
+}
+
+// The solve work of every stage for `columns` right-hand sides (growing only; its values
+// are scratch, rewritten by every solve).
+void KnotKktSolver::Impl::reserve_solve_columns(int columns) {
+  if (columns <= solve_work_columns) return;
+  solve_work_columns = columns;
+  for (Stage& s : stages)
+    for (MatrixXd* m : {&s.condensed_rhs, &s.g, &s.b, &s.u0, &s.null_rhs, &s.vs, &s.f, &s.c_link,
+                        &s.w, &s.rho, &s.y_rows, &s.deferred_dual, &s.ytmp, &s.link_dual,
+                        &s.inequality_rhs, &s.slack_rhs, &s.inequality_work})
+      m->setZero(m->rows(), columns);
 }
 
 KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* matrix_values) {
@@ -954,83 +1010,91 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
 // slack row (sigma ds + c dy = r_s) and the inequality row (J dw + c ds - delta dy = r_d)
 // gives dy = D (J dw - r_d + c r_s / sigma)... written without dividing by sigma:
 // D c r_s / sigma = c r_s / (c^2 + delta sigma).
-void KnotKktSolver::Impl::gather(const double* rhs) {
-  for (Stage& s : stages) {
-    s.g.setZero();
-    for (int j = 0; j < s.n; ++j) s.g[j] = rhs[s.primal[j]];
-    const int inequalities = static_cast<int>(s.inequality_rows.size());
-    if (inequalities == 0) continue;
-    auto t = s.inequality_work.head(inequalities);
-    for (int i = 0; i < inequalities; ++i) {
-      s.inequality_rhs[i] = rhs[s.inequality_rows[i]];
-      s.slack_rhs[i] = rhs[s.slacks[i]];
-      const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i];
-      t[i] = s.condensed[i] * s.inequality_rhs[i] -
-             c * s.slack_rhs[i] / (c * c + s.inequality_regularization[i] * sigma);
+void KnotKktSolver::Impl::gather(const double* rhs, int columns) {
+  for (int c = 0; c < columns; ++c) {
+    const double* x = rhs + static_cast<Eigen::Index>(c) * dimension;
+    for (Stage& s : stages) {
+      auto g = s.g.col(c);
+      g.setZero();
+      for (int j = 0; j < s.n; ++j) g[j] = x[s.primal[j]];
+      const int inequalities = static_cast<int>(s.inequality_rows.size());
+      if (inequalities == 0) continue;
+      auto t = s.inequality_work.col(c).head(inequalities);
+      for (int i = 0; i < inequalities; ++i) {
+        s.inequality_rhs(i, c) = x[s.inequality_rows[i]];
+        s.slack_rhs(i, c) = x[s.slacks[i]];
+        const double cp = s.slack_coupling[i], sigma = s.slack_diagonal[i];
+        t[i] = s.condensed[i] * s.inequality_rhs(i, c) -
+               cp * s.slack_rhs(i, c) / (cp * cp + s.inequality_regularization[i] * sigma);
+      }
+      // g += J^T t over the columns the rows touch (condense_inequalities found them): a dot
+      // product down each column, where a row of the column-major J is strided.
+      const auto J = s.inequality_jacobian.topRows(inequalities);
+      for (int j : s.inequality_columns) g[j] += J.col(j).dot(t);
     }
-    // g += J^T t over the columns the rows touch (condense_inequalities found them): a dot
-    // product down each column, where a row of the column-major J is strided.
-    const auto J = s.inequality_jacobian.topRows(inequalities);
-    for (int j : s.inequality_columns) s.g[j] += J.col(j).dot(t);
+    for (int k = 1; k < layout.num_stages; ++k)
+      for (std::size_t r = 0; r < stages[k - 1].link_rows.size(); ++r)
+        stages[k].c_link(r, c) = x[stages[k - 1].link_rows[r]];
   }
-  for (int k = 1; k < layout.num_stages; ++k)
-    for (std::size_t r = 0; r < stages[k - 1].link_rows.size(); ++r)
-      stages[k].c_link[r] = rhs[stages[k - 1].link_rows[r]];
 }
 
-void KnotKktSolver::Impl::solve_once(double* rhs) {
+void KnotKktSolver::Impl::solve_once(double* rhs, int C) {
   const int K = layout.num_stages;
-  gather(rhs);
+  gather(rhs, C);
   for (Stage& s : stages) {
-    for (std::size_t i = 0; i < s.active_own.size(); ++i) s.b[i] = rhs[s.own_rows[s.active_own[i]]];
-    for (int r : s.condensed_own) {  // a^T w - delta y = b_r: H w + a y = g gains a b_r / delta
-      s.condensed_rhs[r] = rhs[s.own_rows[r]];
-      s.g.head(s.n) += (s.condensed_rhs[r] / s.own_regularization[r]) *
-                       s.own_jacobian.row(r).head(s.n).transpose();
+    for (int c = 0; c < C; ++c) {
+      const double* x = rhs + static_cast<Eigen::Index>(c) * dimension;
+      for (std::size_t i = 0; i < s.active_own.size(); ++i)
+        s.b(i, c) = x[s.own_rows[s.active_own[i]]];
+      for (int r : s.condensed_own) {  // a^T w - delta y = b_r: H w + a y = g gains a b_r / delta
+        s.condensed_rhs(r, c) = x[s.own_rows[r]];
+        s.g.col(c).head(s.n) += (s.condensed_rhs(r, c) / s.own_regularization[r]) *
+                                s.own_jacobian.row(r).head(s.n).transpose();
+      }
     }
   }
 
-  // Backward: reduce the right-hand side as the factorization reduced the matrix.
+  // Backward: reduce the right-hand sides as the factorization reduced the matrix.
   for (int k = K - 1; k >= 0; --k) {
     Stage& s = stages[k];
     const int n = s.n_ext, nS = s.num_state, nU = n - nS, r = s.rank, nb = nU - r, m = s.num_rows,
               p = m - r;
-    auto g = s.g.head(n);
+    auto g = s.g.topLeftCorner(n, C);
     // Permute the controls.
     {
-      auto tmp = s.rho.head(nU);
-      for (int j = 0; j < nU; ++j) tmp[j] = g[nS + s.permutation[j]];
-      g.tail(nU) = tmp;
+      auto tmp = s.rho.topLeftCorner(nU, C);
+      for (int j = 0; j < nU; ++j) tmp.row(j) = g.row(nS + s.permutation[j]);
+      g.bottomRows(nU) = tmp;
     }
-    auto b = s.b.head(m);
+    auto b = s.b.topLeftCorner(m, C);
     if (r > 0) {
       const Eigen::Ref<MatrixXd> qr = s.rows.block(0, nS, m, nU);
       detail::apply_qr_transpose(qr, s.row_tau.data(), r, b, reflector_work.data());
     }
     const auto H = s.reduced_hessian.topLeftCorner(n, n);
     // u0 = Yr T^-T b1, and h = g - H w0 with w0 = [0; u0].
-    auto u0 = s.u0.head(nU);
+    auto u0 = s.u0.topLeftCorner(nU, C);
     {
-      auto t = s.ytmp.head(r);
-      t = b.head(r);
-      s.range_qr.topLeftCorner(r, r).triangularView<Eigen::Upper>().transpose().solveInPlace(t);
-      u0.noalias() = s.range_basis.topLeftCorner(nU, r) * t;
+      auto t = s.ytmp.topLeftCorner(r, C);
+      t = b.topRows(r);
+      solve_in_place(s.range_qr.topLeftCorner(r, r).triangularView<Eigen::Upper>().transpose(), t);
+      product(u0, s.range_basis.topLeftCorner(nU, r), t, Product::Set);
     }
-    auto h = s.rho.head(n);
+    auto h = s.rho.topLeftCorner(n, C);
     h = g;
-    h.noalias() -= H.rightCols(nU) * u0;
+    product(h, H.rightCols(nU), u0, Product::Subtract);
     const auto Ms = s.state_map.topLeftCorner(nU, nS);
     const auto Mb = s.range_basis.block(0, r, nU, nb);
-    auto hb = s.null_rhs.head(nb);
-    hb.noalias() = Mb.transpose() * h.tail(nU);
-    auto vs = s.vs.head(nS);
-    vs = h.head(nS);
-    vs.noalias() += Ms.transpose() * h.tail(nU);
+    auto hb = s.null_rhs.topLeftCorner(nb, C);
+    product(hb, Mb.transpose(), h.bottomRows(nU), Product::Set);
+    auto vs = s.vs.topLeftCorner(nS, C);
+    vs = h.topRows(nS);
+    product(vs, Ms.transpose(), h.bottomRows(nU), Product::Add);
     if (!s.null_indefinite) {
-      s.null_hessian.topLeftCorner(nb, nb).triangularView<Eigen::Lower>().solveInPlace(hb);
-      vs.noalias() -= s.null_state.topLeftCorner(nb, nS).transpose() * hb;
+      solve_in_place(s.null_hessian.topLeftCorner(nb, nb).triangularView<Eigen::Lower>(), hb);
+      product(vs, s.null_state.topLeftCorner(nb, nS).transpose(), hb, Product::Subtract);
     } else {
-      VectorXd q = s.null_hessian.topLeftCorner(nb, nb).transpose() * hb;
+      MatrixXd q = s.null_hessian.topLeftCorner(nb, nb).transpose() * hb;
       hb = q;
       vs.noalias() -= s.null_state.topLeftCorner(nb, nS).transpose() *
                       (s.null_inverse_eigenvalues.head(nb).asDiagonal() * hb);
@@ -1038,29 +1102,29 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     if (k == 0) continue;
     Stage& prev = stages[k - 1];
     const int mL = static_cast<int>(prev.link_rows.size()), np = prev.n_ext;
-    auto c = s.c_link.head(mL);
+    auto c = s.c_link.topLeftCorner(mL, C);
     const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
     detail::apply_qr_transpose(QE, s.link_tau.data(), nS, c, reflector_work.data());
-    auto f = s.f.head(nS);
-    f = c.head(nS);
-    QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(f);
+    auto f = s.f.topLeftCorner(nS, C);
+    f = c.topRows(nS);
+    solve_in_place(QE.topRows(nS).triangularView<Eigen::Upper>(), f);
     // Deferred rows' right-hand side: [b_pure - P f; c_bottom].
     const int prev_own = static_cast<int>(prev.active_own.size());
-    auto bd = prev.b.segment(prev_own, p + mL - nS);
-    bd.head(p) = b.segment(r, p);
-    bd.head(p).noalias() -= s.rows.block(r, 0, p, nS) * f;
-    bd.tail(mL - nS) = c.tail(mL - nS);
+    auto bd = prev.b.block(prev_own, 0, p + mL - nS, C);
+    bd.topRows(p) = b.middleRows(r, p);
+    product(bd.topRows(p), s.rows.block(r, 0, p, nS), f, Product::Subtract);
+    bd.bottomRows(mL - nS) = c.bottomRows(mL - nS);
     // The previous stage's gradient: g_prev -= X f + F^T (V f - vs).
     const auto F = s.state_from_previous.topLeftCorner(nS, np);
-    auto Vf = s.ytmp.head(nS);
-    Vf.noalias() = s.value.topLeftCorner(nS, nS) * f;
+    auto Vf = s.ytmp.topLeftCorner(nS, C);
+    product(Vf, s.value.topLeftCorner(nS, nS), f, Product::Set);
     Vf -= vs;
-    prev.g.head(np).noalias() -= F.transpose() * Vf;
+    product(prev.g.topLeftCorner(np, C), F.transpose(), Vf, Product::Subtract);
     if (prev.has_cross_hessian)
-      prev.g.segment(prev.cross_row0, prev.cross_rows).noalias() -=
-          prev.cross_hessian.block(prev.cross_row0, prev.cross_col0, prev.cross_rows,
-                                   prev.cross_cols) *
-          f.segment(prev.cross_col0, prev.cross_cols);
+      product(prev.g.block(prev.cross_row0, 0, prev.cross_rows, C),
+              prev.cross_hessian.block(prev.cross_row0, prev.cross_col0, prev.cross_rows,
+                                       prev.cross_cols),
+              f.middleRows(prev.cross_col0, prev.cross_cols), Product::Subtract);
   }
 
   // Forward: the primal step stage by stage, then the multipliers of each stage's rows.
@@ -1068,86 +1132,97 @@ void KnotKktSolver::Impl::solve_once(double* rhs) {
     Stage& s = stages[k];
     const int n = s.n_ext, nS = s.num_state, nU = n - nS, r = s.rank, nb = nU - r, m = s.num_rows,
               p = m - r;
-    auto w = s.w.head(n);
+    auto w = s.w.topLeftCorner(n, C);
     if (k > 0) {
       Stage& prev = stages[k - 1];
-      w.head(nS) = s.f.head(nS);
-      w.head(nS).noalias() +=
-          s.state_from_previous.topLeftCorner(nS, prev.n_ext) * prev.w.head(prev.n_ext);
+      w.topRows(nS) = s.f.topLeftCorner(nS, C);
+      product(w.topRows(nS), s.state_from_previous.topLeftCorner(nS, prev.n_ext),
+              prev.w.topLeftCorner(prev.n_ext, C), Product::Add);
     }
-    auto z = w.tail(nb);
-    z = s.null_rhs.head(nb);
-    z.noalias() -= s.null_state.topLeftCorner(nb, nS) * w.head(nS);
+    auto z = w.bottomRows(nb);
+    z = s.null_rhs.topLeftCorner(nb, C);
+    product(z, s.null_state.topLeftCorner(nb, nS), w.topRows(nS), Product::Subtract);
     if (!s.null_indefinite) {
-      s.null_hessian.topLeftCorner(nb, nb).triangularView<Eigen::Lower>().transpose().solveInPlace(
-          z);
+      solve_in_place(
+          s.null_hessian.topLeftCorner(nb, nb).triangularView<Eigen::Lower>().transpose(), z);
     } else {
-      VectorXd q = s.null_hessian.topLeftCorner(nb, nb) *
+      MatrixXd q = s.null_hessian.topLeftCorner(nb, nb) *
                    (s.null_inverse_eigenvalues.head(nb).asDiagonal() * z);
       z = q;
     }
-    // z was solved in place of w's last nb entries: move it out before writing the controls.
-    auto zc = s.null_rhs.head(nb);
+    // z was solved in place of w's last nb rows: move it out before writing the controls.
+    auto zc = s.null_rhs.topLeftCorner(nb, C);
     zc = z;
-    auto u = w.tail(nU);
-    u = s.u0.head(nU);
-    u.noalias() += s.state_map.topLeftCorner(nU, nS) * w.head(nS);
-    u.noalias() += s.range_basis.block(0, r, nU, nb) * zc;
+    auto u = w.bottomRows(nU);
+    u = s.u0.topLeftCorner(nU, C);
+    product(u, s.state_map.topLeftCorner(nU, nS), w.topRows(nS), Product::Add);
+    product(u, s.range_basis.block(0, r, nU, nb), zc, Product::Add);
 
     // rho = g - H w - X_prev^T w_prev (permuted coordinates).
     const auto H = s.reduced_hessian.topLeftCorner(n, n);
-    auto rho = s.rho.head(n);
-    rho = s.g.head(n);
-    rho.noalias() -= H * w;
+    auto rho = s.rho.topLeftCorner(n, C);
+    rho = s.g.topLeftCorner(n, C);
+    product(rho, H, w, Product::Subtract);
     if (k > 0 && stages[k - 1].has_cross_hessian) {
       Stage& prev = stages[k - 1];
-      rho.segment(prev.cross_col0, prev.cross_cols).noalias() -=
-          prev.cross_hessian
-              .block(prev.cross_row0, prev.cross_col0, prev.cross_rows, prev.cross_cols)
-              .transpose() *
-          prev.w.segment(prev.cross_row0, prev.cross_rows);
+      product(rho.middleRows(prev.cross_col0, prev.cross_cols),
+              prev.cross_hessian
+                  .block(prev.cross_row0, prev.cross_col0, prev.cross_rows, prev.cross_cols)
+                  .transpose(),
+              prev.w.block(prev.cross_row0, 0, prev.cross_rows, C), Product::Subtract);
     }
     // Multipliers of the rows: transformed y~ = [y_range; y_pure].
-    auto y = s.y_rows.head(m);
+    auto y = s.y_rows.topLeftCorner(m, C);
     // R1^T y = rho_U with R1^T = Yr T: y = T^-1 Yr^T rho_U.
-    y.head(r).noalias() = s.range_basis.topLeftCorner(nU, r).transpose() * rho.tail(nU);
-    s.range_qr.topLeftCorner(r, r).triangularView<Eigen::Upper>().solveInPlace(y.head(r));
-    y.tail(p) = s.deferred_dual.head(p);
+    product(y.topRows(r), s.range_basis.topLeftCorner(nU, r).transpose(), rho.bottomRows(nU),
+            Product::Set);
+    {
+      auto yr = y.topRows(r);
+      solve_in_place(s.range_qr.topLeftCorner(r, r).triangularView<Eigen::Upper>(), yr);
+    }
+    y.bottomRows(p) = s.deferred_dual.topLeftCorner(p, C);
     if (k > 0) {
       Stage& prev = stages[k - 1];
       const int mL = static_cast<int>(prev.link_rows.size());
-      auto yl = s.link_dual.head(mL);
-      auto top = yl.head(nS);
-      top = rho.head(nS);
-      top.noalias() -= s.rows.topLeftCorner(m, nS).transpose() * y;
+      auto yl = s.link_dual.topLeftCorner(mL, C);
+      auto top = yl.topRows(nS);
+      top = rho.topRows(nS);
+      product(top, s.rows.topLeftCorner(m, nS).transpose(), y, Product::Subtract);
       const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
-      QE.topRows(nS).triangularView<Eigen::Upper>().transpose().solveInPlace(top);
-      yl.tail(mL - nS) = s.deferred_dual.segment(p, mL - nS);
+      solve_in_place(QE.topRows(nS).triangularView<Eigen::Upper>().transpose(), top);
+      yl.bottomRows(mL - nS) = s.deferred_dual.block(p, 0, mL - nS, C);
       detail::apply_qr(QE, s.link_tau.data(), nS, yl, reflector_work.data());
-      for (int i = 0; i < mL; ++i) rhs[prev.link_rows[i]] = yl[i];
+      for (int c = 0; c < C; ++c) {
+        double* x = rhs + static_cast<Eigen::Index>(c) * dimension;
+        for (int i = 0; i < mL; ++i) x[prev.link_rows[i]] = yl(i, c);
+      }
     }
     if (r > 0) {
       const Eigen::Ref<MatrixXd> qr = s.rows.block(0, nS, m, nU);
       detail::apply_qr(qr, s.row_tau.data(), r, y, reflector_work.data());
     }
     const int own = static_cast<int>(s.active_own.size());
-    for (int i = 0; i < own; ++i) rhs[s.own_rows[s.active_own[i]]] = y[i];
-    if (k + 1 < K) stages[k + 1].deferred_dual.head(m - own) = y.tail(m - own);
+    if (k + 1 < K) stages[k + 1].deferred_dual.topLeftCorner(m - own, C) = y.bottomRows(m - own);
 
     // Undo the permutation of the controls and write the primal step.
     {
-      auto tmp = s.rho.head(nU);
-      for (int j = 0; j < nU; ++j) tmp[s.permutation[j]] = w[nS + j];
+      auto tmp = s.rho.topLeftCorner(nU, C);
+      for (int j = 0; j < nU; ++j) tmp.row(s.permutation[j]) = w.row(nS + j);
       // w is needed in permuted form by the next stage only through its state part (the
       // first nS entries, unpermuted) and F acts on the previous stage's permuted w: F
       // was built from link_jacobian columns in the unpermuted order, so keep w unpermuted.
-      w.tail(nU) = tmp;
+      w.bottomRows(nU) = tmp;
     }
-    for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = w[j];
-    for (int r : s.condensed_own)
-      rhs[s.own_rows[r]] = (s.own_jacobian.row(r).head(s.n).dot(w.head(s.n)) - s.condensed_rhs[r]) /
-                           s.own_regularization[r];
-    recover_inequalities(s, w, rhs);
+    for (int c = 0; c < C; ++c) {
+      double* x = rhs + static_cast<Eigen::Index>(c) * dimension;
+      for (int i = 0; i < own; ++i) x[s.own_rows[s.active_own[i]]] = y(i, c);
+      for (int j = 0; j < s.n; ++j) x[s.primal[j]] = w(j, c);
+      for (int r : s.condensed_own)
+        x[s.own_rows[r]] =
+            (s.own_jacobian.row(r).head(s.n).dot(w.col(c).head(s.n)) - s.condensed_rhs(r, c)) /
+            s.own_regularization[r];
+      recover_inequalities(s, c, x);
+    }
   }
 }
 
@@ -1396,7 +1471,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
 
 void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
   const int K = layout.num_stages;
-  gather(rhs);
+  gather(rhs, 1);
 
   // Backward: each front's forward substitution, its rest handed to the previous front.
   for (int k = K - 1; k >= 0; --k) {
@@ -1411,18 +1486,18 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
     const auto H = s.reduced_hessian.topLeftCorner(n, n);
     const auto Jo = s.own_jacobian.topLeftCorner(own, n);
     const auto Dp = s.delayed_coupling.topLeftCorner(nd, n);
-    y.head(nU) = s.g.segment(nS, nU);
+    y.head(nU) = s.g.col(0).segment(nS, nU);
     for (int r = 0; r < own; ++r) y[nU + r] = rhs[s.own_rows[r]];
     y.segment(nU + own, nd) = s.delayed_rhs.head(nd);
-    s.gs0.head(nS) = s.g.head(nS);
+    s.gs0.head(nS) = s.g.col(0).head(nS);
     int mL = 0;
     if (k > 0) {
       Stage& prev = stages[k - 1];
       mL = static_cast<int>(prev.link_rows.size());
-      auto c = s.c_link.head(mL);
+      auto c = s.c_link.col(0).head(mL);
       const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
       detail::apply_qr_transpose(QE, s.link_tau.data(), nS, c, reflector_work.data());
-      auto f = s.f.head(nS);
+      auto f = s.f.col(0).head(nS);
       f = c.head(nS);
       QE.topRows(nS).triangularView<Eigen::Upper>().solveInPlace(f);
       y.head(nU).noalias() -= H.block(nS, 0, nU, nS) * f;
@@ -1430,11 +1505,11 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
       y.segment(nU + own, nd).noalias() -= Dp.leftCols(nS) * f;
       // The previous stage's gradient: + F^T (g_s - Hss f) - X f.
       const auto F = s.state_from_previous.topLeftCorner(nS, np);
-      auto gs = s.ytmp.head(nS);
-      gs = s.g.head(nS);
+      auto gs = s.ytmp.col(0).head(nS);
+      gs = s.g.col(0).head(nS);
       gs.noalias() -= H.topLeftCorner(nS, nS) * f;
       auto yc = y.tail(np);
-      yc = prev.g.head(np);
+      yc = prev.g.col(0).head(np);
       yc.noalias() += F.transpose() * gs;
       if (prev.has_cross_hessian)
         yc.segment(prev.cross_row0, prev.cross_rows).noalias() -=
@@ -1443,8 +1518,8 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
             f.segment(prev.cross_col0, prev.cross_cols);
     }
     // Into pivot order (the previous stage's variables are never permuted).
-    ensure_size(s.ytmp, nf);
-    auto perm = s.ytmp.head(nf);
+    ensure_size(s.ytmp, nf, 1);
+    auto perm = s.ytmp.col(0).head(nf);
     for (int p = 0; p < nf; ++p) perm[p] = y[s.pivots.order[p]];
     y.head(nf) = perm;
     detail::front_forward(s.front.topLeftCorner(N, s.pivots.eliminated), s.pivots, y);
@@ -1453,8 +1528,8 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
       const int eliminated = s.pivots.eliminated, remaining = nf - eliminated;
       ensure_size(prev.delayed_rhs, prev.nd_in);
       prev.delayed_rhs.head(remaining) = y.segment(eliminated, remaining);
-      prev.delayed_rhs.segment(remaining, mL - nS) = s.c_link.segment(nS, mL - nS);
-      prev.g.head(np) = y.tail(np);
+      prev.delayed_rhs.segment(remaining, mL - nS) = s.c_link.col(0).segment(nS, mL - nS);
+      prev.g.col(0).head(np) = y.tail(np);
     }
   }
 
@@ -1470,12 +1545,12 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
     if (k > 0) {
       Stage& prev = stages[k - 1];
       y.segment(eliminated, remaining) = s.delayed_solution.head(remaining);
-      y.tail(np) = prev.w.head(np);
+      y.tail(np) = prev.w.col(0).head(np);
     }
     detail::front_backward(s.front.topLeftCorner(N, s.pivots.eliminated), s.pivots, y);
-    auto x = s.ytmp.head(nf);  // in the front's variable order
+    auto x = s.ytmp.col(0).head(nf);  // in the front's variable order
     for (int p = 0; p < nf; ++p) x[s.pivots.order[p]] = y[p];
-    auto wk = s.w.head(n);
+    auto wk = s.w.col(0).head(n);
     wk.tail(nU) = x.head(nU);
     if (k + 1 < K) {
       ensure_size(stages[k + 1].delayed_solution, nd);
@@ -1486,11 +1561,11 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
       Stage& prev = stages[k - 1];
       const int mL = static_cast<int>(prev.link_rows.size());
       const auto F = s.state_from_previous.topLeftCorner(nS, np);
-      wk.head(nS) = s.f.head(nS);
-      wk.head(nS).noalias() += F * prev.w.head(np);
+      wk.head(nS) = s.f.col(0).head(nS);
+      wk.head(nS).noalias() += F * prev.w.col(0).head(np);
       // E^T lambda = g_s - Hss s - Hsu u - A_s^T y_own - Dp_s^T d - X^T w_prev.
       const auto H = s.reduced_hessian.topLeftCorner(n, n);
-      auto top = s.link_dual.head(mL);
+      auto top = s.link_dual.col(0).head(mL);
       top.head(nS) = s.gs0.head(nS);
       top.head(nS).noalias() -= H.topRows(nS) * wk;
       top.head(nS).noalias() -=
@@ -1502,7 +1577,7 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
             prev.cross_hessian
                 .block(prev.cross_row0, prev.cross_col0, prev.cross_rows, prev.cross_cols)
                 .transpose() *
-            prev.w.segment(prev.cross_row0, prev.cross_rows);
+            prev.w.col(0).segment(prev.cross_row0, prev.cross_rows);
       const Eigen::Ref<MatrixXd> QE = s.link_qr.topLeftCorner(mL, nS);
       QE.topRows(nS).triangularView<Eigen::Upper>().transpose().solveInPlace(top.head(nS));
       top.tail(mL - nS) = s.delayed_solution.segment(remaining, mL - nS);
@@ -1510,33 +1585,32 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
       for (int i = 0; i < mL; ++i) rhs[prev.link_rows[i]] = top[i];
     }
     for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = wk[j];
-    recover_inequalities(s, wk, rhs);
+    recover_inequalities(s, 0, rhs);
   }
 }
 
 // With a stage's primal solution w, its inequality rows' multipliers and slacks (condensed
 // by condense_inequalities) into rhs.
-void KnotKktSolver::Impl::recover_inequalities(Stage& s, const Eigen::Ref<const VectorXd>& w,
-                                               double* rhs) {
+void KnotKktSolver::Impl::recover_inequalities(Stage& s, int column, double* x) {
   const int inequalities = static_cast<int>(s.inequality_rows.size());
   if (inequalities == 0) return;
   // J w column by column over the columns the rows touch (see gather).
-  auto Jw = s.inequality_work.head(inequalities);
+  const auto w = s.w.col(column);
+  auto Jw = s.inequality_work.col(column).head(inequalities);
   Jw.setZero();
   const auto J = s.inequality_jacobian.topRows(inequalities);
   for (int j : s.inequality_columns) Jw += w[j] * J.col(j);
   for (int i = 0; i < inequalities; ++i) {
     const double c = s.slack_coupling[i], sigma = s.slack_diagonal[i],
                  delta = s.inequality_regularization[i];
-    const double jw = Jw[i];
-    const double yd =
-        s.condensed[i] * (jw - s.inequality_rhs[i]) + c * s.slack_rhs[i] / (c * c + delta * sigma);
-    rhs[s.inequality_rows[i]] = yd;
+    const double jw = Jw[i], r_d = s.inequality_rhs(i, column), r_s = s.slack_rhs(i, column);
+    const double yd = s.condensed[i] * (jw - r_d) + c * r_s / (c * c + delta * sigma);
+    x[s.inequality_rows[i]] = yd;
     // The slack from whichever of its two rows is better conditioned: the slack row
     // (sigma ds + c dy = r_s) when sigma dominates, since dividing the inequality row's
     // cancellation by c would leave an error that sigma multiplies (barrier terms of 1e10).
-    rhs[s.slacks[i]] = std::abs(sigma) >= std::abs(c) ? (s.slack_rhs[i] - c * yd) / sigma
-                                                      : (s.inequality_rhs[i] + delta * yd - jw) / c;
+    x[s.slacks[i]] =
+        std::abs(sigma) >= std::abs(c) ? (r_s - c * yd) / sigma : (r_d + delta * yd - jw) / c;
   }
 }
 
@@ -1585,48 +1659,80 @@ KktElimination KnotKktSolver::last_elimination() const {
 }
 const std::string& KnotKktSolver::diagnosis() const { return impl_->diagnosis; }
 
-void KnotKktSolver::Impl::accumulate_product(const double* x, double* out, double sign) const {
+void KnotKktSolver::Impl::accumulate_product(const double* x, double* out, double sign,
+                                             int vectors) const {
+  const Eigen::Index end = static_cast<Eigen::Index>(vectors) * dimension;
   for (std::size_t e = 0; e < rows.size(); ++e) {
     const int i = rows[e], j = columns[e];
     const double value = sign * values[e];
-    out[i] += value * x[j];
-    if (i != j) out[j] += value * x[i];
+    for (Eigen::Index o = 0; o < end; o += dimension) {
+      out[o + i] += value * x[o + j];
+      if (i != j) out[o + j] += value * x[o + i];
+    }
   }
 }
 
 void KnotKktSolver::multiply(const double* x, double* out) const {
   std::fill(out, out + impl_->dimension, 0.0);
-  impl_->accumulate_product(x, out, 1);
+  impl_->accumulate_product(x, out, 1, 1);
 }
 
 double KnotKktSolver::solve(double* rhs, double tolerance, int max_refinements,
                             KktResidualTest test) {
+  double relative = 0;
+  solve_columns(rhs, 1, &relative, tolerance, max_refinements, test);
+  return relative;
+}
+
+void KnotKktSolver::solve_columns(double* rhs, int columns, double* relative, double tolerance,
+                                  int max_refinements, KktResidualTest test) {
   Impl& d = *impl_;
   if (!d.factorized) throw std::logic_error("KnotKktSolver::solve before a factorization");
+  if (columns < 1)
+    throw std::invalid_argument("KnotKktSolver::solve_columns: " + std::to_string(columns) +
+                                " right-hand sides");
   const int N = d.dimension;
-  Eigen::Map<VectorXd> x(rhs, N);
-  VectorXd& b = d.correction;  // the original right-hand side
+  Eigen::Map<MatrixXd> x(rhs, N, columns);
+  ensure_size(d.original_rhs, N, columns);
+  ensure_size(d.residual, N, columns);
+  auto b = d.original_rhs.leftCols(columns);
+  auto residual = d.residual.leftCols(columns);
   b = x;
-  const double scale = std::max(b.cwiseAbs().maxCoeff(), 1e-300);
-  d.apply_inverse(rhs);
-  double relative = 0, previous = std::numeric_limits<double>::infinity();
-  for (int step = 0;; ++step) {
-    d.residual = b;
-    d.accumulate_product(rhs, d.residual.data(), -1);
-    const double largest = d.residual.cwiseAbs().maxCoeff();
-    relative = largest / scale;
-    const double measure = test == KktResidualTest::RightHandSide
-                               ? relative
-                               : kkt_residual_ratio(largest, x.cwiseAbs().maxCoeff(), scale);
-    // A step that does not reduce the residual has reached what the factorization's
-    // accuracy allows: on the ANYmal jump's first iterates the residual stays at 2-3e-9
-    // over ten steps.
-    if (measure <= tolerance || step >= max_refinements || !(measure < previous)) break;
-    previous = measure;
-    d.apply_inverse(d.residual.data());
-    x += d.residual;
+  d.rhs_scale.assign(columns, 0);
+  d.last_measure.assign(columns, std::numeric_limits<double>::infinity());
+  d.refining.clear();
+  for (int c = 0; c < columns; ++c) {
+    d.rhs_scale[c] = std::max(b.col(c).cwiseAbs().maxCoeff(), 1e-300);
+    d.refining.push_back(c);
   }
-  return relative;
+  d.apply_inverse(rhs, columns);
+  for (int step = 0; !d.refining.empty(); ++step) {
+    residual = b;
+    d.accumulate_product(rhs, d.residual.data(), -1, columns);
+    // Each column is refined as long as it needs: the ones that do are moved to the front
+    // of the residual, whose first columns one pass then solves.
+    int kept = 0;
+    for (int c : d.refining) {
+      const double largest = residual.col(c).cwiseAbs().maxCoeff();
+      relative[c] = largest / d.rhs_scale[c];
+      const double measure =
+          test == KktResidualTest::RightHandSide
+              ? relative[c]
+              : kkt_residual_ratio(largest, x.col(c).cwiseAbs().maxCoeff(), d.rhs_scale[c]);
+      // A step that does not reduce the residual has reached what the factorization's
+      // accuracy allows: on the ANYmal jump's first iterates the residual stays at 2-3e-9
+      // over ten steps.
+      if (measure <= tolerance || step >= max_refinements || !(measure < d.last_measure[c]))
+        continue;
+      d.last_measure[c] = measure;
+      if (kept != c) residual.col(kept) = residual.col(c);  // kept < c: not read again
+      d.refining[kept++] = c;
+    }
+    d.refining.resize(kept);
+    if (kept == 0) break;
+    d.apply_inverse(d.residual.data(), kept);
+    for (int i = 0; i < kept; ++i) x.col(d.refining[i]) += residual.col(i);
+  }
 }
 
 }  // namespace torq

@@ -176,6 +176,13 @@ class KnotKktSolver {
   /// refinement stops). Returns the final residual relative to the right-hand side.
   double solve(double* rhs, double tolerance = 1e-12, int max_refinements = 3,
                KktResidualTest test = KktResidualTest::RightHandSide);
+  /// solve() of `columns` right-hand sides at once, stored one after another (dimension()
+  /// entries each): each pass over the factors serves all of them, where a pass's cost is
+  /// mostly that of reading the factors. Each column is refined as solve() refines it, and
+  /// its final relative residual goes to relative[column].
+  void solve_columns(double* rhs, int columns, double* relative, double tolerance = 1e-12,
+                     int max_refinements = 3,
+                     KktResidualTest test = KktResidualTest::RightHandSide);
   /// out = K x with the values of the last factorize() call (the product that iterative
   /// refinement takes the residual of), both of dimension().
   void multiply(const double* x, double* out) const;
