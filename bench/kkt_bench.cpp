@@ -65,12 +65,38 @@ struct TorqTiming {
 };
 
 struct Timing {
-  double mumps_ms = 1e300;
+  double mumps_ms = 1e300, mumps_factor_ms = 1e300;
   int mumps_negative = 0;
   double mumps_residual = 0;
   long mumps_factor_entries = 0;
   TorqTiming pivoted, riccati;
 };
+
+// Both solvers' solves are refined as their interior-point methods refine them: Ipopt's
+// (residual_ratio_max 1e-10, min_refinement_steps 1, max_refinement_steps 10) for MUMPS,
+// torq's method's (the same ratio and limit, no step where the first solve meets it) for
+// torq's.
+constexpr double kRatioTolerance = 1e-10;
+constexpr int kMostRefinements = 10;
+
+// A MUMPS solve refined as Ipopt refines it: at least one step, then until the residual
+// ratio is at most 1e-10 or stops falling.
+void refined_mumps_solve(test::MumpsFactorization& mumps, const Matrix& m, const Eigen::VectorXd& b,
+                         Eigen::VectorXd& x) {
+  x = b;
+  mumps.solve(x.data());
+  const double rhs_norm = b.cwiseAbs().maxCoeff();
+  double previous = std::numeric_limits<double>::infinity();
+  for (int step = 0; step < kMostRefinements; ++step) {
+    Eigen::VectorXd r = test::residual(m, x, b);
+    const double ratio =
+        kkt_residual_ratio(r.cwiseAbs().maxCoeff(), x.cwiseAbs().maxCoeff(), rhs_norm);
+    if (step >= 1 && (ratio <= kRatioTolerance || !(ratio < previous))) break;
+    previous = ratio;
+    mumps.solve(r.data());
+    x += r;
+  }
+}
 
 // One factorization and solve by torq, its times folded into the minimum so far.
 void time_torq(KnotKktSolver& torq, const Matrix& m, const Eigen::VectorXd& b, TorqTiming& t) {
@@ -82,7 +108,11 @@ void time_torq(KnotKktSolver& torq, const Matrix& m, const Eigen::VectorXd& b, T
   Eigen::VectorXd x = b;
   const bool solvable =
       status == KktFactorizationStatus::Success || status == KktFactorizationStatus::WrongInertia;
-  if (solvable) torq.solve(x.data());
+  // As torq's interior-point method solves: refined until Ipopt's residual ratio is at most
+  // 1e-10, for at most 10 steps.
+  if (solvable)
+    torq.solve(x.data(), kRatioTolerance, kMostRefinements,
+               KktResidualTest::SolutionAndRightHandSide);
   t.ms = std::min(
       t.ms,
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
@@ -100,13 +130,14 @@ void time_torq(KnotKktSolver& torq, const Matrix& m, const Eigen::VectorXd& b, T
   };
   Eigen::MatrixXd one = pair;
   const auto singles = std::chrono::steady_clock::now();
-  torq.solve(one.col(0).data());
-  torq.solve(one.col(1).data());
+  constexpr auto kRatio = KktResidualTest::SolutionAndRightHandSide;
+  torq.solve(one.col(0).data(), kRatioTolerance, kMostRefinements, kRatio);
+  torq.solve(one.col(1).data(), kRatioTolerance, kMostRefinements, kRatio);
   t.two_solves_ms = std::min(t.two_solves_ms, since(singles));
   one = pair;
   double relative[2];
   const auto paired = std::chrono::steady_clock::now();
-  torq.solve_columns(one.data(), 2, relative);
+  torq.solve_columns(one.data(), 2, relative, kRatioTolerance, kMostRefinements, kRatio);
   t.paired_ms = std::min(t.paired_ms, since(paired));
 }
 
@@ -121,13 +152,15 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only, bool pivote
   Eigen::VectorXd x;
   // --torq-only: MUMPS neither factorizes nor solves (a solve without a factorization would
   // time nothing), and its columns print nan.
-  if (torq_only) t.mumps_ms = t.mumps_residual = NAN;
+  if (torq_only) t.mumps_ms = t.mumps_factor_ms = t.mumps_residual = NAN;
   for (int r = 0; r < repetitions; ++r) {
     if (!torq_only) {
       const auto start = std::chrono::steady_clock::now();
       mumps.factorize(m.values.data());
-      x = b;
-      mumps.solve(x.data());
+      t.mumps_factor_ms = std::min(t.mumps_factor_ms, std::chrono::duration<double, std::milli>(
+                                                          std::chrono::steady_clock::now() - start)
+                                                          .count());
+      refined_mumps_solve(mumps, m, b, x);
       t.mumps_ms = std::min(t.mumps_ms, std::chrono::duration<double, std::milli>(
                                             std::chrono::steady_clock::now() - start)
                                             .count());
@@ -188,10 +221,11 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
     const Timing t = time_matrix(m, settings.repetitions, settings.torq_only, pivoted_too);
     const int knots = task.problem.num_knots;
     std::printf(
-        "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %7.1f %8.1f %7d %7d%s %9.1e %9.1e %6.1f  "
-        "%9.2f %7d%s %9.1e  %7.2f %7.2f\n",
+        "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %9.2f %6.1f %6.1f %8.1f %7d %7d%s %9.1e "
+        "%9.1e %6.1f  %9.2f %7d%s %9.1e  %7.2f %7.2f\n",
         name.c_str(), dynamics_formulation_name(dynamics).data(), knots, i, m.layout.stage.size(),
-        t.mumps_ms, t.riccati.factor_ms, t.riccati.ms, t.mumps_ms / t.riccati.ms,
+        t.mumps_factor_ms, t.mumps_ms, t.riccati.factor_ms, t.riccati.ms,
+        t.mumps_factor_ms / t.riccati.factor_ms, t.mumps_ms / t.riccati.ms,
         1000 * t.riccati.ms / knots, t.mumps_negative, t.riccati.negative,
         t.riccati.certified ? " " : "*", t.mumps_residual, t.riccati.residual,
         t.mumps_factor_entries / 1e6, pivoted_too ? t.pivoted.ms : NAN, t.pivoted.negative,
@@ -249,8 +283,9 @@ int main(int argc, char** argv) {
   std::printf("machine:  %s, %u logical CPU(s)\nflags:    %s\n", cpu_model().c_str(),
               std::thread::hardware_concurrency(), TORQ_BUILD_FLAGS);
   std::printf(
-      "times:    factorization + one solve, ms, minimum of %d interleaved repetitions; torq "
-      "includes its iterative refinement\n",
+      "times:    ms, minimum of %d interleaved repetitions: the factorization alone (fact) and "
+      "with one solve, refined as each solver's interior-point method refines it (Ipopt's "
+      "residual ratio 1e-10, for MUMPS at least one step); ratios MUMPS / torq\n",
       settings.repetitions);
   std::printf(
       "inertia:  negative eigenvalues (MUMPS's pivots; torq's count, * where the matrix has "
@@ -259,9 +294,11 @@ int main(int argc, char** argv) {
       "singular\n2 rhs:    the Riccati elimination's solves of two right-hand sides, ms: one after "
       "the other (2 x 1), and together (1 x 2)\n\n");
   std::printf(
-      "%-12s %-8s %5s %4s %7s %9s %9s %9s %7s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s  %7s %7s\n",
-      "task", "dynamics", "knots", "mat", "dim", "MUMPS", "torq fact", "torq", "ratio", "us/knot",
-      "neg M", "neg T", "res M", "res T", "fill M", "pivoted", "neg P", "res P", "2 x 1", "1 x 2");
+      "%-12s %-8s %5s %4s %7s %9s %9s %9s %9s %6s %6s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s  "
+      "%7s %7s\n",
+      "task", "dynamics", "knots", "mat", "dim", "MUMPS fac", "MUMPS", "torq fact", "torq",
+      "r fact", "ratio", "us/knot", "neg M", "neg T", "res M", "res T", "fill M", "pivoted",
+      "neg P", "res P", "2 x 1", "1 x 2");
   for (const std::string& name : settings.tasks)
     for (DynamicsFormulation dynamics :
          {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})

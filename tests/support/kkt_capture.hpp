@@ -37,8 +37,8 @@ inline std::vector<CapturedKktMatrix> capture_kkt_matrices(const Task& task,
   return matrices;
 }
 
-/// max |K x - b| / max |b| for the symmetric matrix of `m`.
-inline double relative_residual(const CapturedKktMatrix& m, const Eigen::VectorXd& x,
+/// b - K x for the symmetric matrix of `m`.
+inline Eigen::VectorXd residual(const CapturedKktMatrix& m, const Eigen::VectorXd& x,
                                 const Eigen::VectorXd& b) {
   Eigen::VectorXd r = b;
   for (std::size_t e = 0; e < m.rows.size(); ++e) {
@@ -46,7 +46,13 @@ inline double relative_residual(const CapturedKktMatrix& m, const Eigen::VectorX
     r[i] -= m.values[e] * x[j];
     if (i != j) r[j] -= m.values[e] * x[i];
   }
-  return r.cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+  return r;
+}
+
+/// max |K x - b| / max |b| for the symmetric matrix of `m`.
+inline double relative_residual(const CapturedKktMatrix& m, const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& b) {
+  return residual(m, x, b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }
 
 }  // namespace torq::test
