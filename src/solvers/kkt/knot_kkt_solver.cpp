@@ -260,6 +260,7 @@ struct KnotKktSolver::Impl {
   /// residual b - K x is formed entry by entry).
   /// For `vectors` x stored one after another, into as many out.
   void accumulate_product(const double* x, double* out, double sign, int vectors) const;
+  mutable VectorXd product_half;  // the pattern's second half's share of a product
   KktFactorizationStatus factorize(const double* values_in);
   KktFactorizationStatus factorize_once(const double* matrix_values);
   KktElimination elimination = KktElimination::Automatic;
@@ -288,7 +289,12 @@ struct KnotKktSolver::Impl {
   // KktElimination::Riccati
   KktFactorizationStatus factorize_stage(int k);
   void solve_once(double* rhs, int columns);
-  void gather(const double* rhs, int columns);  // both eliminations
+  // A stage's share of the right-hand sides (both eliminations), from rhs into its work.
+  void gather(int k, const double* rhs, int columns);
+  // fn(k) for every stage, the stages split over the threads (set_threads) in contiguous
+  // ranges: for the solves' work that each stage does on its own entries alone.
+  template <typename Function>
+  void for_each_stage(const Function& fn);
   // KktElimination::Pivoted
   KktFactorizationStatus factorize_front(int k);
   void solve_pivoted(double* rhs);  // one right-hand side
@@ -1010,38 +1016,52 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
 // slack row (sigma ds + c dy = r_s) and the inequality row (J dw + c ds - delta dy = r_d)
 // gives dy = D (J dw - r_d + c r_s / sigma)... written without dividing by sigma:
 // D c r_s / sigma = c r_s / (c^2 + delta sigma).
-void KnotKktSolver::Impl::gather(const double* rhs, int columns) {
+void KnotKktSolver::Impl::gather(int k, const double* rhs, int columns) {
+  Stage& s = stages[k];
+  const int inequalities = static_cast<int>(s.inequality_rows.size());
   for (int c = 0; c < columns; ++c) {
     const double* x = rhs + static_cast<Eigen::Index>(c) * dimension;
-    for (Stage& s : stages) {
-      auto g = s.g.col(c);
-      g.setZero();
-      for (int j = 0; j < s.n; ++j) g[j] = x[s.primal[j]];
-      const int inequalities = static_cast<int>(s.inequality_rows.size());
-      if (inequalities == 0) continue;
-      auto t = s.inequality_work.col(c).head(inequalities);
-      for (int i = 0; i < inequalities; ++i) {
-        s.inequality_rhs(i, c) = x[s.inequality_rows[i]];
-        s.slack_rhs(i, c) = x[s.slacks[i]];
-        const double cp = s.slack_coupling[i], sigma = s.slack_diagonal[i];
-        t[i] = s.condensed[i] * s.inequality_rhs(i, c) -
-               cp * s.slack_rhs(i, c) / (cp * cp + s.inequality_regularization[i] * sigma);
-      }
-      // g += J^T t over the columns the rows touch (condense_inequalities found them): a dot
-      // product down each column, where a row of the column-major J is strided.
-      const auto J = s.inequality_jacobian.topRows(inequalities);
-      for (int j : s.inequality_columns) g[j] += J.col(j).dot(t);
-    }
-    for (int k = 1; k < layout.num_stages; ++k)
+    auto g = s.g.col(c);
+    g.setZero();
+    for (int j = 0; j < s.n; ++j) g[j] = x[s.primal[j]];
+    if (k > 0)
       for (std::size_t r = 0; r < stages[k - 1].link_rows.size(); ++r)
-        stages[k].c_link(r, c) = x[stages[k - 1].link_rows[r]];
+        s.c_link(r, c) = x[stages[k - 1].link_rows[r]];
+    if (inequalities == 0) continue;
+    auto t = s.inequality_work.col(c).head(inequalities);
+    for (int i = 0; i < inequalities; ++i) {
+      s.inequality_rhs(i, c) = x[s.inequality_rows[i]];
+      s.slack_rhs(i, c) = x[s.slacks[i]];
+      const double cp = s.slack_coupling[i], sigma = s.slack_diagonal[i];
+      t[i] = s.condensed[i] * s.inequality_rhs(i, c) -
+             cp * s.slack_rhs(i, c) / (cp * cp + s.inequality_regularization[i] * sigma);
+    }
+    // g += J^T t over the columns the rows touch (condense_inequalities found them): a dot
+    // product down each column, where a row of the column-major J is strided.
+    const auto J = s.inequality_jacobian.topRows(inequalities);
+    for (int j : s.inequality_columns) g[j] += J.col(j).dot(t);
   }
+}
+
+template <typename Function>
+void KnotKktSolver::Impl::for_each_stage(const Function& fn) {
+  // Capturing two pointers keeps the task within std::function's own storage: a solve
+  // allocates nothing, on any number of threads.
+  const auto range = [this, &fn](int part) {
+    const long K = layout.num_stages, parts = pool ? pool->size() : 1;
+    for (long k = K * part / parts; k < K * (part + 1) / parts; ++k) fn(static_cast<int>(k));
+  };
+  if (pool)
+    pool->run(range);
+  else
+    range(0);
 }
 
 void KnotKktSolver::Impl::solve_once(double* rhs, int C) {
   const int K = layout.num_stages;
-  gather(rhs, C);
-  for (Stage& s : stages) {
+  for_each_stage([&](int k) {
+    gather(k, rhs, C);
+    Stage& s = stages[k];
     for (int c = 0; c < C; ++c) {
       const double* x = rhs + static_cast<Eigen::Index>(c) * dimension;
       for (std::size_t i = 0; i < s.active_own.size(); ++i)
@@ -1052,7 +1072,7 @@ void KnotKktSolver::Impl::solve_once(double* rhs, int C) {
                                 s.own_jacobian.row(r).head(s.n).transpose();
       }
     }
-  }
+  });
 
   // Backward: reduce the right-hand sides as the factorization reduced the matrix.
   for (int k = K - 1; k >= 0; --k) {
@@ -1216,14 +1236,22 @@ void KnotKktSolver::Impl::solve_once(double* rhs, int C) {
     for (int c = 0; c < C; ++c) {
       double* x = rhs + static_cast<Eigen::Index>(c) * dimension;
       for (int i = 0; i < own; ++i) x[s.own_rows[s.active_own[i]]] = y(i, c);
-      for (int j = 0; j < s.n; ++j) x[s.primal[j]] = w(j, c);
+    }
+  }
+  // Each stage's primal step and what follows from it alone.
+  for_each_stage([&](int k) {
+    Stage& s = stages[k];
+    for (int c = 0; c < C; ++c) {
+      double* x = rhs + static_cast<Eigen::Index>(c) * dimension;
+      const auto w = s.w.col(c);
+      for (int j = 0; j < s.n; ++j) x[s.primal[j]] = w[j];
       for (int r : s.condensed_own)
         x[s.own_rows[r]] =
-            (s.own_jacobian.row(r).head(s.n).dot(w.col(c).head(s.n)) - s.condensed_rhs(r, c)) /
+            (s.own_jacobian.row(r).head(s.n).dot(w.head(s.n)) - s.condensed_rhs(r, c)) /
             s.own_regularization[r];
       recover_inequalities(s, c, x);
     }
-  }
+  });
 }
 
 namespace {
@@ -1471,7 +1499,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
 
 void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
   const int K = layout.num_stages;
-  gather(rhs, 1);
+  for_each_stage([&](int k) { gather(k, rhs, 1); });
 
   // Backward: each front's forward substitution, its rest handed to the previous front.
   for (int k = K - 1; k >= 0; --k) {
@@ -1584,9 +1612,12 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
       detail::apply_qr(QE, s.link_tau.data(), nS, top, reflector_work.data());
       for (int i = 0; i < mL; ++i) rhs[prev.link_rows[i]] = top[i];
     }
-    for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = wk[j];
-    recover_inequalities(s, 0, rhs);
   }
+  for_each_stage([&](int k) {
+    Stage& s = stages[k];
+    for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = s.w(j, 0);
+    recover_inequalities(s, 0, rhs);
+  });
 }
 
 // With a stage's primal solution w, its inequality rows' multipliers and slacks (condensed
@@ -1661,15 +1692,42 @@ const std::string& KnotKktSolver::diagnosis() const { return impl_->diagnosis; }
 
 void KnotKktSolver::Impl::accumulate_product(const double* x, double* out, double sign,
                                              int vectors) const {
-  const Eigen::Index end = static_cast<Eigen::Index>(vectors) * dimension;
-  for (std::size_t e = 0; e < rows.size(); ++e) {
-    const int i = rows[e], j = columns[e];
-    const double value = sign * values[e];
-    for (Eigen::Index o = 0; o < end; o += dimension) {
-      out[o + i] += value * x[o + j];
-      if (i != j) out[o + j] += value * x[o + i];
+  // The pattern in two halves, the second summed into a buffer of its own and added at the
+  // end: the halves run on two threads where there are, and the sums are the same for any
+  // number of threads.
+  const Eigen::Index size = static_cast<Eigen::Index>(vectors) * dimension;
+  ensure_size(product_half, size);
+  product_half.head(size).setZero();
+  // One reference captured keeps the task within std::function's own storage (no allocation).
+  const struct {
+    const Impl& impl;
+    const double* x;
+    double* out;
+    double sign;
+    Eigen::Index size;
+  } job{*this, x, out, sign, size};
+  const auto half = [&job](int part) {
+    if (part > 1) return;
+    const Impl& d = job.impl;
+    double* into = part == 0 ? job.out : d.product_half.data();
+    const std::size_t middle = d.rows.size() / 2;
+    const std::size_t first = part == 0 ? 0 : middle, last = part == 0 ? middle : d.rows.size();
+    for (std::size_t e = first; e < last; ++e) {
+      const int i = d.rows[e], j = d.columns[e];
+      const double value = job.sign * d.values[e];
+      for (Eigen::Index o = 0; o < job.size; o += d.dimension) {
+        into[o + i] += value * job.x[o + j];
+        if (i != j) into[o + j] += value * job.x[o + i];
+      }
     }
+  };
+  if (pool) {
+    pool->run(half);
+  } else {
+    half(0);
+    half(1);
   }
+  Eigen::Map<VectorXd>(out, size) += product_half.head(size);
 }
 
 void KnotKktSolver::multiply(const double* x, double* out) const {
