@@ -222,12 +222,21 @@ void run_table1_experiment(const ExperimentContext& context) {
   findings << fixed(mean(paper_ratio), 2)
            << " times the forward one, iterations about the same.] The paper's explanation, "
               "that the problem is not harder with forward dynamics but each iteration costs "
-              "more, "
-           << (per_iteration_ratio.empty()     ? "cannot be checked here (no pair solved)"
-               : mean(per_iteration_ratio) < 1 ? "holds on torq in the time per iteration"
-                                               : "does not hold on torq: its inverse-dynamics "
-                                                 "iterations are not cheaper")
-           << ".";
+              "more, ";
+  // Within 10 % the two formulations' iterations cost the same: the runs are single trials
+  // on a shared machine, whose times vary by more than that.
+  if (per_iteration_ratio.empty())
+    findings << "cannot be checked here (no pair solved)";
+  else if (mean(per_iteration_ratio) < 0.9)
+    findings << "holds on torq in the time per iteration";
+  else
+    findings << "does not hold on torq: its inverse-dynamics iterations cost "
+             << (mean(per_iteration_ratio) <= 1.1 ? "about as much as" : "more than")
+             << " the forward ones"
+             << (mean(iteration_difference) < 0
+                     ? ", and where inverse dynamics is faster it is by taking fewer iterations"
+                     : "");
+  findings << ".";
 
   std::ostringstream md;
   md << report_preamble(context, "Table I: time and iterations per task, formulation and solver")
