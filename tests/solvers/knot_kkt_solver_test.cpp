@@ -553,13 +553,14 @@ TEST_P(KnotKktElimination, SeveralRightHandSidesAreSolvedAsEachAlone) {
       const RandomSystem system = random_system(seed, options);
       KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
       if (solver.factorize(system.values.data()) == KktFactorizationStatus::Singular) continue;
-      const int N = solver.dimension(), C = 3;
+      // Three columns, and seven, which the reflectors take as a block (kFewColumns).
+      const int N = solver.dimension(), C = seed % 2 == 0 ? 3 : 7;
       std::mt19937 random(seed + 2000);
       std::normal_distribution<double> normal(0, 1);
       const MatrixXd rhs = MatrixXd::NullaryExpr(N, C, [&] { return normal(random); });
       MatrixXd together = rhs;
-      double relative[C] = {-1, -1, -1};
-      solver.solve_columns(together.data(), C, relative, 1e-14, 3);
+      std::vector<double> relative(C, -1);
+      solver.solve_columns(together.data(), C, relative.data(), 1e-14, 3);
       for (int c = 0; c < C; ++c) {
         VectorXd alone = rhs.col(c);
         const double alone_relative = solver.solve(alone.data(), 1e-14, 3);

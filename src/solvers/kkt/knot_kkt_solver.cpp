@@ -713,6 +713,8 @@ void KnotKktSolver::Impl::apply_inverse(double* rhs, int columns) {
 void KnotKktSolver::Impl::reserve_solve_columns(int columns) {
   if (columns <= solve_work_columns) return;
   solve_work_columns = columns;
+  // A reflector acting on more than a few columns works in a row of them (apply_reflector).
+  if (reflector_work.size() < static_cast<std::size_t>(columns)) reflector_work.resize(columns);
   for (Stage& s : stages)
     for (MatrixXd* m : {&s.condensed_rhs, &s.g, &s.b, &s.u0, &s.null_rhs, &s.vs, &s.f, &s.c_link,
                         &s.w, &s.rho, &s.y_rows, &s.deferred_dual, &s.ytmp, &s.link_dual,
