@@ -457,6 +457,9 @@ void KnotKktSolver::Impl::analyse() {
     s.condensed_own.reserve(own);
     s.condensed_rhs.setZero(own, 1);
     s.link_regularization.setZero(links);
+    // No delayed variables until a front delays some (factorize_front grows it), but as
+    // wide as its views.
+    s.delayed_coupling.setZero(0, s.n_max);
 
     // The factorization's matrices are sized by reserve_factor_storage(), for the
     // elimination that uses them; the vectors here, for the largest n_ext.
