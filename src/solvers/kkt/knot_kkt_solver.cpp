@@ -291,8 +291,9 @@ struct KnotKktSolver::Impl {
   void solve_once(double* rhs, int columns);
   // A stage's share of the right-hand sides (both eliminations), from rhs into its work.
   void gather(int k, const double* rhs, int columns);
-  // fn(k) for every stage, the stages split over the threads (set_threads) in contiguous
-  // ranges: for the solves' work that each stage does on its own entries alone.
+  // fn(k, part) for every stage k, the stages split over the threads (set_threads) in
+  // contiguous ranges, `part` the thread's (for a work space of its own): for the work that
+  // each stage does on its own entries alone.
   template <typename Function>
   void for_each_stage(const Function& fn);
   // KktElimination::Pivoted
@@ -1050,11 +1051,11 @@ void KnotKktSolver::Impl::gather(int k, const double* rhs, int columns) {
 
 template <typename Function>
 void KnotKktSolver::Impl::for_each_stage(const Function& fn) {
-  // Capturing two pointers keeps the task within std::function's own storage: a solve
-  // allocates nothing, on any number of threads.
+  // Capturing two pointers keeps the task within std::function's own storage: a
+  // factorization or a solve allocates nothing, on any number of threads.
   const auto range = [this, &fn](int part) {
     const long K = layout.num_stages, parts = pool ? pool->size() : 1;
-    for (long k = K * part / parts; k < K * (part + 1) / parts; ++k) fn(static_cast<int>(k));
+    for (long k = K * part / parts; k < K * (part + 1) / parts; ++k) fn(static_cast<int>(k), part);
   };
   if (pool)
     pool->run(range);
@@ -1064,7 +1065,7 @@ void KnotKktSolver::Impl::for_each_stage(const Function& fn) {
 
 void KnotKktSolver::Impl::solve_once(double* rhs, int C) {
   const int K = layout.num_stages;
-  for_each_stage([&](int k) {
+  for_each_stage([&](int k, int) {
     gather(k, rhs, C);
     Stage& s = stages[k];
     for (int c = 0; c < C; ++c) {
@@ -1244,7 +1245,7 @@ void KnotKktSolver::Impl::solve_once(double* rhs, int C) {
     }
   }
   // Each stage's primal step and what follows from it alone.
-  for_each_stage([&](int k) {
+  for_each_stage([&](int k, int) {
     Stage& s = stages[k];
     for (int c = 0; c < C; ++c) {
       double* x = rhs + static_cast<Eigen::Index>(c) * dimension;
@@ -1350,19 +1351,9 @@ bool KnotKktSolver::Impl::pair_links_with_state(int k, LinkWork& w) {
 // one per thread: each stage's result depends on its own entries alone, so the factors are
 // the same bit for bit for any number of threads.
 void KnotKktSolver::Impl::pair_all_links() {
-  // Capturing `this` alone keeps the task within std::function's own storage: a
-  // factorization allocates nothing, on any number of threads.
-  const auto pair_range = [this](int part) {
-    const long K = layout.num_stages, parts = static_cast<long>(link_work.size());
-    const int first = 1 + static_cast<int>((K - 1) * part / parts);
-    const int last = 1 + static_cast<int>((K - 1) * (part + 1) / parts);
-    for (int k = first; k < last; ++k)
-      stages[k].links_determine_state = pair_links_with_state(k, link_work[part]);
-  };
-  if (pool)
-    pool->run(pair_range);
-  else
-    pair_range(0);
+  for_each_stage([this](int k, int part) {
+    if (k > 0) stages[k].links_determine_state = pair_links_with_state(k, link_work[part]);
+  });
   links_paired = true;
 }
 
@@ -1504,7 +1495,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
 
 void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
   const int K = layout.num_stages;
-  for_each_stage([&](int k) { gather(k, rhs, 1); });
+  for_each_stage([&](int k, int) { gather(k, rhs, 1); });
 
   // Backward: each front's forward substitution, its rest handed to the previous front.
   for (int k = K - 1; k >= 0; --k) {
@@ -1618,7 +1609,7 @@ void KnotKktSolver::Impl::solve_pivoted(double* rhs) {
       for (int i = 0; i < mL; ++i) rhs[prev.link_rows[i]] = top[i];
     }
   }
-  for_each_stage([&](int k) {
+  for_each_stage([&](int k, int) {
     Stage& s = stages[k];
     for (int j = 0; j < s.n; ++j) rhs[s.primal[j]] = s.w(j, 0);
     recover_inequalities(s, 0, rhs);
