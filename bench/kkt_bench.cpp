@@ -70,7 +70,19 @@ struct Timing {
   double mumps_residual = 0;
   long mumps_factor_entries = 0;
   TorqTiming pivoted, riccati;
+  // torq's factorizations that end at the first stage showing a wrong inertia, as both
+  // interior-point methods use them (KnotKktSolver::set_stop_at_wrong_inertia).
+  double riccati_stop_ms = 1e300, pivoted_stop_ms = 1e300;
 };
+
+// The time of one factorization, folded into the minimum so far.
+void time_factorization(KnotKktSolver& torq, const Matrix& m, double& ms) {
+  const auto start = std::chrono::steady_clock::now();
+  torq.factorize(m.values.data());
+  ms = std::min(
+      ms,
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+}
 
 // Both solvers' solves are refined as their interior-point methods refine them: Ipopt's
 // (residual_ratio_max 1e-10, min_refinement_steps 1, max_refinement_steps 10) for MUMPS,
@@ -146,6 +158,10 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only, bool pivote
   test::MumpsFactorization mumps(n, m.rows, m.columns);
   KnotKktSolver pivoted(m.layout, m.rows, m.columns, KktElimination::Pivoted);
   KnotKktSolver riccati(m.layout, m.rows, m.columns, KktElimination::Riccati);
+  KnotKktSolver pivoted_stop(m.layout, m.rows, m.columns, KktElimination::Pivoted);
+  KnotKktSolver riccati_stop(m.layout, m.rows, m.columns, KktElimination::Riccati);
+  pivoted_stop.set_stop_at_wrong_inertia(true);
+  riccati_stop.set_stop_at_wrong_inertia(true);
   Eigen::VectorXd b(n);
   for (int i = 0; i < n; ++i) b[i] = std::sin(1.0 + i);  // a fixed, dense right-hand side
   Timing t;
@@ -153,6 +169,7 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only, bool pivote
   // --torq-only: MUMPS neither factorizes nor solves (a solve without a factorization would
   // time nothing), and its columns print nan.
   if (torq_only) t.mumps_ms = t.mumps_factor_ms = t.mumps_residual = NAN;
+  if (!pivoted_too) t.pivoted_stop_ms = NAN;
   for (int r = 0; r < repetitions; ++r) {
     if (!torq_only) {
       const auto start = std::chrono::steady_clock::now();
@@ -170,6 +187,8 @@ Timing time_matrix(const Matrix& m, int repetitions, bool torq_only, bool pivote
     }
     if (pivoted_too) time_torq(pivoted, m, b, t.pivoted);
     time_torq(riccati, m, b, t.riccati);
+    if (pivoted_too) time_factorization(pivoted_stop, m, t.pivoted_stop_ms);
+    time_factorization(riccati_stop, m, t.riccati_stop_ms);
   }
   return t;
 }
@@ -222,7 +241,7 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
     const int knots = task.problem.num_knots;
     std::printf(
         "%-12s %-8s %5d %4zu %7zu %9.2f %9.2f %9.2f %9.2f %6.1f %6.1f %8.1f %7d %7d%s %9.1e "
-        "%9.1e %6.1f  %9.2f %7d%s %9.1e  %7.2f %7.2f\n",
+        "%9.1e %6.1f  %9.2f %7d%s %9.1e  %7.2f %7.2f  %7.2f %7.2f\n",
         name.c_str(), dynamics_formulation_name(dynamics).data(), knots, i, m.layout.stage.size(),
         t.mumps_factor_ms, t.mumps_ms, t.riccati.factor_ms, t.riccati.ms,
         t.mumps_factor_ms / t.riccati.factor_ms, t.mumps_ms / t.riccati.ms,
@@ -230,7 +249,7 @@ void run(const std::string& name, double rate, DynamicsFormulation dynamics,
         t.riccati.certified ? " " : "*", t.mumps_residual, t.riccati.residual,
         t.mumps_factor_entries / 1e6, pivoted_too ? t.pivoted.ms : NAN, t.pivoted.negative,
         t.pivoted.certified ? " " : "*", t.pivoted.residual, t.riccati.two_solves_ms,
-        t.riccati.paired_ms);
+        t.riccati.paired_ms, t.riccati_stop_ms, t.pivoted_stop_ms);
     for (const auto& [elimination, timing] :
          {std::pair{"Riccati", &t.riccati}, {"pivoted", &t.pivoted}})
       if (timing->residual < 0 && !timing->diagnosis.empty())
@@ -292,13 +311,15 @@ int main(int argc, char** argv) {
       "not a minimizer's inertia)\ntorq:     the Riccati elimination; pivoted: "
       "the pivoted elimination, factorization + solve (nan: not timed, over 250 knots); res -1: "
       "singular\n2 rhs:    the Riccati elimination's solves of two right-hand sides, ms: one after "
-      "the other (2 x 1), and together (1 x 2)\n\n");
+      "the other (2 x 1), and together (1 x 2)\nstop:     factorizations that end at the first "
+      "stage showing a wrong inertia, as torq's interior-point method and Ipopt use them, ms: "
+      "Riccati (r stop), pivoted (p stop)\n\n");
   std::printf(
       "%-12s %-8s %5s %4s %7s %9s %9s %9s %9s %6s %6s %8s %7s %7s  %9s %9s %6s  %9s %7s  %9s  "
-      "%7s %7s\n",
+      "%7s %7s  %7s %7s\n",
       "task", "dynamics", "knots", "mat", "dim", "MUMPS fac", "MUMPS", "torq fact", "torq",
       "r fact", "ratio", "us/knot", "neg M", "neg T", "res M", "res T", "fill M", "pivoted",
-      "neg P", "res P", "2 x 1", "1 x 2");
+      "neg P", "res P", "2 x 1", "1 x 2", "r stop", "p stop");
   for (const std::string& name : settings.tasks)
     for (DynamicsFormulation dynamics :
          {DynamicsFormulation::Inverse, DynamicsFormulation::Forward})

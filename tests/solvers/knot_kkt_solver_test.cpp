@@ -24,6 +24,7 @@ using Eigen::VectorXd;
 struct Options {
   int stages = 6;
   bool indefinite = false;             // stage Hessians with negative curvature
+  double indefinite_shift = 1.5;       // then H - shift I (H's eigenvalues are at least 0.5)
   bool dependent_rows = false;         // one equality row repeated
   double regularization = 0;           // delta_c on every multiplier
   bool varied_regularization = false;  // each row its own delta in [r/100, 100 r]
@@ -101,7 +102,7 @@ RandomSystem random_system(unsigned seed, const Options& options) {
     const int n = static_cast<int>(primal.size());
     MatrixXd B = MatrixXd::NullaryExpr(n, n, [&] { return normal(random); });
     MatrixXd H = B * B.transpose() / std::max(n, 1) + 0.5 * MatrixXd::Identity(n, n);
-    if (options.indefinite) H -= 1.5 * MatrixXd::Identity(n, n);
+    if (options.indefinite) H -= options.indefinite_shift * MatrixXd::Identity(n, n);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j <= i; ++j) set(primal[i], primal[j], H(i, j));
     // Own rows: pure-state ones on the state, mixed ones on everything.
@@ -284,6 +285,55 @@ TEST_P(KnotKktElimination, IndefiniteStagesReportTheExactInertia) {
   for (unsigned seed = 0; seed < 40; ++seed)
     wrong += check(seed, options, GetParam()) == KktFactorizationStatus::WrongInertia;
   EXPECT_GT(wrong, 20);
+}
+
+// Stopped at the first stage that shows a wrong inertia, the factorization gives the dense
+// reference's verdict: Success exactly where the matrix has a minimizer's inertia (n positive,
+// m negative eigenvalues), and some of the others end before the first stage. Stage Hessians
+// with negative curvature of several sizes: some only in directions the rows fix (a
+// minimizer's inertia all the same), which must not stop the recursion.
+TEST_P(KnotKktElimination, StoppingAtAWrongInertiaGivesTheDenseVerdict) {
+  int minimizers = 0, wrong = 0, stopped = 0;
+  for (const double shift : {0.6, 1.0, 1.5})
+    for (const bool pure_state_rows : {true, false})
+      for (unsigned seed = 0; seed < 30; ++seed) {
+        Options options;
+        options.indefinite = true;
+        options.indefinite_shift = shift;
+        options.pure_state_rows = pure_state_rows;
+        options.wide_last_link = pure_state_rows;
+        const RandomSystem system = random_system(seed, options);
+        KnotKktSolver solver(system.layout, system.rows, system.columns, GetParam());
+        solver.set_stop_at_wrong_inertia(true);
+        const KktFactorizationStatus status = solver.factorize(system.values.data());
+        const KktInertia expected = dense_inertia(system.dense);
+        ASSERT_EQ(expected.zero, 0) << "seed " << seed;
+        const bool minimizer =
+            expected.positive == solver.num_primal() && expected.negative == solver.num_dual();
+        EXPECT_EQ(status, minimizer ? KktFactorizationStatus::Success
+                                    : KktFactorizationStatus::WrongInertia)
+            << "seed " << seed << ", shift " << shift << ": " << solver.diagnosis();
+        minimizers += minimizer;
+        wrong += !minimizer;
+        const bool stopped_here = solver.diagnosis().find("stopped there") != std::string::npos;
+        stopped += stopped_here;
+        // A stopped factorization's inertia is an estimate, but never a minimizer's count (an
+        // Ipopt reading it must see a wrong inertia).
+        if (stopped_here) {
+          const KktInertia estimate = solver.inertia();
+          EXPECT_NE(estimate.negative, solver.num_dual()) << "seed " << seed;
+          EXPECT_EQ(estimate.positive + estimate.negative, solver.dimension()) << "seed " << seed;
+        }
+        if (status != KktFactorizationStatus::Success) continue;
+        // Where it does not stop, the factors are those of the exact count's run.
+        VectorXd x = VectorXd::Ones(solver.dimension());
+        const VectorXd rhs = x;
+        solver.solve(x.data(), 1e-14, 3);
+        EXPECT_LE((system.dense * x - rhs).cwiseAbs().maxCoeff(), 1e-9) << "seed " << seed;
+      }
+  EXPECT_GT(minimizers, 20);
+  EXPECT_GT(wrong, 20);
+  EXPECT_GT(stopped, wrong / 2);
 }
 
 TEST_P(KnotKktElimination, WithoutPureStateRowsOrWideLinks) {

@@ -82,6 +82,9 @@ NewtonSystem::NewtonSystem(const InteriorPointNlp& nlp, KktElimination eliminati
                                             elimination);
   // The method answers a breakdown with its restoration phase, not a regularization.
   solver_->set_breakdown(KktBreakdown::Early);
+  // Its inertia correction only solves with a minimizer's inertia (the limited-memory
+  // Hessian's base matrix included): any other ends the factorization where it shows.
+  solver_->set_stop_at_wrong_inertia(true);
   solver_->set_threads(nlp.threads());
   new (&values_) Eigen::Map<VectorX<double>>(solver_->value_buffer(), entries_made);
   if (limited_memory_history > 0) {

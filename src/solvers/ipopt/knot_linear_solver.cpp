@@ -103,6 +103,9 @@ void analyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint
   try {
     context->solver = std::make_unique<KnotKktSolver>(*layout, rows, columns, context->elimination);
     context->solver->set_threads(context->threads);
+    // Ipopt refactorizes a matrix of the wrong inertia with a larger delta_w before it solves
+    // with it: the count need only differ from the multipliers' number.
+    context->solver->set_stop_at_wrong_inertia(true);
   } catch (const std::exception& error) {
     context->error = std::string("torq linear solver: ") + error.what();
     info[kFlag] = -1;
@@ -137,7 +140,8 @@ void factorize(ipfint*, ipfint*, const ipfint*, const ipfint*, double* a, ipfint
     return;
   }
   // With a positive definite reduced Hessian at every stage the inertia is a minimizer's;
-  // otherwise the exact count, which differs from the multipliers' number.
+  // otherwise the count where the factorization stopped, made to differ from the
+  // multipliers' number.
   info[kNegativeEigenvalues] =
       status == KktFactorizationStatus::Success
           ? context->solver->num_dual()

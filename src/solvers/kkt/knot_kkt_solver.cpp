@@ -174,7 +174,8 @@ struct KnotKktSolver::Impl {
     int nf = 0, nd_in = 0;
     MatrixXd front;  // the factor's columns (L below its pivots): front rows x pivots
     detail::FrontFactorization pivots;
-    MatrixXd delayed_coupling;  // nd_in x n_max: with this stage's primal variables
+    MatrixXd delayed_coupling;         // nd_in x n_max: with this stage's primal variables
+    std::vector<char> delayed_is_row;  // per delayed variable: a row's multiplier (or primal)
     VectorXd delayed_rhs, delayed_solution, front_y, gs0;
 
     // --- the inequality rows' condensation (both eliminations) ---------------------------
@@ -222,7 +223,11 @@ struct KnotKktSolver::Impl {
   std::string diagnosis;
   bool factorized = false;
   bool auxiliary_active = false;
-  bool recursion_stopped = false;      // a stage could not be eliminated: inertia incomplete
+  bool recursion_stopped = false;  // a stage could not be eliminated: inertia incomplete
+  // set_stop_at_wrong_inertia; and the pivoted elimination's negative pivots that a
+  // minimizer's KKT matrix has over the stages eliminated so far (factorize_front).
+  bool stop_at_wrong_inertia = false;
+  int expected_negative = 0;
   std::vector<double> reflector_work;  // one row of the widest block a reflector acts on
   // The pairing of each stage's incoming link rows with its state depends on the matrix
   // alone, not on the recursion's cost-to-go: it is done for every stage before the
@@ -629,16 +634,25 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   }
   if (elimination != KktElimination::Automatic) return factorize_once(values_in);
   if (prefer_riccati) {
+    // Whether the recursion's wrong inertia is trusted is decided on exact counts (its own
+    // against the pivoted fronts'); only a trusted recursion stops at its verdict.
+    const bool stop = stop_at_wrong_inertia;
+    stop_at_wrong_inertia = stop && trust_riccati_inertia;
     pivoted = false;
     const KktFactorizationStatus riccati = factorize_once(values_in);
     if (riccati == KktFactorizationStatus::Success) {
       trust_riccati_inertia = false;
+      stop_at_wrong_inertia = stop;
       return riccati;
     }
-    if (riccati == KktFactorizationStatus::WrongInertia && trust_riccati_inertia) return riccati;
+    if (riccati == KktFactorizationStatus::WrongInertia && trust_riccati_inertia) {
+      stop_at_wrong_inertia = stop;
+      return riccati;
+    }
     const KktInertia riccati_inertia = inertia;
     pivoted = true;
     const KktFactorizationStatus status = factorize_once(values_in);
+    stop_at_wrong_inertia = stop;
     // The pivoted elimination confirmed the Riccati recursion's count: the inertia
     // correction's next, more regularized matrices take the recursion's count until one
     // succeeds. Another count: the recursion's was its cancellation's, so the pivoted
@@ -787,12 +801,13 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* matrix_
   work.cost_to_go.setZero();
   for (Stage& s : stages) s.num_deferred_in = s.nd_in = 0;
   recursion_stopped = false;
+  expected_negative = 0;
   for (int k = layout.num_stages - 1; k >= 0; --k) {
     const KktFactorizationStatus status = pivoted ? factorize_front(k) : factorize_stage(k);
     if (status == KktFactorizationStatus::Singular || status == KktFactorizationStatus::Breakdown)
       return status;
     // After a wrong inertia keep going (the count stays exact), unless the stage could not
-    // be eliminated at all.
+    // be eliminated at all or the caller asked for the verdict alone.
     if (recursion_stopped) return KktFactorizationStatus::WrongInertia;
   }
   if (auxiliary_active)
@@ -941,6 +956,18 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
       inertia.positive += nb;
       Hbb.triangularView<Eigen::Lower>().solveInPlace(Hbs);  // L^-1 Hbs
       V.noalias() -= Hbs.transpose() * Hbs;
+    } else if (stop_at_wrong_inertia) {
+      // An indefinite reduced Hessian leaves fewer than n positive eigenvalues whatever the
+      // other stages hold (each of their pieces has a fixed count but their own reduced
+      // Hessians, which give at most their size): the verdict is known here.
+      diagnosis = "stage " + std::to_string(k) + ": reduced Hessian of " + std::to_string(nb) +
+                  " controls is not positive definite (stopped there)";
+      recursion_stopped = true;
+      // At least one negative eigenvalue too many (a zero one is counted so too).
+      inertia.negative = num_dual + 1;
+      inertia.positive = dimension - inertia.negative;
+      inertia.zero = 0;
+      return KktFactorizationStatus::WrongInertia;
     } else {
       Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(work.null_copy.topLeftCorner(nb, nb));
       const VectorXd& lambda = eigen.eigenvalues();
@@ -1462,6 +1489,34 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   inertia.positive += s.pivots.positive;
   inertia.negative += s.pivots.negative;
   const int eliminated = s.pivots.eliminated, remaining = nf - eliminated;
+  const auto is_row = [&](int variable) {
+    return variable >= nU && (variable < nU + own || s.delayed_is_row[variable - nU - own]);
+  };
+  int rows_delayed = k > 0 ? mL - nS : 0;  // the link rows beyond the state's count
+  for (int position = eliminated; position < nf; ++position)
+    rows_delayed += is_row(s.pivots.order[position]) ? 1 : 0;
+  // 4b. Where no row is delayed out of this front, the variables and rows eliminated so far
+  //     (S) are a KKT system of their own: no row outside S touches a variable in S, so a
+  //     step in S's null space, zero elsewhere, is one in the whole matrix's. A minimizer's
+  //     KKT matrix then has K_SS with a minimizer's inertia, whose negative eigenvalues are
+  //     S's rows, and K_SS's inertia is that of S's pivots: any other count is a verdict.
+  int rows_delayed_in = 0;  // from the next front: counted out there, pivoted or delayed here
+  for (int i = 0; i < nd; ++i) rows_delayed_in += s.delayed_is_row[i];
+  expected_negative +=
+      own + static_cast<int>(s.inequality_rows.size()) + mL + rows_delayed_in - rows_delayed;
+  if (stop_at_wrong_inertia && rows_delayed == 0 && k > 0 &&
+      inertia.negative != expected_negative) {
+    diagnosis = "stages " + std::to_string(k) +
+                " to the last: " + std::to_string(inertia.negative) +
+                " negative pivots where a minimizer's KKT matrix has " +
+                std::to_string(expected_negative) + " (stopped there)";
+    recursion_stopped = true;
+    // The stages not eliminated counted as a minimizer's would have them: each of the
+    // rows left a negative eigenvalue (exact where the rest is regular).
+    inertia.negative += num_dual - expected_negative;
+    inertia.positive = dimension - inertia.negative;
+    return KktFactorizationStatus::WrongInertia;
+  }
   // What the solves need of the front: its factor's columns.
   ensure_size_with_headroom(s.front, N, eliminated);
   s.front.topLeftCorner(N, eliminated) = A.leftCols(eliminated);
@@ -1490,6 +1545,11 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
       A.block(nf, eliminated, np, remaining).transpose();
   prev.delayed_coupling.block(remaining, 0, extra, np) = s.link_rest.topLeftCorner(extra, np);
   prev.nd_in = delayed;
+  // Grows only (a vector keeps its capacity): no allocation once the delays have peaked.
+  if (static_cast<int>(prev.delayed_is_row.size()) < delayed) prev.delayed_is_row.resize(delayed);
+  for (int i = 0; i < remaining; ++i)
+    prev.delayed_is_row[i] = is_row(s.pivots.order[eliminated + i]) ? 1 : 0;
+  for (int i = remaining; i < delayed; ++i) prev.delayed_is_row[i] = 1;  // the extra link rows
   return status;
 }
 
@@ -1681,6 +1741,7 @@ void KnotKktSolver::set_threads(int threads) {
 
 void KnotKktSolver::set_breakdown(KktBreakdown breakdown) { impl_->breakdown = breakdown; }
 void KnotKktSolver::set_equilibration(bool equilibrate) { impl_->equilibrate = equilibrate; }
+void KnotKktSolver::set_stop_at_wrong_inertia(bool stop) { impl_->stop_at_wrong_inertia = stop; }
 KktElimination KnotKktSolver::last_elimination() const {
   return impl_->pivoted ? KktElimination::Pivoted : KktElimination::Riccati;
 }

@@ -162,10 +162,22 @@ class KnotKktSolver {
   /// effort: 1e-9 to 1e24, where K's computed inertia was wrong and D K D's is exact).
   /// Off unless set; it applies from the next factorize().
   void set_equilibration(bool equilibrate);
+  /// With it, a factorization ends at the first stage that shows the matrix has not a
+  /// minimizer's inertia (FATROP's way): WrongInertia and no solve, for a caller that only
+  /// raises its regularization then (an interior-point method's inertia correction). The
+  /// Riccati elimination knows it at an indefinite reduced Hessian; the pivoted one where a
+  /// front delays no row, so that the stages eliminated so far form a KKT system of their
+  /// own, whose inertia must be a minimizer's too. inertia() is then an estimate: the
+  /// Riccati elimination's one negative eigenvalue too many (it has at least that), the
+  /// pivoted one's the count so far with the stages left counted as a minimizer's (Ipopt
+  /// reads fewer negative eigenvalues than rows as a singular matrix, more as a wrong
+  /// inertia). Off unless set (then the count is exact).
+  void set_stop_at_wrong_inertia(bool stop);
   /// The elimination of the last factorization: Pivoted or Riccati (the automatic one tries
   /// both).
   KktElimination last_elimination() const;
-  /// The inertia of the last factorized matrix (exact unless it was singular).
+  /// The inertia of the last factorized matrix (exact unless it was singular, or the
+  /// factorization stopped at a wrong inertia: set_stop_at_wrong_inertia).
   KktInertia inertia() const;
   /// What went wrong in the last factorization, e.g. "stage 3: 2 dependent equality rows".
   const std::string& diagnosis() const;
