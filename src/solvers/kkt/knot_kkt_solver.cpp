@@ -1495,24 +1495,29 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   int rows_delayed = k > 0 ? mL - nS : 0;  // the link rows beyond the state's count
   for (int position = eliminated; position < nf; ++position)
     rows_delayed += is_row(s.pivots.order[position]) ? 1 : 0;
-  // 4b. Where no row is delayed out of this front, the variables and rows eliminated so far
-  //     (S) are a KKT system of their own: no row outside S touches a variable in S, so a
-  //     step in S's null space, zero elsewhere, is one in the whole matrix's. A minimizer's
-  //     KKT matrix then has K_SS with a minimizer's inertia, whose negative eigenvalues are
-  //     S's rows, and K_SS's inertia is that of S's pivots: any other count is a verdict.
+  // 4b. The variables and rows eliminated so far (S; K_SS nonsingular, its inertia that of
+  //     S's pivots) against the q rows delayed out of this front, the only rows outside S
+  //     that touch S's variables. In a minimizer's KKT matrix W is positive definite on the
+  //     steps that vanish outside S and meet every row, so on the null space of S's r rows
+  //     it has at most q eigenvalues that are not positive, and K_SS has between r and r + q
+  //     negative eigenvalues (exactly r where q = 0). Any other count is a verdict.
   int rows_delayed_in = 0;  // from the next front: counted out there, pivoted or delayed here
   for (int i = 0; i < nd; ++i) rows_delayed_in += s.delayed_is_row[i];
   expected_negative +=
       own + static_cast<int>(s.inequality_rows.size()) + mL + rows_delayed_in - rows_delayed;
-  if (stop_at_wrong_inertia && rows_delayed == 0 && k > 0 &&
-      inertia.negative != expected_negative) {
-    diagnosis = "stages " + std::to_string(k) +
-                " to the last: " + std::to_string(inertia.negative) +
-                " negative pivots where a minimizer's KKT matrix has " +
-                std::to_string(expected_negative) + " (stopped there)";
+  if (stop_at_wrong_inertia && k > 0 &&
+      (inertia.negative > expected_negative + rows_delayed ||
+       (rows_delayed == 0 && inertia.negative != expected_negative))) {
+    diagnosis =
+        "stages " + std::to_string(k) + " to the last: " + std::to_string(inertia.negative) +
+        " negative pivots where a minimizer's KKT matrix has " + std::to_string(expected_negative) +
+        (rows_delayed > 0 ? " to " + std::to_string(expected_negative + rows_delayed)
+                          : std::string()) +
+        " (stopped there)";
     recursion_stopped = true;
     // The stages not eliminated counted as a minimizer's would have them: each of the
-    // rows left a negative eigenvalue (exact where the rest is regular).
+    // rows left a negative eigenvalue (exact where those stages and the delayed rows are
+    // regular).
     inertia.negative += num_dual - expected_negative;
     inertia.positive = dimension - inertia.negative;
     return KktFactorizationStatus::WrongInertia;
