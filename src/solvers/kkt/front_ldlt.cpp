@@ -195,7 +195,7 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
       apply_block(a, work, block, p, fully_summed);
       continue;
     }
-    bool current = partner < 0 && chosen >= 0;  // vc is the chosen 1 x 1 pivot's column
+    bool current = chosen >= 0;  // vc (and vr) hold the chosen pivot's up-to-date column(s)
     if (chosen < 0) {
       if (!force) break;
       // Nothing to delay to: the largest diagonal entry, else the largest off-diagonal pair,
@@ -243,8 +243,17 @@ void partial_ldlt(Eigen::Ref<Eigen::MatrixXd> a, int fully_summed, double thresh
       swap_positions(a, p, chosen, p, f, work, block);
       if (partner == p) partner = chosen;  // the partner was at p and moved to chosen
       swap_positions(a, p + 1, partner, p, f, work, block);
-      current_column(a, work, block, p, p, vc);
-      current_column(a, work, block, p, p + 1, vr);
+      // The search's columns (c's in vc, r's in vr) with their rows swapped as the
+      // positions were; the forced pivot's are brought up to date here.
+      if (current) {
+        std::swap(vc[0], vc[chosen - p]);
+        std::swap(vr[0], vr[chosen - p]);
+        std::swap(vc[1], vc[partner - p]);
+        std::swap(vr[1], vr[partner - p]);
+      } else {
+        current_column(a, work, block, p, p, vc);
+        current_column(a, work, block, p, p + 1, vr);
+      }
       a.col(p).tail(m) = vc;
       a.col(p + 1).tail(m) = vr;
       work.pending.col(block.count).segment(p, m) = vc;
