@@ -954,8 +954,11 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
     Eigen::LLT<Eigen::Ref<MatrixXd>> llt(Hbb);
     if (llt.info() == Eigen::Success) {
       inertia.positive += nb;
-      Hbb.triangularView<Eigen::Lower>().solveInPlace(Hbs);  // L^-1 Hbs
-      V.noalias() -= Hbs.transpose() * Hbs;
+      // (Not on empty blocks: Eigen's triangular solve then reads through a null pointer.)
+      if (nb > 0 && nS > 0) {
+        Hbb.triangularView<Eigen::Lower>().solveInPlace(Hbs);  // L^-1 Hbs
+        V.noalias() -= Hbs.transpose() * Hbs;
+      }
     } else if (stop_at_wrong_inertia) {
       // An indefinite reduced Hessian leaves fewer than n positive eigenvalues whatever the
       // other stages hold (each of their pieces has a fixed count but their own reduced
