@@ -41,12 +41,13 @@ test: deps
 
 # The tests again with AddressSanitizer and UndefinedBehaviorSanitizer (TORQ_SANITIZE), in a
 # build folder of their own: the spatial algebra, the models, the dynamics algorithms and
-# their derivatives, and the readers' mutation tests (README, "Checks"). The transcription's
-# and the solvers' tests can join them (append their layers here) once CI's time allows; the
+# their derivatives, the readers' mutation tests and the KKT solver's tests (README,
+# "Checks"). The transcription's and the other solvers' tests can join them (append their
+# layers here) once CI's time allows; the
 # command line, the simulator and the viewer, with the full solves of the tasks, stay with
 # `make test`: built and run under the sanitizers they would more than double CI's time.
 SANITIZE_DIR ?= build-sanitize
-SANITIZE_LAYERS := common spatial model algorithms fuzz
+SANITIZE_LAYERS := common spatial model algorithms fuzz kkt
 sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DTORQ_SANITIZE=ON $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_DIR) -j$(JOBS) --target $(foreach layer,$(SANITIZE_LAYERS),torq_$(layer)_tests)

@@ -32,6 +32,19 @@ foreach(layer common spatial model algorithms apps transcription solvers tasks v
   endif()
 endforeach()
 
+# The KKT solver's tests once more as a layer of their own ("kkt") in sanitized builds, for
+# `make sanitize`: they need neither Ipopt nor MUMPS, which the solvers' other tests run
+# (torq_kkt, the solver's library, is defined with the solvers at the top level).
+if(TORQ_SANITIZE)
+  add_executable(torq_kkt_tests ${CMAKE_CURRENT_SOURCE_DIR}/solvers/knot_kkt_solver_test.cpp
+                                ${CMAKE_CURRENT_SOURCE_DIR}/solvers/front_ldlt_test.cpp
+                                ${CMAKE_CURRENT_SOURCE_DIR}/solvers/householder_qr_test.cpp)
+  target_include_directories(torq_kkt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(torq_kkt_tests PRIVATE torq_kkt GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(torq_kkt_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
+                       PROPERTIES LABELS kkt)
+endif()
+
 # The MuJoCo cross-checks are their own executable: torq's MJCF (through torq_simulation,
 # linked at the top level) and, independently of it, MuJoCo's own URDF reader.
 find_package(mujoco REQUIRED)
