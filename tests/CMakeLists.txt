@@ -39,7 +39,9 @@ if(TORQ_SANITIZE)
   add_executable(torq_kkt_tests ${CMAKE_CURRENT_SOURCE_DIR}/solvers/knot_kkt_solver_test.cpp
                                 ${CMAKE_CURRENT_SOURCE_DIR}/solvers/front_ldlt_test.cpp
                                 ${CMAKE_CURRENT_SOURCE_DIR}/solvers/householder_qr_test.cpp)
-  target_include_directories(torq_kkt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # The front factorization's and the QR's headers are the solver's own, under src/.
+  target_include_directories(torq_kkt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                    ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(torq_kkt_tests PRIVATE torq_kkt GTest::gtest GTest::gtest_main)
   gtest_discover_tests(torq_kkt_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
                        PROPERTIES LABELS kkt)
