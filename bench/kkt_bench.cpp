@@ -75,13 +75,14 @@ struct Timing {
   double riccati_stop_ms = 1e300, pivoted_stop_ms = 1e300;
 };
 
-// The time of one factorization, folded into the minimum so far.
-void time_factorization(KnotKktSolver& torq, const Matrix& m, double& ms) {
+// One factorization by torq, its time folded into the minimum so far.
+KktFactorizationStatus time_factorization(KnotKktSolver& torq, const Matrix& m, double& ms) {
   const auto start = std::chrono::steady_clock::now();
-  torq.factorize(m.values.data());
+  const KktFactorizationStatus status = torq.factorize(m.values.data());
   ms = std::min(
       ms,
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  return status;
 }
 
 // Both solvers' solves are refined as their interior-point methods refine them: Ipopt's
@@ -113,10 +114,7 @@ void refined_mumps_solve(test::MumpsFactorization& mumps, const Matrix& m, const
 // One factorization and solve by torq, its times folded into the minimum so far.
 void time_torq(KnotKktSolver& torq, const Matrix& m, const Eigen::VectorXd& b, TorqTiming& t) {
   const auto start = std::chrono::steady_clock::now();
-  const KktFactorizationStatus status = torq.factorize(m.values.data());
-  t.factor_ms = std::min(
-      t.factor_ms,
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  const KktFactorizationStatus status = time_factorization(torq, m, t.factor_ms);
   Eigen::VectorXd x = b;
   const bool solvable =
       status == KktFactorizationStatus::Success || status == KktFactorizationStatus::WrongInertia;

@@ -224,10 +224,13 @@ struct KnotKktSolver::Impl {
   bool factorized = false;
   bool auxiliary_active = false;
   bool recursion_stopped = false;  // a stage could not be eliminated: inertia incomplete
-  // set_stop_at_wrong_inertia; and the pivoted elimination's negative pivots that a
-  // minimizer's KKT matrix has over the stages eliminated so far (factorize_front).
+  // set_stop_at_wrong_inertia; whether the factorization running stops so (factorize_once's
+  // `stop`: the automatic elimination's confirmations need exact counts); and the rows of the
+  // stages the pivoted elimination has taken so far with the link rows into them
+  // (factorize_front's bound).
   bool stop_at_wrong_inertia = false;
-  int expected_negative = 0;
+  bool stopping = false;
+  int rows_so_far = 0;
   std::vector<double> reflector_work;  // one row of the widest block a reflector acts on
   // The pairing of each stage's incoming link rows with its state depends on the matrix
   // alone, not on the recursion's cost-to-go: it is done for every stage before the
@@ -267,7 +270,8 @@ struct KnotKktSolver::Impl {
   void accumulate_product(const double* x, double* out, double sign, int vectors) const;
   mutable VectorXd product_half;  // the pattern's second half's share of a product
   KktFactorizationStatus factorize(const double* values_in);
-  KktFactorizationStatus factorize_once(const double* matrix_values);
+  /// `stop`: end at the first stage that shows a wrong inertia (set_stop_at_wrong_inertia).
+  KktFactorizationStatus factorize_once(const double* matrix_values, bool stop);
   KktElimination elimination = KktElimination::Automatic;
   bool pivoted = true;          // the elimination of the last factorization: pivoted, or Riccati
   bool prefer_riccati = false;  // Automatic: try the Riccati elimination first (factorize)
@@ -632,27 +636,22 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
   } else {
     values_in = values.data();
   }
-  if (elimination != KktElimination::Automatic) return factorize_once(values_in);
+  const bool stop = stop_at_wrong_inertia;
+  if (elimination != KktElimination::Automatic) return factorize_once(values_in, stop);
   if (prefer_riccati) {
     // Whether the recursion's wrong inertia is trusted is decided on exact counts (its own
     // against the pivoted fronts'); only a trusted recursion stops at its verdict.
-    const bool stop = stop_at_wrong_inertia;
-    stop_at_wrong_inertia = stop && trust_riccati_inertia;
+    const bool stop_trusted = stop && trust_riccati_inertia;
     pivoted = false;
-    const KktFactorizationStatus riccati = factorize_once(values_in);
+    const KktFactorizationStatus riccati = factorize_once(values_in, stop_trusted);
     if (riccati == KktFactorizationStatus::Success) {
       trust_riccati_inertia = false;
-      stop_at_wrong_inertia = stop;
       return riccati;
     }
-    if (riccati == KktFactorizationStatus::WrongInertia && trust_riccati_inertia) {
-      stop_at_wrong_inertia = stop;
-      return riccati;
-    }
+    if (riccati == KktFactorizationStatus::WrongInertia && trust_riccati_inertia) return riccati;
     const KktInertia riccati_inertia = inertia;
     pivoted = true;
-    const KktFactorizationStatus status = factorize_once(values_in);
-    stop_at_wrong_inertia = stop;
+    const KktFactorizationStatus status = factorize_once(values_in, stop_trusted);
     // The pivoted elimination confirmed the Riccati recursion's count: the inertia
     // correction's next, more regularized matrices take the recursion's count until one
     // succeeds. Another count: the recursion's was its cancellation's, so the pivoted
@@ -668,14 +667,14 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize(const double* values_in) {
     return status;
   }
   pivoted = true;
-  const KktFactorizationStatus status = factorize_once(values_in);
+  const KktFactorizationStatus status = factorize_once(values_in, stop);
   if (status == KktFactorizationStatus::Success) trust_riccati_inertia = false;
   if (status != KktFactorizationStatus::Singular && status != KktFactorizationStatus::Breakdown)
     return status;
   const std::string pivoted_diagnosis = diagnosis;
   const KktInertia pivoted_inertia = inertia;
   pivoted = false;
-  if (factorize_once(values_in) == KktFactorizationStatus::Success) {
+  if (factorize_once(values_in, stop) == KktFactorizationStatus::Success) {
     prefer_riccati = true;
     return KktFactorizationStatus::Success;
   }
@@ -740,7 +739,8 @@ void KnotKktSolver::Impl::reserve_solve_columns(int columns) {
       m->setZero(m->rows(), columns);
 }
 
-KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* matrix_values) {
+KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* matrix_values, bool stop) {
+  stopping = stop;
   factorized = false;
   diagnosis.clear();
   inertia = {};
@@ -801,7 +801,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_once(const double* matrix_
   work.cost_to_go.setZero();
   for (Stage& s : stages) s.num_deferred_in = s.nd_in = 0;
   recursion_stopped = false;
-  expected_negative = 0;
+  rows_so_far = 0;
   for (int k = layout.num_stages - 1; k >= 0; --k) {
     const KktFactorizationStatus status = pivoted ? factorize_front(k) : factorize_stage(k);
     if (status == KktFactorizationStatus::Singular || status == KktFactorizationStatus::Breakdown)
@@ -950,7 +950,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
   //    that path is taken once per inertia correction, so it may allocate.
   s.null_indefinite = false;
   {
-    work.null_copy.topLeftCorner(nb, nb) = Hbb;
+    if (!stopping) work.null_copy.topLeftCorner(nb, nb) = Hbb;  // for the eigen path
     Eigen::LLT<Eigen::Ref<MatrixXd>> llt(Hbb);
     if (llt.info() == Eigen::Success) {
       inertia.positive += nb;
@@ -959,7 +959,7 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_stage(int k) {
         Hbb.triangularView<Eigen::Lower>().solveInPlace(Hbs);  // L^-1 Hbs
         V.noalias() -= Hbs.transpose() * Hbs;
       }
-    } else if (stop_at_wrong_inertia) {
+    } else if (stopping) {
       // An indefinite reduced Hessian leaves fewer than n positive eigenvalues whatever the
       // other stages hold (each of their pieces has a fixed count but their own reduced
       // Hessians, which give at most their size): the verdict is known here.
@@ -1503,25 +1503,22 @@ KktFactorizationStatus KnotKktSolver::Impl::factorize_front(int k) {
   //     that touch S's variables. In a minimizer's KKT matrix W is positive definite on the
   //     steps that vanish outside S and meet every row, so on the null space of S's r rows
   //     it has at most q eigenvalues that are not positive, and K_SS has between r and r + q
-  //     negative eigenvalues (exactly r where q = 0). Any other count is a verdict.
-  int rows_delayed_in = 0;  // from the next front: counted out there, pivoted or delayed here
-  for (int i = 0; i < nd; ++i) rows_delayed_in += s.delayed_is_row[i];
-  expected_negative +=
-      own + static_cast<int>(s.inequality_rows.size()) + mL + rows_delayed_in - rows_delayed;
-  if (stop_at_wrong_inertia && k > 0 &&
-      (inertia.negative > expected_negative + rows_delayed ||
-       (rows_delayed == 0 && inertia.negative != expected_negative))) {
-    diagnosis =
-        "stages " + std::to_string(k) + " to the last: " + std::to_string(inertia.negative) +
-        " negative pivots where a minimizer's KKT matrix has " + std::to_string(expected_negative) +
-        (rows_delayed > 0 ? " to " + std::to_string(expected_negative + rows_delayed)
-                          : std::string()) +
-        " (stopped there)";
+  //     negative eigenvalues (exactly r where q = 0). Any other count is a verdict. Every row
+  //     of the stages taken so far is in S or delayed out of this front: r + q of them.
+  rows_so_far += own + static_cast<int>(s.inequality_rows.size()) + mL;
+  const int rows_in_s = rows_so_far - rows_delayed;
+  if (stopping && k > 0 &&
+      (inertia.negative > rows_so_far || (rows_delayed == 0 && inertia.negative != rows_in_s))) {
+    diagnosis = "stages " + std::to_string(k) +
+                " to the last: " + std::to_string(inertia.negative) +
+                " negative pivots where a minimizer's KKT matrix has " + std::to_string(rows_in_s) +
+                (rows_delayed > 0 ? " to " + std::to_string(rows_so_far) : std::string()) +
+                " (stopped there)";
     recursion_stopped = true;
     // The stages not eliminated counted as a minimizer's would have them: each of the
     // rows left a negative eigenvalue (exact where those stages and the delayed rows are
     // regular).
-    inertia.negative += num_dual - expected_negative;
+    inertia.negative += num_dual - rows_in_s;
     inertia.positive = dimension - inertia.negative;
     return KktFactorizationStatus::WrongInertia;
   }

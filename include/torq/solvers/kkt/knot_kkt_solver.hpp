@@ -165,9 +165,10 @@ class KnotKktSolver {
   /// With it, a factorization ends at the first stage that shows the matrix has not a
   /// minimizer's inertia (FATROP's way): WrongInertia and no solve, for a caller that only
   /// raises its regularization then (an interior-point method's inertia correction). The
-  /// Riccati elimination knows it at an indefinite reduced Hessian; the pivoted one where a
-  /// front delays no row, so that the stages eliminated so far form a KKT system of their
-  /// own, whose inertia must be a minimizer's too. inertia() is then an estimate: the
+  /// Riccati elimination knows it at an indefinite reduced Hessian; the pivoted one where the
+  /// stages eliminated so far have more negative pivots than their rows (those a front
+  /// delays included), or, where a front delays no row (the stages so far then form a KKT
+  /// system of their own), not exactly their rows' number. inertia() is then an estimate: the
   /// Riccati elimination's one negative eigenvalue too many (it has at least that), the
   /// pivoted one's the count so far with the stages left counted as a minimizer's (Ipopt
   /// reads fewer negative eigenvalues than rows as a singular matrix, more as a wrong
